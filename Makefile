@@ -1,0 +1,129 @@
+# rtsim top-level Makefile.
+#   make deps   install the Debian packages that are missing (apt-get, as root)
+#   make build  C model, tests and Verilated units into build/
+#   make run    deps + build + the datapath self-check
+#   make test   deps + build + every test suite; ends with "N passed, N failed"
+#   make bench  throughput of the C model and of the Verilated units
+#   make area   yosys synthesis of each unit, cell counts
+#   make clean  remove build/ and out/
+
+SHELL := /bin/bash
+BUILD := build
+ROOT  := $(abspath .)
+
+# Everything rtsim builds with or will build with, as Debian package names.
+DEB_PACKAGES := build-essential pkg-config verilator yosys libsystemc-dev \
+                libopenimageio-dev libassimp-dev libcjson-dev \
+                gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
+
+CC     := gcc
+CXX    := g++
+# Bit-exact arithmetic: no contraction into FMA, never -ffast-math.
+CFLAGS := -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off \
+          -Irtl_model/cmodel -Itests/common
+LDLIBS := -lm
+
+VERILATOR := verilator
+VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast \
+             rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
+VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
+             -O2 -Wall -Wextra -Werror -ffp-contract=off
+RTL_SRC   := $(wildcard rtl_model/rtl/*.sv) rtl_model/rtl/rt_files.f rtl_model/rtl/lint_waivers.vlt
+
+CMODEL_SRC := rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c
+TESTLIB_SRC := tests/common/rt_testgen.c
+CMODEL_LIB := $(BUILD)/librtcm.a
+
+# Verilated testbenches: unit -> testbench source and defines.
+FP_UNITS   := add mul div det2 cmp
+UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit
+C_TESTS    := $(BUILD)/test_fp_ieee $(BUILD)/test_isect
+
+.PHONY: all deps build run test bench area clean lint
+all: build
+
+deps:
+	@missing=""; \
+	for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -z "$$missing" ]; then echo "deps: all $(words $(DEB_PACKAGES)) Debian packages present"; exit 0; fi; \
+	if [ "$$(id -u)" != 0 ]; then \
+	  echo "deps: missing Debian packages:$$missing"; \
+	  echo "deps: as root, run: apt-get update && apt-get install -y$$missing"; \
+	  exit 1; \
+	fi; \
+	echo "deps: installing$$missing"; \
+	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing
+
+build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS)
+
+$(BUILD)/obj/%.o: rtl_model/cmodel/%.c rtl_model/cmodel/*.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/%.o: tests/common/%.c tests/common/*.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(CMODEL_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(notdir $(CMODEL_SRC) $(TESTLIB_SRC)))
+	ar rcs $@ $^
+
+$(BUILD)/test_%: tests/cmodel/test_%.c $(CMODEL_LIB)
+	$(CC) $(CFLAGS) $< $(CMODEL_LIB) $(LDLIBS) -o $@
+
+# One Verilator build per unit; the testbench links the C model.
+$(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB)
+	$(VERILATOR) $(VFLAGS) --top-module rt_fp_$* -Mdir $(BUILD)/vl/rt_fp_$* \
+	  $(ROOT)/$< -CFLAGS "$(VCFLAGS) -DTB_UNIT_$(shell echo $* | tr a-z A-Z)" \
+	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_fp_$*.log 2>&1 || \
+	  { cat $(BUILD)/vl_rt_fp_$*.log; exit 1; }
+	cp $(BUILD)/vl/rt_fp_$*/tb $@
+
+$(BUILD)/tb_%_unit: tests/rtl/tb_%_unit.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB)
+	$(VERILATOR) $(VFLAGS) --top-module rt_$*_unit -Mdir $(BUILD)/vl/rt_$*_unit \
+	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
+	  > $(BUILD)/vl_rt_$*_unit.log 2>&1 || { cat $(BUILD)/vl_rt_$*_unit.log; exit 1; }
+	cp $(BUILD)/vl/rt_$*_unit/tb $@
+
+lint:
+	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
+	  --top-module rt_tri_unit
+	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
+	  --top-module rt_box_unit
+	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
+	  --top-module rt_fp_div
+
+# The suites `make test` runs: "name|command".
+TEST_SUITES := \
+  "cmodel-fp-vs-host-ieee|$(BUILD)/test_fp_ieee 2000000" \
+  "cmodel-isect|$(BUILD)/test_isect" \
+  $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 1000000") \
+  "rtl-box-unit|$(BUILD)/tb_box_unit 200000" \
+  "rtl-tri-unit|$(BUILD)/tb_tri_unit 200000"
+
+# The self-check `make run` performs until the platform exists: a shorter
+# pass of every RTL-vs-C-model suite.
+RUN_SUITES := \
+  $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 100000") \
+  "rtl-box-unit|$(BUILD)/tb_box_unit 20000" \
+  "rtl-tri-unit|$(BUILD)/tb_tri_unit 20000"
+
+test: deps
+	@$(MAKE) --no-print-directory lint build
+	@tests/run_suites.sh $(TEST_SUITES)
+
+run: deps
+	@$(MAKE) --no-print-directory build
+	@echo "rtsim datapath self-check: RTL units against the bit-exact C model"
+	@tests/run_suites.sh $(RUN_SUITES)
+
+bench: deps
+	@$(MAKE) --no-print-directory build
+	@tests/bench_datapath.sh
+
+area: deps
+	@scripts_dir=rtl_model/rtl; tests/area.sh
+
+clean:
+	rm -rf $(BUILD) out

@@ -1,0 +1,89 @@
+/*
+ * rt_isect.c - slab test and watertight ray-triangle test (Woop, Benthin and
+ * Wald, JCGT 2013) built only from the rt_fp operations.
+ */
+#include "rt_isect.h"
+
+static rt_f32 fabs32(rt_f32 x) { return x & 0x7fffffffu; }
+
+rt_ray_prep rt_ray_setup(const rt_ray *ray)
+{
+    rt_ray_prep p;
+    for (int i = 0; i < 3; i++) {
+        p.org[i] = ray->org[i];
+        p.inv_dir[i] = rt_fp_div(RT_F32_ONE, ray->dir[i]);
+    }
+    p.tmin = ray->tmin;
+    p.tmax = ray->tmax;
+
+    /* Largest |dir| component; ties go to the lower axis. */
+    int kz = 0;
+    if (rt_fp_lt(fabs32(ray->dir[kz]), fabs32(ray->dir[1])))
+        kz = 1;
+    if (rt_fp_lt(fabs32(ray->dir[kz]), fabs32(ray->dir[2])))
+        kz = 2;
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    /* Keep the winding: swap kx and ky when the dominant component is negative. */
+    if (ray->dir[kz] & RT_F32_SIGN) {
+        int t = kx; kx = ky; ky = t;
+    }
+    p.kx = (uint8_t)kx;
+    p.ky = (uint8_t)ky;
+    p.kz = (uint8_t)kz;
+    p.sx = rt_fp_div(ray->dir[kx], ray->dir[kz]);
+    p.sy = rt_fp_div(ray->dir[ky], ray->dir[kz]);
+    p.sz = rt_fp_div(RT_F32_ONE, ray->dir[kz]);
+    return p;
+}
+
+rt_box_result rt_box_test(const rt_ray_prep *ray, const rt_box *box)
+{
+    rt_f32 tn[3], tf[3];
+    for (int i = 0; i < 3; i++) {
+        rt_f32 t0 = rt_fp_mul(rt_fp_sub(box->lo[i], ray->org[i]), ray->inv_dir[i]);
+        rt_f32 t1 = rt_fp_mul(rt_fp_sub(box->hi[i], ray->org[i]), ray->inv_dir[i]);
+        tn[i] = rt_fp_min(t0, t1);
+        tf[i] = rt_fp_max(t0, t1);
+    }
+    rt_box_result r;
+    r.tnear = rt_fp_max(rt_fp_max(tn[0], tn[1]), rt_fp_max(tn[2], ray->tmin));
+    rt_f32 far_box = rt_fp_min(rt_fp_min(tf[0], tf[1]), tf[2]);
+    r.tfar = rt_fp_mul(rt_fp_min(far_box, ray->tmax), RT_BOX_ROBUST_SCALE);
+    r.hit = rt_fp_le(r.tnear, r.tfar);
+    return r;
+}
+
+rt_tri_result rt_tri_test(const rt_ray_prep *ray, const rt_tri *tri)
+{
+    /* Translate to the ray origin and shear so the ray runs along +z. */
+    rt_f32 px[3], py[3], pz[3];
+    for (int j = 0; j < 3; j++) {
+        rt_f32 ax = rt_fp_sub(tri->v[j][ray->kx], ray->org[ray->kx]);
+        rt_f32 ay = rt_fp_sub(tri->v[j][ray->ky], ray->org[ray->ky]);
+        rt_f32 az = rt_fp_sub(tri->v[j][ray->kz], ray->org[ray->kz]);
+        px[j] = rt_fp_sub(ax, rt_fp_mul(ray->sx, az));
+        py[j] = rt_fp_sub(ay, rt_fp_mul(ray->sy, az));
+        pz[j] = rt_fp_mul(ray->sz, az);
+    }
+    /* Edge functions with exact sign (single-rounded 2x2 determinants). */
+    rt_f32 u = rt_fp_det2(px[2], py[1], py[2], px[1]);
+    rt_f32 v = rt_fp_det2(px[0], py[2], py[0], px[2]);
+    rt_f32 w = rt_fp_det2(px[1], py[0], py[1], px[0]);
+
+    rt_f32 det = rt_fp_add(rt_fp_add(u, v), w);
+    rt_f32 tsc = rt_fp_add(rt_fp_add(rt_fp_mul(u, pz[0]), rt_fp_mul(v, pz[1])),
+                           rt_fp_mul(w, pz[2]));
+    rt_f32 rcp = rt_fp_div(RT_F32_ONE, det);
+
+    rt_tri_result r;
+    r.t = rt_fp_mul(tsc, rcp);
+    r.u = rt_fp_mul(v, rcp);
+    r.v = rt_fp_mul(w, rcp);
+
+    int any_neg = rt_fp_lt(u, 0) || rt_fp_lt(v, 0) || rt_fp_lt(w, 0);
+    int any_pos = rt_fp_lt(0, u) || rt_fp_lt(0, v) || rt_fp_lt(0, w);
+    int inside = !(any_neg && any_pos);
+    r.hit = inside && !rt_fp_eq(det, 0) &&
+            rt_fp_le(ray->tmin, r.t) && rt_fp_le(r.t, ray->tmax);
+    return r;
+}

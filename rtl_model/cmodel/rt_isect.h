@@ -1,0 +1,65 @@
+/*
+ * rt_isect.h - the accelerator's intersection units as bit-exact C.
+ *
+ * rt_box_test() and rt_tri_test() perform exactly the operations of
+ * rt_box_unit.sv and rt_tri_unit.sv, in the same order, with the rt_fp ops;
+ * docs/datapath.md lists that order. rt_ray_setup() is the per-ray set-up
+ * step (reciprocal direction and the watertight test's shear constants).
+ */
+#ifndef RT_ISECT_H
+#define RT_ISECT_H
+
+#include "rt_fp.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Far-distance widening of the slab test: 1 + 2^-21, which covers the
+ * rounding of (b - o) * inv_d so that the box test is conservative. */
+#define RT_BOX_ROBUST_SCALE 0x3f800004u
+
+typedef struct {
+    rt_f32 org[3];
+    rt_f32 dir[3];
+    rt_f32 tmin, tmax;
+} rt_ray;
+
+/* What the units need of a ray after set-up. */
+typedef struct {
+    rt_f32 org[3];
+    rt_f32 inv_dir[3];   /* 1 / dir[i], +-inf for a zero component */
+    rt_f32 tmin, tmax;
+    uint8_t kx, ky, kz;  /* kz: axis of largest |dir|; kx, ky: the others */
+    rt_f32 sx, sy, sz;   /* shear: dir[kx]/dir[kz], dir[ky]/dir[kz], 1/dir[kz] */
+} rt_ray_prep;
+
+typedef struct {
+    rt_f32 lo[3], hi[3];
+} rt_box;
+
+typedef struct {
+    rt_f32 v[3][3];      /* v[vertex][axis] */
+} rt_tri;
+
+typedef struct {
+    int hit;
+    rt_f32 tnear;        /* entry distance, max(tmin, slab entries) */
+    rt_f32 tfar;         /* widened exit distance, min(tmax, ...) * scale */
+} rt_box_result;
+
+typedef struct {
+    int hit;
+    rt_f32 t;
+    rt_f32 u, v;         /* hit point = (1-u-v) v0 + u v1 + v v2 */
+} rt_tri_result;
+
+rt_ray_prep rt_ray_setup(const rt_ray *ray);
+rt_box_result rt_box_test(const rt_ray_prep *ray, const rt_box *box);
+rt_tri_result rt_tri_test(const rt_ray_prep *ray, const rt_tri *tri);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

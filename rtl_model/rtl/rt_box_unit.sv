@@ -1,0 +1,161 @@
+// rt_box_unit: ray-box slab test, one test per cycle, latency
+// rt_pkg::BoxLatency (12). The operations and their order are those of
+// rt_box_test() in rtl_model/cmodel/rt_isect.c:
+//   t0 = (lo - org) * inv_dir, t1 = (hi - org) * inv_dir     per axis
+//   tnear = max(max(min0, min1), max(min2, tmin))            min_k = min(t0, t1)
+//   tfar  = min(min(min(max0, max1), max2), tmax) * (1 + 2^-21)
+//   hit   = tnear <= tfar
+// min/max ignore NaN operands (0 * inf on an axis-parallel ray whose origin
+// lies on a slab plane), so such an axis does not constrain the interval.
+module rt_box_unit (
+  input  logic             clk_i,
+  input  logic             rst_ni,
+  input  logic             valid_i,
+  input  logic [2:0][31:0] org_i,
+  input  logic [2:0][31:0] inv_dir_i,
+  input  logic [31:0]      tmin_i,
+  input  logic [31:0]      tmax_i,
+  input  logic [2:0][31:0] lo_i,
+  input  logic [2:0][31:0] hi_i,
+  output logic             valid_o,
+  output logic             hit_o,
+  output logic [31:0]      tnear_o,
+  output logic [31:0]      tfar_o
+);
+  localparam int unsigned LAdd = rt_pkg::FpAddLatency;
+  localparam int unsigned LMul = rt_pkg::FpMulLatency;
+  localparam int unsigned LCmp = rt_pkg::FpCmpLatency;
+
+  // ---- slab distances: 2 x 3 subtractions, then multiplications ----
+  logic [5:0]        sub_valid, mul_valid;
+  logic [5:0][31:0]  diff, tslab;
+  logic [2:0][31:0]  inv_dir_d;
+
+  rt_delay #(.Width (96), .Depth (LAdd)) u_dly_inv (
+    .clk_i (clk_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
+  );
+
+  for (genvar k = 0; k < 6; k++) begin : g_slab
+    // k = 0..2: lo planes of axes 0..2; k = 3..5: hi planes
+    rt_fp_add u_sub (
+      .clk_i    (clk_i),
+      .rst_ni   (rst_ni),
+      .valid_i  (valid_i),
+      .sub_i    (1'b1),
+      .a_i      ((k < 3) ? lo_i[k % 3] : hi_i[k % 3]),
+      .b_i      (org_i[k % 3]),
+      .valid_o  (sub_valid[k]),
+      .result_o (diff[k])
+    );
+    rt_fp_mul u_mul (
+      .clk_i    (clk_i),
+      .rst_ni   (rst_ni),
+      .valid_i  (sub_valid[k]),
+      .a_i      (diff[k]),
+      .b_i      (inv_dir_d[k % 3]),
+      .valid_o  (mul_valid[k]),
+      .result_o (tslab[k])
+    );
+  end
+
+  // The hi-plane lanes run in step with the lo-plane lanes.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic unused_hi_valid;
+  /* verilator lint_on UNUSEDSIGNAL */
+  assign unused_hi_valid = ^mul_valid[5:3];
+
+  // ---- per-axis entry and exit ----
+  logic [2:0]       axis_valid;
+  logic [2:0][31:0] axis_near, axis_far;
+
+  for (genvar a = 0; a < 3; a++) begin : g_axis
+    rt_fp_cmp u_cmp (
+      .clk_i       (clk_i),
+      .rst_ni      (rst_ni),
+      .valid_i     (mul_valid[a]),
+      .a_i         (tslab[a]),
+      .b_i         (tslab[a+3]),
+      .valid_o     (axis_valid[a]),
+      .lt_o        (),
+      .le_o        (),
+      .eq_o        (),
+      .unordered_o (),
+      .min_o       (axis_near[a]),
+      .max_o       (axis_far[a])
+    );
+  end
+
+  // ---- reduction tree ----
+  logic [31:0] tmin_d, tmax_d, far2_d;
+  logic [31:0] near01, near2m, far01, tnear, far_box, far_clip, tfar, tnear_d, tfar_d;
+  logic        red1_valid, red2_valid, red3_valid, robust_valid;
+
+  rt_delay #(.Width (32), .Depth (LAdd + LMul + LCmp)) u_dly_tmin (
+    .clk_i (clk_i), .d_i (tmin_i), .q_o (tmin_d)
+  );
+  rt_delay #(.Width (32), .Depth (LAdd + LMul + 3 * LCmp)) u_dly_tmax (
+    .clk_i (clk_i), .d_i (tmax_i), .q_o (tmax_d)
+  );
+  rt_delay #(.Width (32), .Depth (LCmp)) u_dly_far2 (
+    .clk_i (clk_i), .d_i (axis_far[2]), .q_o (far2_d)
+  );
+
+  rt_fp_cmp u_near01 (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[0]),
+    .a_i (axis_near[0]), .b_i (axis_near[1]),
+    .valid_o (red1_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (), .max_o (near01)
+  );
+  rt_fp_cmp u_near2m (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[2]),
+    .a_i (axis_near[2]), .b_i (tmin_d),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (), .max_o (near2m)
+  );
+  rt_fp_cmp u_far01 (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[1]),
+    .a_i (axis_far[0]), .b_i (axis_far[1]),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (far01), .max_o ()
+  );
+  rt_fp_cmp u_tnear (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
+    .a_i (near01), .b_i (near2m),
+    .valid_o (red2_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (), .max_o (tnear)
+  );
+  rt_fp_cmp u_far_box (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
+    .a_i (far01), .b_i (far2_d),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (far_box), .max_o ()
+  );
+  rt_fp_cmp u_far_clip (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red2_valid),
+    .a_i (far_box), .b_i (tmax_d),
+    .valid_o (red3_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .min_o (far_clip), .max_o ()
+  );
+  // Widen the exit distance so rounding cannot lose a box the ray touches.
+  rt_fp_mul u_robust (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red3_valid),
+    .a_i (far_clip), .b_i (rt_pkg::BoxRobustScale),
+    .valid_o (robust_valid), .result_o (tfar)
+  );
+  rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
+    .clk_i (clk_i), .d_i (tnear), .q_o (tnear_d)
+  );
+  rt_fp_cmp u_hit (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (robust_valid),
+    .a_i (tnear_d), .b_i (tfar),
+    .valid_o (valid_o), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),
+    .min_o (), .max_o ()
+  );
+  rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tnear_out (
+    .clk_i (clk_i), .d_i (tnear_d), .q_o (tnear_o)
+  );
+  rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tfar_out (
+    .clk_i (clk_i), .d_i (tfar), .q_o (tfar_d)
+  );
+  assign tfar_o = tfar_d;
+endmodule

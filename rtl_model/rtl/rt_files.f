@@ -1,0 +1,15 @@
+// The accelerator's RTL, package first. Used by Verilator (-f) and by the
+// yosys area flow (Makefile target `area`).
+rtl_model/rtl/rt_pkg.sv
+rtl_model/rtl/rt_fp_unpack.sv
+rtl_model/rtl/rt_lzc.sv
+rtl_model/rtl/rt_fp_round.sv
+rtl_model/rtl/rt_delay.sv
+rtl_model/rtl/rt_fp_addcore.sv
+rtl_model/rtl/rt_fp_add.sv
+rtl_model/rtl/rt_fp_mul.sv
+rtl_model/rtl/rt_fp_det2.sv
+rtl_model/rtl/rt_fp_div.sv
+rtl_model/rtl/rt_fp_cmp.sv
+rtl_model/rtl/rt_box_unit.sv
+rtl_model/rtl/rt_tri_unit.sv

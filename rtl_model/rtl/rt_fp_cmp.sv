@@ -1,0 +1,71 @@
+// rt_fp_cmp: binary32 comparisons, min and max, latency rt_pkg::FpCmpLatency (1).
+// Operands are read with denormals as zero; -0 == +0. A NaN operand makes
+// lt/le/eq false and unordered true. min/max are IEEE 754-2019
+// minimumNumber/maximumNumber: a NaN operand (quiet or signalling) is
+// ignored, two NaNs give the canonical NaN, and -0 orders below +0; their
+// result is the DAZ-flushed operand.
+module rt_fp_cmp (
+  input  logic        clk_i,
+  input  logic        rst_ni,
+  input  logic        valid_i,
+  input  logic [31:0] a_i,
+  input  logic [31:0] b_i,
+  output logic        valid_o,
+  output logic        lt_o,
+  output logic        le_o,
+  output logic        eq_o,
+  output logic        unordered_o,
+  output logic [31:0] min_o,
+  output logic [31:0] max_o
+);
+  logic        a_nan, b_nan, both_zero;
+  logic [31:0] a_flush, b_flush;
+  logic        a_below;   // total order on flushed values, -0 below +0
+  logic        lt, eq;
+
+  assign a_nan     = (a_i[30:23] == 8'hff) && (a_i[22:0] != 23'd0);
+  assign b_nan     = (b_i[30:23] == 8'hff) && (b_i[22:0] != 23'd0);
+  assign a_flush   = (a_i[30:23] == 8'd0) ? {a_i[31], 31'd0} : a_i;
+  assign b_flush   = (b_i[30:23] == 8'd0) ? {b_i[31], 31'd0} : b_i;
+  assign both_zero = (a_flush[30:0] == 31'd0) && (b_flush[30:0] == 31'd0);
+
+  always_comb begin
+    unique case ({a_flush[31], b_flush[31]})
+      2'b00:   a_below = a_flush[30:0] < b_flush[30:0];
+      2'b11:   a_below = a_flush[30:0] > b_flush[30:0];
+      2'b10:   a_below = 1'b1;
+      default: a_below = 1'b0;   // 2'b01
+    endcase
+  end
+
+  assign eq = !a_nan && !b_nan && (both_zero || a_flush == b_flush);
+  assign lt = !a_nan && !b_nan && !both_zero && a_below;
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      valid_o <= 1'b0;
+    end else begin
+      valid_o <= valid_i;
+    end
+  end
+
+  always_ff @(posedge clk_i) begin
+    lt_o        <= lt;
+    le_o        <= lt | eq;
+    eq_o        <= eq;
+    unordered_o <= a_nan | b_nan;
+    if (a_nan && b_nan) begin
+      min_o <= rt_pkg::F32QNaN;
+      max_o <= rt_pkg::F32QNaN;
+    end else if (a_nan) begin
+      min_o <= b_flush;
+      max_o <= b_flush;
+    end else if (b_nan) begin
+      min_o <= a_flush;
+      max_o <= a_flush;
+    end else begin
+      min_o <= (a_below || a_flush == b_flush) ? a_flush : b_flush;
+      max_o <= a_below ? b_flush : a_flush;
+    end
+  end
+endmodule

@@ -1,0 +1,254 @@
+// rt_tri_unit: watertight ray-triangle test (Woop, Benthin and Wald 2013),
+// one test per cycle, latency rt_pkg::TriLatency (36). The ray arrives set up
+// (rt_ray_setup() in the C model): axis permutation kx, ky, kz and shear
+// constants sx, sy, sz. The operations and their order are those of
+// rt_tri_test() in rtl_model/cmodel/rt_isect.c:
+//   a = v[kx] - org[kx], b = v[ky] - org[ky], c = v[kz] - org[kz]  per vertex
+//   px = a - sx*c, py = b - sy*c, pz = sz*c
+//   U = det2(px2, py1, py2, px1), V = det2(px0, py2, py0, px2),
+//   W = det2(px1, py0, py1, px0)                  (exact-sign edge functions)
+//   det = (U + V) + W, T = (U*pz0 + V*pz1) + W*pz2, rcp = 1 / det
+//   t = T*rcp, u = V*rcp, v = W*rcp
+//   hit = U, V, W not of mixed signs, det != 0, tmin <= t <= tmax
+module rt_tri_unit (
+  input  logic             clk_i,
+  input  logic             rst_ni,
+  input  logic             valid_i,
+  input  logic [2:0][31:0] org_i,
+  input  logic [1:0]       kx_i,
+  input  logic [1:0]       ky_i,
+  input  logic [1:0]       kz_i,
+  input  logic [31:0]      sx_i,
+  input  logic [31:0]      sy_i,
+  input  logic [31:0]      sz_i,
+  input  logic [31:0]      tmin_i,
+  input  logic [31:0]      tmax_i,
+  input  logic [2:0][2:0][31:0] vert_i,   // vert_i[vertex][axis]
+  output logic             valid_o,
+  output logic             hit_o,
+  output logic [31:0]      t_o,
+  output logic [31:0]      u_o,
+  output logic [31:0]      v_o
+);
+  localparam int unsigned LAdd  = rt_pkg::FpAddLatency;
+  localparam int unsigned LMul  = rt_pkg::FpMulLatency;
+  localparam int unsigned LDet2 = rt_pkg::FpDet2Latency;
+  localparam int unsigned LDiv  = rt_pkg::FpDivLatency;
+  localparam int unsigned LCmp  = rt_pkg::FpCmpLatency;
+  // Cycle at which each step's inputs are ready.
+  localparam int unsigned TShear = LAdd;
+  localparam int unsigned TProj  = TShear + LMul;
+  localparam int unsigned TEdge  = TProj + LAdd;
+  localparam int unsigned TSum   = TEdge + LDet2;
+  localparam int unsigned TRcp   = TSum + 2 * LAdd;
+  localparam int unsigned TScale = TRcp + LDiv;
+  localparam int unsigned TRange = TScale + LMul;
+
+  // Component k of a vector selected by a 2-bit axis index.
+  function automatic logic [31:0] pick(logic [2:0][31:0] vec, logic [1:0] axis);
+    unique case (axis)
+      2'd0:    pick = vec[0];
+      2'd1:    pick = vec[1];
+      default: pick = vec[2];
+    endcase
+  endfunction
+
+  // ---- translate: 3 vertices x 3 axes (x = kx, y = ky, z = kz) ----
+  logic [2:0][2:0][31:0] rel;      // rel[vertex][0..2] = a, b, c
+  logic [2:0][2:0]       rel_valid;
+
+  for (genvar j = 0; j < 3; j++) begin : g_vert
+    for (genvar c = 0; c < 3; c++) begin : g_axis
+      logic [1:0] axis;
+      assign axis = (c == 0) ? kx_i : ((c == 1) ? ky_i : kz_i);
+      rt_fp_add u_sub (
+        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
+        .a_i (pick(vert_i[j], axis)), .b_i (pick(org_i, axis)),
+        .valid_o (rel_valid[j][c]), .result_o (rel[j][c])
+      );
+    end
+  end
+
+  // ---- shear ----
+  logic [31:0] sx_d, sy_d, sz_d;
+  rt_delay #(.Width (96), .Depth (TShear)) u_dly_shear (
+    .clk_i (clk_i), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
+  );
+
+  logic [2:0][31:0] px, py, pz, sxc, syc, ab_x, ab_y;
+  logic [2:0]       shear_valid, proj_valid;
+
+  for (genvar j = 0; j < 3; j++) begin : g_shear
+    rt_fp_mul u_mul_x (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
+      .a_i (sx_d), .b_i (rel[j][2]), .valid_o (shear_valid[j]), .result_o (sxc[j])
+    );
+    rt_fp_mul u_mul_y (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
+      .a_i (sy_d), .b_i (rel[j][2]), .valid_o (), .result_o (syc[j])
+    );
+    rt_fp_mul u_mul_z (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
+      .a_i (sz_d), .b_i (rel[j][2]), .valid_o (), .result_o (pz[j])
+    );
+    rt_delay #(.Width (64), .Depth (LMul)) u_dly_ab (
+      .clk_i (clk_i), .d_i ({rel[j][0], rel[j][1]}), .q_o ({ab_x[j], ab_y[j]})
+    );
+    rt_fp_add u_proj_x (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
+      .a_i (ab_x[j]), .b_i (sxc[j]), .valid_o (proj_valid[j]), .result_o (px[j])
+    );
+    rt_fp_add u_proj_y (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
+      .a_i (ab_y[j]), .b_i (syc[j]), .valid_o (), .result_o (py[j])
+    );
+  end
+
+  // All three vertex lanes run in step.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic unused_proj_valid;
+  /* verilator lint_on UNUSEDSIGNAL */
+  assign unused_proj_valid = ^proj_valid[2:1];
+
+  // ---- edge functions ----
+  logic [31:0] edge_u, edge_v, edge_w;
+  logic        edge_valid;
+
+  rt_fp_det2 u_det_u (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+    .a_i (px[2]), .b_i (py[1]), .c_i (py[2]), .d_i (px[1]),
+    .valid_o (edge_valid), .result_o (edge_u)
+  );
+  rt_fp_det2 u_det_v (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+    .a_i (px[0]), .b_i (py[2]), .c_i (py[0]), .d_i (px[2]),
+    .valid_o (), .result_o (edge_v)
+  );
+  rt_fp_det2 u_det_w (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+    .a_i (px[1]), .b_i (py[0]), .c_i (py[1]), .d_i (px[0]),
+    .valid_o (), .result_o (edge_w)
+  );
+
+  // ---- determinant and scaled distance ----
+  logic [2:0][31:0] pz_d;
+  rt_delay #(.Width (96), .Depth (TEdge - TProj + LDet2)) u_dly_pz (
+    .clk_i (clk_i), .d_i (pz), .q_o (pz_d)
+  );
+
+  logic [31:0] sum_uv, w_d, det, uz, vz, wz, t_uv, wz_d, tscaled;
+  logic        sum_uv_valid, det_valid, uz_valid;
+
+  rt_fp_add u_sum_uv (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid), .sub_i (1'b0),
+    .a_i (edge_u), .b_i (edge_v), .valid_o (sum_uv_valid), .result_o (sum_uv)
+  );
+  rt_delay #(.Width (32), .Depth (LAdd)) u_dly_w (
+    .clk_i (clk_i), .d_i (edge_w), .q_o (w_d)
+  );
+  rt_fp_add u_det (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sum_uv_valid), .sub_i (1'b0),
+    .a_i (sum_uv), .b_i (w_d), .valid_o (det_valid), .result_o (det)
+  );
+
+  rt_fp_mul u_uz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
+    .a_i (edge_u), .b_i (pz_d[0]), .valid_o (uz_valid), .result_o (uz)
+  );
+  rt_fp_mul u_vz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
+    .a_i (edge_v), .b_i (pz_d[1]), .valid_o (), .result_o (vz)
+  );
+  rt_fp_mul u_wz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
+    .a_i (edge_w), .b_i (pz_d[2]), .valid_o (), .result_o (wz)
+  );
+  logic t_uv_valid;
+  rt_fp_add u_t_uv (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (uz_valid), .sub_i (1'b0),
+    .a_i (uz), .b_i (vz), .valid_o (t_uv_valid), .result_o (t_uv)
+  );
+  rt_delay #(.Width (32), .Depth (LAdd)) u_dly_wz (
+    .clk_i (clk_i), .d_i (wz), .q_o (wz_d)
+  );
+  rt_fp_add u_t (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (t_uv_valid), .sub_i (1'b0),
+    .a_i (t_uv), .b_i (wz_d), .valid_o (), .result_o (tscaled)
+  );
+
+  // ---- reciprocal of the determinant and the final scaling ----
+  logic [31:0] rcp, tscaled_d, v_edge_d, w_edge_d;
+  logic        rcp_valid, scale_valid;
+
+  rt_fp_div u_rcp (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (det_valid),
+    .a_i (rt_pkg::F32One), .b_i (det), .valid_o (rcp_valid), .result_o (rcp)
+  );
+  // T is ready one adder latency after the determinant (TSum + LMul + 2 LAdd).
+  rt_delay #(.Width (32), .Depth (TScale - (TSum + LMul + 2 * LAdd))) u_dly_t (
+    .clk_i (clk_i), .d_i (tscaled), .q_o (tscaled_d)
+  );
+  rt_delay #(.Width (64), .Depth (TScale - TSum)) u_dly_vw (
+    .clk_i (clk_i), .d_i ({edge_v, edge_w}), .q_o ({v_edge_d, w_edge_d})
+  );
+
+  logic [31:0] t_hit, u_bary, v_bary;
+  rt_fp_mul u_t_hit (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
+    .a_i (tscaled_d), .b_i (rcp), .valid_o (scale_valid), .result_o (t_hit)
+  );
+  rt_fp_mul u_u_bary (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
+    .a_i (v_edge_d), .b_i (rcp), .valid_o (), .result_o (u_bary)
+  );
+  rt_fp_mul u_v_bary (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
+    .a_i (w_edge_d), .b_i (rcp), .valid_o (), .result_o (v_bary)
+  );
+
+  // ---- in_tri test (sign logic) and range test ----
+  // x < 0 and 0 < x as rt_fp_lt computes them: denormals read as zero, NaN
+  // compares false.
+  function automatic logic is_neg(logic [31:0] x);
+    is_neg = x[31] && (x[30:23] != 8'd0) && !((x[30:23] == 8'hff) && (x[22:0] != 23'd0));
+  endfunction
+  function automatic logic is_pos(logic [31:0] x);
+    is_pos = !x[31] && (x[30:23] != 8'd0) && !((x[30:23] == 8'hff) && (x[22:0] != 23'd0));
+  endfunction
+
+  logic in_tri, in_tri_d, det_nonzero, det_nonzero_d;
+  assign in_tri = !((is_neg(edge_u) || is_neg(edge_v) || is_neg(edge_w)) &&
+                    (is_pos(edge_u) || is_pos(edge_v) || is_pos(edge_w)));
+  rt_delay #(.Width (1), .Depth (TRange + LCmp - TSum)) u_dly_inside (
+    .clk_i (clk_i), .d_i (in_tri), .q_o (in_tri_d)
+  );
+  // det == 0 as rt_fp_eq computes it: zero or denormal
+  assign det_nonzero = det[30:23] != 8'd0;
+  rt_delay #(.Width (1), .Depth (TRange + LCmp - TRcp)) u_dly_det (
+    .clk_i (clk_i), .d_i (det_nonzero), .q_o (det_nonzero_d)
+  );
+
+  logic [31:0] tmin_d, tmax_d;
+  rt_delay #(.Width (64), .Depth (TRange)) u_dly_range (
+    .clk_i (clk_i), .d_i ({tmin_i, tmax_i}), .q_o ({tmin_d, tmax_d})
+  );
+
+  logic above_tmin, below_tmax;
+  rt_fp_cmp u_cmp_tmin (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
+    .a_i (tmin_d), .b_i (t_hit),
+    .valid_o (valid_o), .lt_o (), .le_o (above_tmin), .eq_o (), .unordered_o (),
+    .min_o (), .max_o ()
+  );
+  rt_fp_cmp u_cmp_tmax (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
+    .a_i (t_hit), .b_i (tmax_d),
+    .valid_o (), .lt_o (), .le_o (below_tmax), .eq_o (), .unordered_o (),
+    .min_o (), .max_o ()
+  );
+  rt_delay #(.Width (96), .Depth (LCmp)) u_dly_out (
+    .clk_i (clk_i), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
+  );
+
+  assign hit_o = in_tri_d && det_nonzero_d && above_tmin && below_tmax;
+endmodule
