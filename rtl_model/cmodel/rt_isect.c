@@ -42,8 +42,10 @@ rt_box_result rt_box_test(const rt_ray_prep *ray, const rt_box *box)
     for (int i = 0; i < 3; i++) {
         rt_f32 t0 = rt_fp_mul(rt_fp_sub(box->lo[i], ray->org[i]), ray->inv_dir[i]);
         rt_f32 t1 = rt_fp_mul(rt_fp_sub(box->hi[i], ray->org[i]), ray->inv_dir[i]);
-        tn[i] = rt_fp_min(t0, t1);
-        tf[i] = rt_fp_max(t0, t1);
+        /* NaN (0 * inf): the ray lies in a slab plane, which bounds nothing. */
+        int in_plane = rt_fp_unordered(t0, t1);
+        tn[i] = in_plane ? RT_F32_NEG_INF : rt_fp_min(t0, t1);
+        tf[i] = in_plane ? RT_F32_POS_INF : rt_fp_max(t0, t1);
     }
     rt_box_result r;
     r.tnear = rt_fp_max(rt_fp_max(tn[0], tn[1]), rt_fp_max(tn[2], ray->tmin));
@@ -80,10 +82,25 @@ rt_tri_result rt_tri_test(const rt_ray_prep *ray, const rt_tri *tri)
     r.u = rt_fp_mul(v, rcp);
     r.v = rt_fp_mul(w, rcp);
 
+    /* Zero-area guard: the 3D edge cross product, exactly zero whenever the
+     * edge vectors are exactly parallel (repeated or collinear vertices whose
+     * differences are exact in binary32). */
+    rt_f32 e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = rt_fp_sub(tri->v[1][k], tri->v[0][k]);
+        e2[k] = rt_fp_sub(tri->v[2][k], tri->v[0][k]);
+    }
+    int degenerate = 1;
+    for (int k = 0; k < 3; k++) {
+        int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        rt_f32 n = rt_fp_sub(rt_fp_mul(e1[k1], e2[k2]), rt_fp_mul(e1[k2], e2[k1]));
+        degenerate &= rt_fp_eq(n, 0);
+    }
+
     int any_neg = rt_fp_lt(u, 0) || rt_fp_lt(v, 0) || rt_fp_lt(w, 0);
     int any_pos = rt_fp_lt(0, u) || rt_fp_lt(0, v) || rt_fp_lt(0, w);
     int inside = !(any_neg && any_pos);
-    r.hit = inside && !rt_fp_eq(det, 0) &&
+    r.hit = inside && !degenerate && !rt_fp_eq(det, 0) &&
             rt_fp_le(ray->tmin, r.t) && rt_fp_le(r.t, ray->tmax);
     return r;
 }

@@ -2,11 +2,13 @@
 // rt_pkg::BoxLatency (12). The operations and their order are those of
 // rt_box_test() in rtl_model/cmodel/rt_isect.c:
 //   t0 = (lo - org) * inv_dir, t1 = (hi - org) * inv_dir     per axis
-//   tnear = max(max(min0, min1), max(min2, tmin))            min_k = min(t0, t1)
+//   min_k, max_k = min(t0, t1), max(t0, t1), or -inf, +inf if t0 or t1 is NaN
+//   tnear = max(max(min0, min1), max(min2, tmin))
 //   tfar  = min(min(min(max0, max1), max2), tmax) * (1 + 2^-21)
 //   hit   = tnear <= tfar
-// min/max ignore NaN operands (0 * inf on an axis-parallel ray whose origin
-// lies on a slab plane), so such an axis does not constrain the interval.
+// An axis whose slab distances are NaN (0 * inf: an axis-parallel ray whose
+// origin lies on a slab plane) does not constrain the interval: its entry is
+// -inf and its exit +inf, so rays grazing a face hit (conservative).
 module rt_box_unit (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -65,8 +67,8 @@ module rt_box_unit (
   assign unused_hi_valid = ^mul_valid[5:3];
 
   // ---- per-axis entry and exit ----
-  logic [2:0]       axis_valid;
-  logic [2:0][31:0] axis_near, axis_far;
+  logic [2:0]       axis_valid, axis_in_plane;
+  logic [2:0][31:0] axis_min, axis_max, axis_near, axis_far;
 
   for (genvar a = 0; a < 3; a++) begin : g_axis
     rt_fp_cmp u_cmp (
@@ -79,10 +81,13 @@ module rt_box_unit (
       .lt_o        (),
       .le_o        (),
       .eq_o        (),
-      .unordered_o (),
-      .min_o       (axis_near[a]),
-      .max_o       (axis_far[a])
+      .unordered_o (axis_in_plane[a]),
+      .min_o       (axis_min[a]),
+      .max_o       (axis_max[a])
     );
+    // NaN (0 * inf): the ray lies in a slab plane, which bounds nothing.
+    assign axis_near[a] = axis_in_plane[a] ? 32'hff80_0000 : axis_min[a];
+    assign axis_far[a]  = axis_in_plane[a] ? rt_pkg::F32PosInf : axis_max[a];
   end
 
   // ---- reduction tree ----

@@ -9,7 +9,8 @@
 //   W = det2(px1, py0, py1, px0)                  (exact-sign edge functions)
 //   det = (U + V) + W, T = (U*pz0 + V*pz1) + W*pz2, rcp = 1 / det
 //   t = T*rcp, u = V*rcp, v = W*rcp
-//   hit = U, V, W not of mixed signs, det != 0, tmin <= t <= tmax
+//   n = (v1 - v0) x (v2 - v0)                   (zero-area guard, in parallel)
+//   hit = U, V, W not of mixed signs, n != 0, det != 0, tmin <= t <= tmax
 module rt_tri_unit (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -206,7 +207,55 @@ module rt_tri_unit (
     .a_i (w_edge_d), .b_i (rcp), .valid_o (), .result_o (v_bary)
   );
 
-  // ---- in_tri test (sign logic) and range test ----
+  // ---- zero-area guard: the 3D edge cross product, in parallel ----
+  // n = (v1 - v0) x (v2 - v0) is exactly zero whenever the edge vectors are
+  // exactly parallel (repeated vertices, collinear grid points).
+  logic [1:0][2:0][31:0] edges;
+  logic [2:0][31:0]      cross_a, cross_b, normal;
+  logic [1:0][2:0]       edge_valid_e;
+  logic [2:0]            cross_valid;
+
+  for (genvar e = 0; e < 2; e++) begin : g_edge
+    for (genvar k = 0; k < 3; k++) begin : g_comp
+      rt_fp_add u_edge (
+        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
+        .a_i (vert_i[e+1][k]), .b_i (vert_i[0][k]),
+        .valid_o (edge_valid_e[e][k]), .result_o (edges[e][k])
+      );
+    end
+  end
+  for (genvar k = 0; k < 3; k++) begin : g_cross
+    localparam int unsigned K1 = (k + 1) % 3;
+    localparam int unsigned K2 = (k + 2) % 3;
+    rt_fp_mul u_cross_a (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[0][k]),
+      .a_i (edges[0][K1]), .b_i (edges[1][K2]), .valid_o (cross_valid[k]), .result_o (cross_a[k])
+    );
+    rt_fp_mul u_cross_b (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[0][k]),
+      .a_i (edges[0][K2]), .b_i (edges[1][K1]), .valid_o (), .result_o (cross_b[k])
+    );
+    rt_fp_add u_cross (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (cross_valid[k]), .sub_i (1'b1),
+      .a_i (cross_a[k]), .b_i (cross_b[k]), .valid_o (), .result_o (normal[k])
+    );
+  end
+
+  // The edge and cross-product lanes run in step with the main path.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic unused_edge_valid;
+  assign unused_edge_valid = ^{edge_valid_e[1], edge_valid_e[0][2:1], cross_valid};
+  /* verilator lint_on UNUSEDSIGNAL */
+
+  logic degenerate, degenerate_d;
+  // n == 0 as rt_fp_eq computes it, per component
+  assign degenerate = (normal[0][30:23] == 8'd0) && (normal[1][30:23] == 8'd0) &&
+                      (normal[2][30:23] == 8'd0);
+  rt_delay #(.Width (1), .Depth (TRange + LCmp - TEdge)) u_dly_degenerate (
+    .clk_i (clk_i), .d_i (degenerate), .q_o (degenerate_d)
+  );
+
+  // ---- inside test (sign logic) and range test ----
   // x < 0 and 0 < x as rt_fp_lt computes them: denormals read as zero, NaN
   // compares false.
   function automatic logic is_neg(logic [31:0] x);
@@ -250,5 +299,5 @@ module rt_tri_unit (
     .clk_i (clk_i), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
   );
 
-  assign hit_o = in_tri_d && det_nonzero_d && above_tmin && below_tmax;
+  assign hit_o = in_tri_d && !degenerate_d && det_nonzero_d && above_tmin && below_tmax;
 endmodule
