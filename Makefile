@@ -123,7 +123,7 @@ bench: deps
 	@tests/bench_datapath.sh
 
 area: deps
-	@scripts_dir=rtl_model/rtl; tests/area.sh
+	@tests/area.sh
 
 clean:
 	rm -rf $(BUILD) out

@@ -13,12 +13,12 @@ module rt_box_unit (
   input  logic             clk_i,
   input  logic             rst_ni,
   input  logic             valid_i,
-  input  logic [2:0][31:0] org_i,
-  input  logic [2:0][31:0] inv_dir_i,
+  input  logic [95:0]      org_i,      // {z, y, x}
+  input  logic [95:0]      inv_dir_i,
   input  logic [31:0]      tmin_i,
   input  logic [31:0]      tmax_i,
-  input  logic [2:0][31:0] lo_i,
-  input  logic [2:0][31:0] hi_i,
+  input  logic [95:0]      lo_i,
+  input  logic [95:0]      hi_i,
   output logic             valid_o,
   output logic             hit_o,
   output logic [31:0]      tnear_o,
@@ -30,8 +30,9 @@ module rt_box_unit (
 
   // ---- slab distances: 2 x 3 subtractions, then multiplications ----
   logic [5:0]        sub_valid, mul_valid;
-  logic [5:0][31:0]  diff, tslab;
-  logic [2:0][31:0]  inv_dir_d;
+  logic [31:0]       diff [6];
+  logic [31:0]       tslab [6];
+  logic [95:0]       inv_dir_d;
 
   rt_delay #(.Width (96), .Depth (LAdd)) u_dly_inv (
     .clk_i (clk_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
@@ -44,8 +45,8 @@ module rt_box_unit (
       .rst_ni   (rst_ni),
       .valid_i  (valid_i),
       .sub_i    (1'b1),
-      .a_i      ((k < 3) ? lo_i[k % 3] : hi_i[k % 3]),
-      .b_i      (org_i[k % 3]),
+      .a_i      ((k < 3) ? lo_i[32*(k%3) +: 32] : hi_i[32*(k%3) +: 32]),
+      .b_i      (org_i[32*(k%3) +: 32]),
       .valid_o  (sub_valid[k]),
       .result_o (diff[k])
     );
@@ -54,7 +55,7 @@ module rt_box_unit (
       .rst_ni   (rst_ni),
       .valid_i  (sub_valid[k]),
       .a_i      (diff[k]),
-      .b_i      (inv_dir_d[k % 3]),
+      .b_i      (inv_dir_d[32*(k%3) +: 32]),
       .valid_o  (mul_valid[k]),
       .result_o (tslab[k])
     );
@@ -68,7 +69,10 @@ module rt_box_unit (
 
   // ---- per-axis entry and exit ----
   logic [2:0]       axis_valid, axis_in_plane;
-  logic [2:0][31:0] axis_min, axis_max, axis_near, axis_far;
+  logic [31:0]      axis_min [3];
+  logic [31:0]      axis_max [3];
+  logic [31:0]      axis_near [3];
+  logic [31:0]      axis_far [3];
 
   for (genvar a = 0; a < 3; a++) begin : g_axis
     rt_fp_cmp u_cmp (

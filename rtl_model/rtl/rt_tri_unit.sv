@@ -15,7 +15,7 @@ module rt_tri_unit (
   input  logic             clk_i,
   input  logic             rst_ni,
   input  logic             valid_i,
-  input  logic [2:0][31:0] org_i,
+  input  logic [95:0]      org_i,      // {z, y, x}
   input  logic [1:0]       kx_i,
   input  logic [1:0]       ky_i,
   input  logic [1:0]       kz_i,
@@ -24,7 +24,7 @@ module rt_tri_unit (
   input  logic [31:0]      sz_i,
   input  logic [31:0]      tmin_i,
   input  logic [31:0]      tmax_i,
-  input  logic [2:0][2:0][31:0] vert_i,   // vert_i[vertex][axis]
+  input  logic [287:0]     vert_i,     // vertex j, axis k at bits 32*(3j+k)
   output logic             valid_o,
   output logic             hit_o,
   output logic [31:0]      t_o,
@@ -46,17 +46,17 @@ module rt_tri_unit (
   localparam int unsigned TRange = TScale + LMul;
 
   // Component k of a vector selected by a 2-bit axis index.
-  function automatic logic [31:0] pick(logic [2:0][31:0] vec, logic [1:0] axis);
+  function automatic logic [31:0] pick(logic [95:0] vec, logic [1:0] axis);
     unique case (axis)
-      2'd0:    pick = vec[0];
-      2'd1:    pick = vec[1];
-      default: pick = vec[2];
+      2'd0:    pick = vec[31:0];
+      2'd1:    pick = vec[63:32];
+      default: pick = vec[95:64];
     endcase
   endfunction
 
   // ---- translate: 3 vertices x 3 axes (x = kx, y = ky, z = kz) ----
-  logic [2:0][2:0][31:0] rel;      // rel[vertex][0..2] = a, b, c
-  logic [2:0][2:0]       rel_valid;
+  logic [31:0] rel [9];      // rel[3*vertex + 0..2] = a, b, c
+  logic [8:0]  rel_valid;
 
   for (genvar j = 0; j < 3; j++) begin : g_vert
     for (genvar c = 0; c < 3; c++) begin : g_axis
@@ -64,8 +64,8 @@ module rt_tri_unit (
       assign axis = (c == 0) ? kx_i : ((c == 1) ? ky_i : kz_i);
       rt_fp_add u_sub (
         .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
-        .a_i (pick(vert_i[j], axis)), .b_i (pick(org_i, axis)),
-        .valid_o (rel_valid[j][c]), .result_o (rel[j][c])
+        .a_i (pick(vert_i[96*j +: 96], axis)), .b_i (pick(org_i, axis)),
+        .valid_o (rel_valid[3*j+c]), .result_o (rel[3*j+c])
       );
     end
   end
@@ -76,24 +76,30 @@ module rt_tri_unit (
     .clk_i (clk_i), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
   );
 
-  logic [2:0][31:0] px, py, pz, sxc, syc, ab_x, ab_y;
+  logic [31:0] px [3];
+  logic [31:0] py [3];
+  logic [31:0] pz [3];
+  logic [31:0] sxc [3];
+  logic [31:0] syc [3];
+  logic [31:0] ab_x [3];
+  logic [31:0] ab_y [3];
   logic [2:0]       shear_valid, proj_valid;
 
   for (genvar j = 0; j < 3; j++) begin : g_shear
     rt_fp_mul u_mul_x (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
-      .a_i (sx_d), .b_i (rel[j][2]), .valid_o (shear_valid[j]), .result_o (sxc[j])
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
+      .a_i (sx_d), .b_i (rel[3*j+2]), .valid_o (shear_valid[j]), .result_o (sxc[j])
     );
     rt_fp_mul u_mul_y (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
-      .a_i (sy_d), .b_i (rel[j][2]), .valid_o (), .result_o (syc[j])
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
+      .a_i (sy_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (syc[j])
     );
     rt_fp_mul u_mul_z (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[j][2]),
-      .a_i (sz_d), .b_i (rel[j][2]), .valid_o (), .result_o (pz[j])
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
+      .a_i (sz_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (pz[j])
     );
     rt_delay #(.Width (64), .Depth (LMul)) u_dly_ab (
-      .clk_i (clk_i), .d_i ({rel[j][0], rel[j][1]}), .q_o ({ab_x[j], ab_y[j]})
+      .clk_i (clk_i), .d_i ({rel[3*j+0], rel[3*j+1]}), .q_o ({ab_x[j], ab_y[j]})
     );
     rt_fp_add u_proj_x (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
@@ -109,7 +115,7 @@ module rt_tri_unit (
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused_proj_valid;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused_proj_valid = ^proj_valid[2:1];
+  assign unused_proj_valid = ^{proj_valid[2:1], rel_valid[7:6], rel_valid[4:3], rel_valid[1:0]};
 
   // ---- edge functions ----
   logic [31:0] edge_u, edge_v, edge_w;
@@ -132,9 +138,9 @@ module rt_tri_unit (
   );
 
   // ---- determinant and scaled distance ----
-  logic [2:0][31:0] pz_d;
+  logic [95:0] pz_d;
   rt_delay #(.Width (96), .Depth (TEdge - TProj + LDet2)) u_dly_pz (
-    .clk_i (clk_i), .d_i (pz), .q_o (pz_d)
+    .clk_i (clk_i), .d_i ({pz[2], pz[1], pz[0]}), .q_o (pz_d)
   );
 
   logic [31:0] sum_uv, w_d, det, uz, vz, wz, t_uv, wz_d, tscaled;
@@ -154,15 +160,15 @@ module rt_tri_unit (
 
   rt_fp_mul u_uz (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
-    .a_i (edge_u), .b_i (pz_d[0]), .valid_o (uz_valid), .result_o (uz)
+    .a_i (edge_u), .b_i (pz_d[31:0]), .valid_o (uz_valid), .result_o (uz)
   );
   rt_fp_mul u_vz (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
-    .a_i (edge_v), .b_i (pz_d[1]), .valid_o (), .result_o (vz)
+    .a_i (edge_v), .b_i (pz_d[63:32]), .valid_o (), .result_o (vz)
   );
   rt_fp_mul u_wz (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
-    .a_i (edge_w), .b_i (pz_d[2]), .valid_o (), .result_o (wz)
+    .a_i (edge_w), .b_i (pz_d[95:64]), .valid_o (), .result_o (wz)
   );
   logic t_uv_valid;
   rt_fp_add u_t_uv (
@@ -210,17 +216,19 @@ module rt_tri_unit (
   // ---- zero-area guard: the 3D edge cross product, in parallel ----
   // n = (v1 - v0) x (v2 - v0) is exactly zero whenever the edge vectors are
   // exactly parallel (repeated vertices, collinear grid points).
-  logic [1:0][2:0][31:0] edges;
-  logic [2:0][31:0]      cross_a, cross_b, normal;
-  logic [1:0][2:0]       edge_valid_e;
+  logic [31:0]           edges [6];
+  logic [31:0]           cross_a [3];
+  logic [31:0]           cross_b [3];
+  logic [31:0]           normal [3];
+  logic [5:0]            edge_valid_e;
   logic [2:0]            cross_valid;
 
   for (genvar e = 0; e < 2; e++) begin : g_edge
     for (genvar k = 0; k < 3; k++) begin : g_comp
       rt_fp_add u_edge (
         .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
-        .a_i (vert_i[e+1][k]), .b_i (vert_i[0][k]),
-        .valid_o (edge_valid_e[e][k]), .result_o (edges[e][k])
+        .a_i (vert_i[32*(3*(e+1)+k) +: 32]), .b_i (vert_i[32*k +: 32]),
+        .valid_o (edge_valid_e[3*e+k]), .result_o (edges[3*e+k])
       );
     end
   end
@@ -228,12 +236,12 @@ module rt_tri_unit (
     localparam int unsigned K1 = (k + 1) % 3;
     localparam int unsigned K2 = (k + 2) % 3;
     rt_fp_mul u_cross_a (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[0][k]),
-      .a_i (edges[0][K1]), .b_i (edges[1][K2]), .valid_o (cross_valid[k]), .result_o (cross_a[k])
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[k]),
+      .a_i (edges[K1]), .b_i (edges[3+K2]), .valid_o (cross_valid[k]), .result_o (cross_a[k])
     );
     rt_fp_mul u_cross_b (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[0][k]),
-      .a_i (edges[0][K2]), .b_i (edges[1][K1]), .valid_o (), .result_o (cross_b[k])
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[k]),
+      .a_i (edges[K2]), .b_i (edges[3+K1]), .valid_o (), .result_o (cross_b[k])
     );
     rt_fp_add u_cross (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (cross_valid[k]), .sub_i (1'b1),
@@ -244,7 +252,7 @@ module rt_tri_unit (
   // The edge and cross-product lanes run in step with the main path.
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused_edge_valid;
-  assign unused_edge_valid = ^{edge_valid_e[1], edge_valid_e[0][2:1], cross_valid};
+  assign unused_edge_valid = ^{edge_valid_e[5:1], cross_valid};
   /* verilator lint_on UNUSEDSIGNAL */
 
   logic degenerate, degenerate_d;
