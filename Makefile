@@ -56,7 +56,7 @@ deps:
 	echo "deps: installing$$missing"; \
 	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing
 
-build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS)
+build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS) $(BUILD)/bench_cmodel
 
 $(BUILD)/obj/%.o: rtl_model/cmodel/%.c rtl_model/cmodel/*.h
 	@mkdir -p $(@D)
@@ -69,7 +69,7 @@ $(BUILD)/obj/%.o: tests/common/%.c tests/common/*.h
 $(CMODEL_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(notdir $(CMODEL_SRC) $(TESTLIB_SRC)))
 	ar rcs $@ $^
 
-$(BUILD)/test_%: tests/cmodel/test_%.c $(CMODEL_LIB)
+$(BUILD)/%: tests/cmodel/%.c $(CMODEL_LIB)
 	$(CC) $(CFLAGS) $< $(CMODEL_LIB) $(LDLIBS) -o $@
 
 # One Verilator build per unit; the testbench links the C model.
@@ -98,9 +98,9 @@ lint:
 TEST_SUITES := \
   "cmodel-fp-vs-host-ieee|$(BUILD)/test_fp_ieee 2000000" \
   "cmodel-isect|$(BUILD)/test_isect" \
-  $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 1000000") \
-  "rtl-box-unit|$(BUILD)/tb_box_unit 200000" \
-  "rtl-tri-unit|$(BUILD)/tb_tri_unit 200000"
+  $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 2000000") \
+  "rtl-box-unit|$(BUILD)/tb_box_unit 500000" \
+  "rtl-tri-unit|$(BUILD)/tb_tri_unit 500000"
 
 # The self-check `make run` performs until the platform exists: a shorter
 # pass of every RTL-vs-C-model suite.

@@ -39,14 +39,10 @@ static fp_unpacked unpack(rt_f32 x)
 static rt_f32 signed_zero(uint32_t sign) { return sign << 31; }
 static rt_f32 signed_inf(uint32_t sign) { return (sign << 31) | RT_F32_POS_INF; }
 
+/* x != 0 everywhere it is called. */
 static int clz64(uint64_t x)
 {
-    int n = 0;
-    while (!(x & (UINT64_C(1) << 63))) {
-        x <<= 1;
-        n++;
-    }
-    return n;
+    return __builtin_clzll(x);
 }
 
 /* Round sign * sig * 2^exp (sig != 0, bit 0 may hold a sticky bit). */
