@@ -23,6 +23,7 @@ CFLAGS := -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off \
           -Irtl_model/cmodel -Itests/common
 LDLIBS := -lm
 
+JOBS      ?= $(shell nproc 2>/dev/null || echo 2)
 VERILATOR := verilator
 VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
@@ -74,6 +75,7 @@ $(BUILD)/%: tests/cmodel/%.c $(CMODEL_LIB)
 
 # One Verilator build per unit; the testbench links the C model.
 $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB)
+	@mkdir -p $(BUILD)/vl
 	$(VERILATOR) $(VFLAGS) --top-module rt_fp_$* -Mdir $(BUILD)/vl/rt_fp_$* \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS) -DTB_UNIT_$(shell echo $* | tr a-z A-Z)" \
 	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_fp_$*.log 2>&1 || \
@@ -81,6 +83,7 @@ $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMO
 	cp $(BUILD)/vl/rt_fp_$*/tb $@
 
 $(BUILD)/tb_%_unit: tests/rtl/tb_%_unit.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB)
+	@mkdir -p $(BUILD)/vl
 	$(VERILATOR) $(VFLAGS) --top-module rt_$*_unit -Mdir $(BUILD)/vl/rt_$*_unit \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
 	  > $(BUILD)/vl_rt_$*_unit.log 2>&1 || { cat $(BUILD)/vl_rt_$*_unit.log; exit 1; }
@@ -110,16 +113,17 @@ RUN_SUITES := \
   "rtl-tri-unit|$(BUILD)/tb_tri_unit 20000"
 
 test: deps
-	@$(MAKE) --no-print-directory lint build
+	@$(MAKE) --no-print-directory lint
+	@$(MAKE) --no-print-directory -j$(JOBS) build
 	@tests/run_suites.sh $(TEST_SUITES)
 
 run: deps
-	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory -j$(JOBS) build
 	@echo "rtsim datapath self-check: RTL units against the bit-exact C model"
 	@tests/run_suites.sh $(RUN_SUITES)
 
 bench: deps
-	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory -j$(JOBS) build
 	@tests/bench_datapath.sh
 
 area: deps
