@@ -101,6 +101,7 @@ lint:
 TEST_SUITES := \
   "cmodel-fp-vs-host-ieee|$(BUILD)/test_fp_ieee 2000000" \
   "cmodel-isect|$(BUILD)/test_isect" \
+  "cmodel-rv32imf|tests/check_rv32.sh" \
   $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 2000000") \
   "rtl-box-unit|$(BUILD)/tb_box_unit 500000" \
   "rtl-tri-unit|$(BUILD)/tb_tri_unit 500000"

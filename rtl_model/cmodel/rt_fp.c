@@ -242,7 +242,8 @@ int rt_fp_le(rt_f32 a, rt_f32 b)
     return rt_fp_lt(a, b) || rt_fp_eq(a, b);
 }
 
-rt_f32 rt_fp_min(rt_f32 a, rt_f32 b)
+/* minimumNumber / maximumNumber: NaN operands are ignored. */
+static rt_f32 min_max(rt_f32 a, rt_f32 b, int want_max)
 {
     int na = rt_fp_is_nan(a), nb = rt_fp_is_nan(b);
     if (na && nb)
@@ -253,19 +254,16 @@ rt_f32 rt_fp_min(rt_f32 a, rt_f32 b)
         return b;
     if (nb)
         return a;
-    return order_key(a) <= order_key(b) ? a : b;
+    int a_first = want_max ? order_key(a) >= order_key(b) : order_key(a) <= order_key(b);
+    return a_first ? a : b;
+}
+
+rt_f32 rt_fp_min(rt_f32 a, rt_f32 b)
+{
+    return min_max(a, b, 0);
 }
 
 rt_f32 rt_fp_max(rt_f32 a, rt_f32 b)
 {
-    int na = rt_fp_is_nan(a), nb = rt_fp_is_nan(b);
-    if (na && nb)
-        return RT_F32_QNAN;
-    a = rt_fp_daz(a);
-    b = rt_fp_daz(b);
-    if (na)
-        return b;
-    if (nb)
-        return a;
-    return order_key(a) >= order_key(b) ? a : b;
+    return min_max(a, b, 1);
 }

@@ -38,21 +38,11 @@ module rt_fp_det2 (
   rt_pkg::fp_class_e prod_cls [2];
 
   for (genvar k = 0; k < 2; k++) begin : g_prod_class
-    rt_pkg::fp_class_e x_cls, y_cls;
-    assign x_cls = cls[2*k];
-    assign y_cls = cls[2*k+1];
-    always_comb begin
-      if (x_cls == rt_pkg::FpNaN || y_cls == rt_pkg::FpNaN) begin
-        prod_cls[k] = rt_pkg::FpNaN;
-      end else if (x_cls == rt_pkg::FpInf || y_cls == rt_pkg::FpInf) begin
-        prod_cls[k] = (x_cls == rt_pkg::FpZero || y_cls == rt_pkg::FpZero)
-                      ? rt_pkg::FpNaN : rt_pkg::FpInf;
-      end else if (x_cls == rt_pkg::FpZero || y_cls == rt_pkg::FpZero) begin
-        prod_cls[k] = rt_pkg::FpZero;
-      end else begin
-        prod_cls[k] = rt_pkg::FpNormal;
-      end
-    end
+    rt_fp_prod_class u_prod_class (
+      .x_cls_i (cls[2*k]),
+      .y_cls_i (cls[2*k+1]),
+      .cls_o   (prod_cls[k])
+    );
   end
 
   logic valid_q1;

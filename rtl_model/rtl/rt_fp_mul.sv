@@ -38,20 +38,25 @@ module rt_fp_mul (
 
   assign sign = a_sign ^ b_sign;
 
+  rt_pkg::fp_class_e prod_cls;
+
+  rt_fp_prod_class u_prod_class (
+    .x_cls_i (a_cls),
+    .y_cls_i (b_cls),
+    .cls_o   (prod_cls)
+  );
+
   always_comb begin
-    special_d     = 1'b1;
-    special_val_d = rt_pkg::F32QNaN;
-    if (a_cls == rt_pkg::FpNaN || b_cls == rt_pkg::FpNaN) begin
-      special_val_d = rt_pkg::F32QNaN;
-    end else if (a_cls == rt_pkg::FpInf || b_cls == rt_pkg::FpInf) begin
-      // 0 * inf is NaN
-      special_val_d = (a_cls == rt_pkg::FpZero || b_cls == rt_pkg::FpZero)
-                      ? rt_pkg::F32QNaN : {sign, 8'hff, 23'd0};
-    end else if (a_cls == rt_pkg::FpZero || b_cls == rt_pkg::FpZero) begin
-      special_val_d = {sign, 31'd0};
-    end else begin
-      special_d = 1'b0;
-    end
+    special_d = 1'b1;
+    unique case (prod_cls)
+      rt_pkg::FpNaN:  special_val_d = rt_pkg::F32QNaN;
+      rt_pkg::FpInf:  special_val_d = {sign, 8'hff, 23'd0};
+      rt_pkg::FpZero: special_val_d = {sign, 31'd0};
+      default: begin
+        special_d     = 1'b0;
+        special_val_d = rt_pkg::F32QNaN;
+      end
+    endcase
   end
 
   logic        valid_q1, special_q1, sign_q1;
