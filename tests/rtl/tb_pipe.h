@@ -33,6 +33,8 @@ void tb_reset(Model &m)
 // Case: a copyable struct holding inputs and the model's expected outputs.
 // next(i, c) fills case i (returns false when there are no more),
 // drive(m, c) sets the unit's inputs, check(m, c, s) compares the outputs.
+// latency is the documented one (docs/datapath.md, rt_pkg.sv): a unit whose
+// results arrive at any other cycle fails.
 template <class Model, class Case, class Next, class Drive, class Check>
 void tb_run_pipe(rt_suite *s, Model &m, unsigned latency, Next next, Drive drive, Check check)
 {
