@@ -89,13 +89,13 @@ $(BUILD)/tb_%_unit: tests/rtl/tb_%_unit.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMO
 	  > $(BUILD)/vl_rt_$*_unit.log 2>&1 || { cat $(BUILD)/vl_rt_$*_unit.log; exit 1; }
 	cp $(BUILD)/vl/rt_$*_unit/tb $@
 
+# Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_box_unit rt_tri_unit
 lint:
-	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
-	  --top-module rt_tri_unit
-	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
-	  --top-module rt_box_unit
-	$(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
-	  --top-module rt_fp_div
+	@for top in $(RTL_UNITS); do \
+	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
+	    --top-module $$top || exit 1; \
+	done; echo "lint: $(words $(RTL_UNITS)) units clean under verilator -Wall"
 
 # The suites `make test` runs: "name|command".
 TEST_SUITES := \
