@@ -257,7 +257,7 @@ static void test_box_directed(rt_suite *s)
         {"grazing the bottom face", {0.5f, -1, -7}, {0, 0, 1}, 1, 6},
         {"along an edge of the box", {-5, 1, 1}, {1, 0, 0}, 1, 4},
         {"through a corner", {-2, -2, -2}, {1, 1, 1}, 1, 1},
-        {"just past a corner", {-2, -2, -2}, {1, 1, 1.01f}, 1, 1.0f / 1.01f * 1.01f},
+        {"just past a corner (entry through the x and y faces)", {-2, -2, -2}, {1, 1, 1.01f}, 1, 1},
         {"box behind the ray", {0, 0, 5}, {0, 0, 1}, 0, 0},
         {"missing diagonally", {-2, 2.5f, 0}, {1, 0.2f, 0}, 0, 0},
     };
@@ -266,7 +266,7 @@ static void test_box_directed(rt_suite *s)
         rt_ray_prep prep = rt_ray_setup(&ray);
         rt_box_result got = rt_box_test(&prep, &box);
         int ok = got.hit == cases[i].hit;
-        if (ok && cases[i].hit && i != 12)
+        if (ok && cases[i].hit)
             ok = got.tnear == fb(cases[i].tnear);
         rt_check(s, ok, "box: %s: hit %d tnear %g (expected %d, %g)", cases[i].what, got.hit,
                  bf(got.tnear), cases[i].hit, cases[i].tnear);
