@@ -130,20 +130,29 @@ rt_f32 rt_fp_sub(rt_f32 a, rt_f32 b)
     return rt_fp_add(a, b ^ RT_F32_SIGN);
 }
 
+/* Class of the exact product x*y: NaN for a NaN operand or 0 * inf (the RTL's
+ * rt_fp_prod_class). */
+static enum fp_class prod_class(fp_unpacked x, fp_unpacked y)
+{
+    if (x.cls == FP_NAN || y.cls == FP_NAN)
+        return FP_NAN;
+    if (x.cls == FP_INF || y.cls == FP_INF)
+        return (x.cls == FP_ZERO || y.cls == FP_ZERO) ? FP_NAN : FP_INF;
+    if (x.cls == FP_ZERO || y.cls == FP_ZERO)
+        return FP_ZERO;
+    return FP_NORMAL;
+}
+
 rt_f32 rt_fp_mul(rt_f32 a, rt_f32 b)
 {
     fp_unpacked x = unpack(a), y = unpack(b);
     uint32_t sign = x.sign ^ y.sign;
-    if (x.cls == FP_NAN || y.cls == FP_NAN)
-        return RT_F32_QNAN;
-    if (x.cls == FP_INF || y.cls == FP_INF) {
-        if (x.cls == FP_ZERO || y.cls == FP_ZERO)
-            return RT_F32_QNAN;       /* 0 * inf */
-        return signed_inf(sign);
+    switch (prod_class(x, y)) {
+    case FP_NAN: return RT_F32_QNAN;
+    case FP_INF: return signed_inf(sign);
+    case FP_ZERO: return signed_zero(sign);
+    default: return round_pack(sign, x.exp + y.exp, (uint64_t)x.sig * y.sig);
     }
-    if (x.cls == FP_ZERO || y.cls == FP_ZERO)
-        return signed_zero(sign);
-    return round_pack(sign, x.exp + y.exp, (uint64_t)x.sig * y.sig);
 }
 
 rt_f32 rt_fp_div(rt_f32 a, rt_f32 b)
@@ -171,24 +180,19 @@ rt_f32 rt_fp_det2(rt_f32 a, rt_f32 b, rt_f32 c, rt_f32 d)
     fp_unpacked ua = unpack(a), ub = unpack(b), uc = unpack(c), ud = unpack(d);
     uint32_t sp = ua.sign ^ ub.sign;          /* sign of a*b */
     uint32_t sq = (uc.sign ^ ud.sign) ^ 1u;   /* sign of -(c*d) */
-    if (ua.cls == FP_NAN || ub.cls == FP_NAN || uc.cls == FP_NAN || ud.cls == FP_NAN)
+    enum fp_class p = prod_class(ua, ub), q = prod_class(uc, ud);
+    if (p == FP_NAN || q == FP_NAN)
         return RT_F32_QNAN;
-    int p_inf = ua.cls == FP_INF || ub.cls == FP_INF;
-    int q_inf = uc.cls == FP_INF || ud.cls == FP_INF;
-    int p_zero = ua.cls == FP_ZERO || ub.cls == FP_ZERO;
-    int q_zero = uc.cls == FP_ZERO || ud.cls == FP_ZERO;
-    if ((p_inf && p_zero) || (q_inf && q_zero))
-        return RT_F32_QNAN;
-    if (p_inf || q_inf) {
-        if (p_inf && q_inf && sp != sq)
+    if (p == FP_INF || q == FP_INF) {
+        if (p == FP_INF && q == FP_INF && sp != sq)
             return RT_F32_QNAN;
-        return signed_inf(p_inf ? sp : sq);
+        return signed_inf(p == FP_INF ? sp : sq);
     }
-    if (p_zero && q_zero)
+    if (p == FP_ZERO && q == FP_ZERO)
         return signed_zero(sp & sq);
-    if (q_zero)
+    if (q == FP_ZERO)
         return round_pack(sp, ua.exp + ub.exp, (uint64_t)ua.sig * ub.sig);
-    if (p_zero)
+    if (p == FP_ZERO)
         return round_pack(sq, uc.exp + ud.exp, (uint64_t)uc.sig * ud.sig);
     return add_terms(sp, ua.exp + ub.exp, (uint64_t)ua.sig * ub.sig,
                      sq, uc.exp + ud.exp, (uint64_t)uc.sig * ud.sig);

@@ -90,7 +90,7 @@ module rt_box_unit (
       .max_o       (axis_max[a])
     );
     // NaN (0 * inf): the ray lies in a slab plane, which bounds nothing.
-    assign axis_near[a] = axis_in_plane[a] ? 32'hff80_0000 : axis_min[a];
+    assign axis_near[a] = axis_in_plane[a] ? rt_pkg::F32NegInf : axis_min[a];
     assign axis_far[a]  = axis_in_plane[a] ? rt_pkg::F32PosInf : axis_max[a];
   end
 

@@ -5,6 +5,7 @@ package rt_pkg;
   // Canonical quiet NaN produced by every unit.
   localparam logic [31:0] F32QNaN    = 32'h7fc0_0000;
   localparam logic [31:0] F32PosInf  = 32'h7f80_0000;
+  localparam logic [31:0] F32NegInf  = 32'hff80_0000;
   localparam logic [31:0] F32One     = 32'h3f80_0000;
   // Far-distance widening of the slab test: 1 + 2^-21 (see docs/datapath.md).
   localparam logic [31:0] BoxRobustScale = 32'h3f80_0004;
