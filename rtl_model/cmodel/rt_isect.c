@@ -55,6 +55,26 @@ rt_box_result rt_box_test(const rt_ray_prep *ray, const rt_box *box)
     return r;
 }
 
+/* Zero-area guard: the 3D edge cross product, exactly zero whenever the edge
+ * vectors are exactly parallel (repeated or collinear vertices whose
+ * differences are exact in binary32). The RTL computes it for every test; the
+ * model only for a candidate hit, which gives the same answer. */
+static int zero_area(const rt_tri *tri)
+{
+    rt_f32 e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = rt_fp_sub(tri->v[1][k], tri->v[0][k]);
+        e2[k] = rt_fp_sub(tri->v[2][k], tri->v[0][k]);
+    }
+    for (int k = 0; k < 3; k++) {
+        int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        rt_f32 n = rt_fp_sub(rt_fp_mul(e1[k1], e2[k2]), rt_fp_mul(e1[k2], e2[k1]));
+        if (!rt_fp_eq(n, 0))
+            return 0;
+    }
+    return 1;
+}
+
 rt_tri_result rt_tri_test(const rt_ray_prep *ray, const rt_tri *tri)
 {
     /* Translate to the ray origin and shear so the ray runs along +z. */
@@ -82,25 +102,11 @@ rt_tri_result rt_tri_test(const rt_ray_prep *ray, const rt_tri *tri)
     r.u = rt_fp_mul(v, rcp);
     r.v = rt_fp_mul(w, rcp);
 
-    /* Zero-area guard: the 3D edge cross product, exactly zero whenever the
-     * edge vectors are exactly parallel (repeated or collinear vertices whose
-     * differences are exact in binary32). */
-    rt_f32 e1[3], e2[3];
-    for (int k = 0; k < 3; k++) {
-        e1[k] = rt_fp_sub(tri->v[1][k], tri->v[0][k]);
-        e2[k] = rt_fp_sub(tri->v[2][k], tri->v[0][k]);
-    }
-    int degenerate = 1;
-    for (int k = 0; k < 3; k++) {
-        int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        rt_f32 n = rt_fp_sub(rt_fp_mul(e1[k1], e2[k2]), rt_fp_mul(e1[k2], e2[k1]));
-        degenerate &= rt_fp_eq(n, 0);
-    }
-
     int any_neg = rt_fp_lt(u, 0) || rt_fp_lt(v, 0) || rt_fp_lt(w, 0);
     int any_pos = rt_fp_lt(0, u) || rt_fp_lt(0, v) || rt_fp_lt(0, w);
     int inside = !(any_neg && any_pos);
-    r.hit = inside && !degenerate && !rt_fp_eq(det, 0) &&
-            rt_fp_le(ray->tmin, r.t) && rt_fp_le(r.t, ray->tmax);
+    r.hit = inside && !rt_fp_eq(det, 0) &&
+            rt_fp_le(ray->tmin, r.t) && rt_fp_le(r.t, ray->tmax) &&
+            !zero_area(tri);
     return r;
 }
