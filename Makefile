@@ -45,7 +45,7 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 # Verilated testbenches: unit -> testbench source and defines.
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
-              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_accel
+              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_accel
 C_TESTS    := $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
               $(BUILD)/test_trav $(BUILD)/test_pt_math
 BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
@@ -79,11 +79,13 @@ VL_INC    := $(VL_ROOT)/include
 ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
+ACCEL_VFLAGS ?= -O3 -fno-split --x-assign fast --x-initial fast --trace-fst
+ACCEL_CFLAGS ?= -O2
 $(ACCEL_LIB): $(RTL_SRC)
 	@mkdir -p $(BUILD)/vl
-	$(VERILATOR) --cc --build -Wall -O3 -fno-split --x-assign fast --x-initial fast --trace-fst \
+	$(VERILATOR) --cc --build -Wall $(ACCEL_VFLAGS) \
 	  rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f --top-module rt_accel \
-	  -Mdir $(ACCEL_DIR) -CFLAGS "-O2" > $(BUILD)/vl_accel_lib.log 2>&1 || \
+	  -Mdir $(ACCEL_DIR) -CFLAGS "$(ACCEL_CFLAGS)" > $(BUILD)/vl_accel_lib.log 2>&1 || \
 	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
 $(BUILD)/obj/verilated.o: $(VL_INC)/verilated.cpp
 	@mkdir -p $(@D)
@@ -212,8 +214,16 @@ $(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_S
 	  > $(BUILD)/vl_rt_$*.log 2>&1 || { cat $(BUILD)/vl_rt_$*.log; exit 1; }
 	cp $(BUILD)/vl/rt_$*/tb $@
 
+# The traversal core without clock gating, for tests/check_clock_gate.sh.
+$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB)
+	@mkdir -p $(BUILD)/vl
+	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GClockGate=0 -Mdir $(BUILD)/vl/rt_trav_core_ungated \
+	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
+	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
+	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
+
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
-RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_clk_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
 	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
@@ -234,6 +244,7 @@ TEST_SUITES := \
   "rtl-tri-unit|$(BUILD)/tb_tri_unit 500000" \
   "rtl-ray-setup|$(BUILD)/tb_ray_setup 500000" \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
+  "rtl-clock-gate|tests/check_clock_gate.sh 300" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \
   "sim-mem-model|$(BUILD)/test_mem_model --no-speed" \

@@ -44,7 +44,7 @@ module rt_box_unit (
   logic [95:0]       inv_dir_d;
 
   rt_delay #(.Width (96), .Depth (LAdd + TGrow)) u_dly_inv (
-    .clk_i (clk_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
+    .clk_i (clk_i), .valid_i (valid_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
   );
 
   for (genvar k = 0; k < 6; k++) begin : g_diff
@@ -60,7 +60,7 @@ module rt_box_unit (
       .result_o (diff[k])
     );
     rt_delay #(.Width (32), .Depth (TGrow - LAdd)) u_dly_diff (
-      .clk_i (clk_i), .d_i (diff[k]), .q_o (diff_d[k])
+      .clk_i (clk_i), .valid_i (sub_valid[k]), .d_i (diff[k]), .q_o (diff_d[k])
     );
   end
 
@@ -84,7 +84,7 @@ module rt_box_unit (
     .min_o (), .max_o (ext01)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_ext2 (
-    .clk_i (clk_i), .d_i (ext[2]), .q_o (ext2_d)
+    .clk_i (clk_i), .valid_i (ext_valid[2]), .d_i (ext[2]), .q_o (ext2_d)
   );
   rt_fp_cmp u_ext_max (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext01_valid),
@@ -160,13 +160,13 @@ module rt_box_unit (
   logic        red1_valid, red2_valid, red3_valid, robust_valid;
 
   rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + LCmp)) u_dly_tmin (
-    .clk_i (clk_i), .d_i (tmin_i), .q_o (tmin_d)
+    .clk_i (clk_i), .valid_i (valid_i), .d_i (tmin_i), .q_o (tmin_d)
   );
   rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + 3 * LCmp)) u_dly_tmax (
-    .clk_i (clk_i), .d_i (tmax_i), .q_o (tmax_d)
+    .clk_i (clk_i), .valid_i (valid_i), .d_i (tmax_i), .q_o (tmax_d)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_far2 (
-    .clk_i (clk_i), .d_i (axis_far[2]), .q_o (far2_d)
+    .clk_i (clk_i), .valid_i (axis_valid[2]), .d_i (axis_far[2]), .q_o (far2_d)
   );
 
   rt_fp_cmp u_near01 (
@@ -212,7 +212,7 @@ module rt_box_unit (
     .valid_o (robust_valid), .result_o (tfar)
   );
   rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
-    .clk_i (clk_i), .d_i (tnear), .q_o (tnear_d)
+    .clk_i (clk_i), .valid_i (red2_valid), .d_i (tnear), .q_o (tnear_d)
   );
   rt_fp_cmp u_hit (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (robust_valid),
@@ -221,10 +221,10 @@ module rt_box_unit (
     .min_o (), .max_o ()
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tnear_out (
-    .clk_i (clk_i), .d_i (tnear_d), .q_o (tnear_o)
+    .clk_i (clk_i), .valid_i (robust_valid), .d_i (tnear_d), .q_o (tnear_o)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tfar_out (
-    .clk_i (clk_i), .d_i (tfar), .q_o (tfar_d)
+    .clk_i (clk_i), .valid_i (robust_valid), .d_i (tfar), .q_o (tfar_d)
   );
   assign tfar_o = tfar_d;
 endmodule

@@ -1,24 +1,56 @@
-// rt_delay: Depth-cycle delay line (Depth = 0 is a wire). Each stage is its
-// own register in a generate block rather than an element of an unpacked
-// array, which a simulator updates directly instead of through a
-// per-element update flag.
+// rt_delay: Depth-cycle delay line (Depth = 0 is a wire) for the operands
+// that travel beside a pipeline. valid_i marks the cycles whose d_i belongs
+// to an operation. In a long line a stage loads only when the stage before
+// it holds one, so the line costs nothing while the pipeline is empty, and
+// q_o is defined in the cycles the pipeline's own valid marks (it holds
+// stale data otherwise); each stage is its own register in a generate block
+// rather than an element of an unpacked array, which a simulator updates
+// directly instead of through a per-element update flag. A short line (at
+// most 128 bits in all) is one shift register that moves every cycle.
 module rt_delay #(
   parameter int unsigned Width = 32,
   parameter int unsigned Depth = 1
 ) (
   input  logic             clk_i,
+  input  logic             valid_i,
   input  logic [Width-1:0] d_i,
   output logic [Width-1:0] q_o
 );
   if (Depth == 0) begin : g_wire
     assign q_o = d_i;
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_valid;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_valid = valid_i;
+  end else if (Width * Depth <= 128) begin : g_packed
+    // a short line: one shift register, a single operation per cycle
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_valid;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_valid = valid_i;
+    logic [Width*Depth-1:0] sh;
+    if (Depth == 1) begin : g_one
+      always_ff @(posedge clk_i) sh <= d_i;
+    end else begin : g_many
+      always_ff @(posedge clk_i) sh <= {sh[Width*(Depth-1)-1:0], d_i};
+    end
+    assign q_o = sh[Width*Depth-1 -: Width];
   end else begin : g_regs
+    // v[i]: stage i - 1 holds an operation (v[0]: the input does)
+    logic [Depth-1:0] v;
+    if (Depth == 1) begin : g_v1
+      assign v = valid_i;
+    end else begin : g_vn
+      logic [Depth-2:0] v_q;
+      always_ff @(posedge clk_i) v_q <= v[Depth-2:0];
+      assign v = {v_q, valid_i};
+    end
     for (genvar i = 0; i < Depth; i++) begin : g_stage
       logic [Width-1:0] q;
       if (i == 0) begin : g_first
-        always_ff @(posedge clk_i) q <= d_i;
+        always_ff @(posedge clk_i) if (v[0]) q <= d_i;
       end else begin : g_next
-        always_ff @(posedge clk_i) q <= g_stage[i-1].q;
+        always_ff @(posedge clk_i) if (v[i]) q <= g_stage[i-1].q;
       end
     end
     assign q_o = g_stage[Depth-1].q;

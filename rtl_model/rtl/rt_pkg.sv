@@ -29,6 +29,12 @@ package rt_pkg;
                                           + 2 * FpAddLatency + FpDivLatency + FpMulLatency
                                           + FpCmpLatency;
 
+  // What a traversal slot's memory request reads or writes (rt_trav_core
+  // forms the address): a BVH node, a triangle record, a stack entry.
+  localparam logic [1:0] MemNode  = 2'd0;
+  localparam logic [1:0] MemTri   = 2'd1;
+  localparam logic [1:0] MemStack = 2'd2;
+
   // Exponent of a term inside the units: the biased exponent of the
   // significand's leading one, wide and signed so that products and
   // cancellations cannot wrap.

@@ -91,9 +91,10 @@ module rt_ray_setup #(
   // the rest of the ray travels beside the dividers
   logic [5:0]  k_d;
   rt_delay #(.Width (TagW + 96 + 64 + 6), .Depth (LDiv)) u_dly (
-    .clk_i (clk_i),
-    .d_i   ({tag_i, org_i, tmin_i, tmax_i, kz, ky, kx}),
-    .q_o   ({tag_o, org_o, tmin_o, tmax_o, k_d})
+    .clk_i   (clk_i),
+    .valid_i (valid_i),
+    .d_i     ({tag_i, org_i, tmin_i, tmax_i, kz, ky, kx}),
+    .q_o     ({tag_o, org_o, tmin_o, tmax_o, k_d})
   );
 
   // The other dividers run in step with divider 0.

@@ -3,6 +3,14 @@
 // memory port through round-robin arbiters: any slot that is ready may issue
 // (the independent-slot, MIMD execution scheme).
 //
+// Each slot has its own gated clock (ClockGate): it runs only in the cycles
+// in which it can change, i.e. when it is not stalled (rt_trav_slot's
+// stall_o) or when one of its events arrives: a ray, a grant, a memory, box
+// or triangle response, or the acknowledge of its result. Gating changes no
+// cycle of the behaviour (tests/check_clock_gate.sh compares both builds);
+// it saves the power of the slots that wait, most of them in most cycles,
+// and a simulator the time to evaluate them.
+//
 // Memory port: a request carries address, size in bytes (<= 128), tag (the
 // slot), a write flag and 8 bytes of write data (stack spills); every request
 // gets one response with its tag, in any order and after any latency. A read
@@ -18,6 +26,7 @@
 module rt_trav_core #(
   parameter int unsigned NumSlots   = 4,
   parameter int unsigned StackDepth = 8,
+  parameter bit          ClockGate  = 1'b1,
   localparam int unsigned TagW = (NumSlots > 1) ? $clog2(NumSlots) : 1
 ) (
   input  logic            clk_i,
@@ -84,9 +93,9 @@ module rt_trav_core #(
   // ---- per-slot signals ----
   logic [R-1:0]  s_idle, s_start, s_mem_req, s_mem_gnt, s_mem_we, s_mem_rsp;
   logic [R-1:0]  s_box_req, s_box_gnt, s_box_rsp, s_tri_req, s_tri_gnt, s_tri_rsp;
-  logic [R-1:0]  s_done, s_ack;
-  logic [31:0]   s_mem_addr [R];
-  logic [7:0]    s_mem_size [R];
+  logic [R-1:0]  s_done, s_ack, s_stall, s_clk_en;
+  logic [1:0]    s_mem_kind [R];
+  logic [31:0]   s_mem_index [R];
   logic [63:0]   s_mem_wdata [R];
   logic [95:0]   s_org [R];
   logic [95:0]   s_inv [R];
@@ -196,9 +205,27 @@ module rt_trav_core #(
     if (res_valid && res_ready_i) s_ack[res_idx] = 1'b1;
   end
 
+  // The granted slot's request: its node, triangle or stack entry (slot s
+  // spills at cfg_spill_base_i + s * cfg_spill_stride_i, 8 bytes an entry).
+  always_comb begin
+    logic [31:0] ix;
+    ix = s_mem_index[mem_idx];
+    unique case (s_mem_kind[mem_idx])
+      rt_pkg::MemTri: begin
+        mem_req_addr_o = cfg_tri_base_i + ix * 32'd48;
+        mem_req_size_o = 8'd48;
+      end
+      rt_pkg::MemStack: begin
+        mem_req_addr_o = cfg_spill_base_i + 32'(mem_idx) * cfg_spill_stride_i + {ix[28:0], 3'b0};
+        mem_req_size_o = 8'd8;
+      end
+      default: begin
+        mem_req_addr_o = cfg_node_base_i + (cfg_arity4_i ? {ix[24:0], 7'b0} : {ix[25:0], 6'b0});
+        mem_req_size_o = cfg_arity4_i ? 8'd128 : 8'd64;
+      end
+    endcase
+  end
   assign mem_req_valid_o = mem_valid;
-  assign mem_req_addr_o  = s_mem_addr[mem_idx];
-  assign mem_req_size_o  = s_mem_size[mem_idx];
   assign mem_req_tag_o   = mem_idx;
   assign mem_req_we_o    = s_mem_we[mem_idx];
   assign mem_req_wdata_o = s_mem_wdata[mem_idx];
@@ -233,7 +260,7 @@ module rt_trav_core #(
     .tfar_o    ()
   );
   rt_delay #(.Width (TagW + 2), .Depth (rt_pkg::BoxLatency)) u_box_tag (
-    .clk_i (clk_i), .d_i ({box_idx, s_box_k[box_idx]}), .q_o (box_tag_d)
+    .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, s_box_k[box_idx]}), .q_o (box_tag_d)
   );
 
   rt_tri_unit u_tri (
@@ -257,19 +284,22 @@ module rt_trav_core #(
     .v_o     (tri_v_o)
   );
   rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency)) u_tri_tag (
-    .clk_i (clk_i), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
+    .clk_i (clk_i), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
   );
 
   // ---- slots ----
+  assign s_clk_en = ~s_stall | s_start | s_mem_gnt | s_mem_rsp | s_box_gnt | s_box_rsp |
+                    s_tri_gnt | s_tri_rsp | s_ack;
   for (genvar s = 0; s < R; s++) begin : g_slot
+    logic slot_clk;
+    rt_clk_gate #(.Enabled (ClockGate)) u_clk_gate (
+      .clk_i (clk_i), .en_i (s_clk_en[s]), .clk_o (slot_clk)
+    );
     rt_trav_slot #(
-      .StackDepth (StackDepth),
-      .SlotIndex  (32'(s))
+      .StackDepth (StackDepth)
     ) u_slot (
-      .clk_i                (clk_i),
+      .clk_i                (slot_clk),
       .rst_ni               (rst_ni),
-      .cfg_node_base_i      (cfg_node_base_i),
-      .cfg_tri_base_i       (cfg_tri_base_i),
       .cfg_node_count_i     (cfg_node_count_i),
       .cfg_tri_count_i      (cfg_tri_count_i),
       .cfg_arity4_i         (cfg_arity4_i),
@@ -277,8 +307,6 @@ module rt_trav_core #(
       .cfg_short_k_i        (cfg_short_k_i),
       .cfg_stack_onchip_i   (cfg_stack_onchip_i),
       .cfg_stack_capacity_i (cfg_stack_capacity_i),
-      .cfg_spill_base_i     (cfg_spill_base_i),
-      .cfg_spill_stride_i   (cfg_spill_stride_i),
       .cfg_any_hit_i        (cfg_any_hit_i),
       .cfg_max_visits_i     (cfg_max_visits_i),
       .start_i              (s_start[s]),
@@ -290,6 +318,7 @@ module rt_trav_core #(
       .ray_k_i              (setup_k),
       .ray_shear_i          (setup_shear),
       .idle_o               (s_idle[s]),
+      .stall_o              (s_stall[s]),
       .org_o                (s_org[s]),
       .inv_dir_o            (s_inv[s]),
       .tmin_o               (s_tmin[s]),
@@ -298,8 +327,8 @@ module rt_trav_core #(
       .shear_o              (s_shear[s]),
       .mem_req_o            (s_mem_req[s]),
       .mem_gnt_i            (s_mem_gnt[s]),
-      .mem_addr_o           (s_mem_addr[s]),
-      .mem_size_o           (s_mem_size[s]),
+      .mem_kind_o           (s_mem_kind[s]),
+      .mem_index_o          (s_mem_index[s]),
       .mem_we_o             (s_mem_we[s]),
       .mem_wdata_o          (s_mem_wdata[s]),
       .mem_rsp_i            (s_mem_rsp[s]),

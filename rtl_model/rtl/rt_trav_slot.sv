@@ -5,16 +5,22 @@
 // describes the schemes. The slot shares the box unit, the triangle unit and
 // the memory port with the other slots: it raises a request and waits for
 // the core's grant. It has at most one memory request outstanding.
+//
+// The core may gate the slot's clock: stall_o says that the slot's state
+// cannot change in this cycle unless one of its events arrives (a grant, a
+// memory, box or triangle response, a ray, the result's acknowledge), and
+// the core then stops its clock until one does. For that, everything the
+// slot computes from those inputs is computed inside its clocked process,
+// and its combinational logic reads only its own registers (the launch
+// configuration bits it needs are copied when a ray starts), so a simulator
+// evaluates none of it in a cycle the slot is stopped.
 module rt_trav_slot #(
-  parameter int unsigned StackDepth = 8,     // on-chip stack entries, power of two, >= 8
-  parameter logic [31:0] SlotIndex  = 32'd0  // selects this slot's spill area
+  parameter int unsigned StackDepth = 8      // on-chip stack entries, power of two, >= 8
 ) (
   input  logic          clk_i,
   input  logic          rst_ni,
 
   // launch configuration, stable while any slot is busy
-  input  logic [31:0]   cfg_node_base_i,
-  input  logic [31:0]   cfg_tri_base_i,
   input  logic [31:0]   cfg_node_count_i,
   input  logic [31:0]   cfg_tri_count_i,
   input  logic          cfg_arity4_i,
@@ -22,8 +28,6 @@ module rt_trav_slot #(
   input  logic [3:0]    cfg_short_k_i,
   input  logic [7:0]    cfg_stack_onchip_i,
   input  logic [15:0]   cfg_stack_capacity_i,
-  input  logic [31:0]   cfg_spill_base_i,
-  input  logic [31:0]   cfg_spill_stride_i,
   input  logic          cfg_any_hit_i,
   input  logic [31:0]   cfg_max_visits_i,
 
@@ -37,6 +41,7 @@ module rt_trav_slot #(
   input  logic [5:0]    ray_k_i,         // {kz, ky, kx}
   input  logic [95:0]   ray_shear_i,     // {sz, sy, sx}
   output logic          idle_o,
+  output logic          stall_o,      // nothing can change without an event
 
   // the slot's ray as the units need it (tmax: the current closest hit)
   output logic [95:0]   org_o,
@@ -46,11 +51,12 @@ module rt_trav_slot #(
   output logic [5:0]    k_o,
   output logic [95:0]   shear_o,
 
-  // memory port (through the core's arbiter)
+  // memory port (through the core's arbiter, which forms the address from
+  // the kind and the index: node, triangle, or stack entry of this slot)
   output logic          mem_req_o,
   input  logic          mem_gnt_i,
-  output logic [31:0]   mem_addr_o,
-  output logic [7:0]    mem_size_o,
+  output logic [1:0]    mem_kind_o,      // rt_pkg::MemNode, MemTri, MemStack
+  output logic [31:0]   mem_index_o,
   output logic          mem_we_o,
   output logic [63:0]   mem_wdata_o,
   input  logic          mem_rsp_i,
@@ -178,7 +184,8 @@ module rt_trav_slot #(
   logic         best_hit_q;
   logic [31:0]  best_prim_q, best_u_q, best_v_q;
   logic [31:0]  c_nodes_q, c_leaves_q, c_box_q, c_tri_q, c_restarts_q, c_maxd_q;
-  logic [31:0]  c_push_q, c_pop_q, c_spill_q, c_fill_q, visits_q;
+  logic [31:0]  c_push_q, c_pop_q, c_spill_q, c_fill_q;
+  logic [31:0]  visits_left_q;    // node and leaf visits left before StVisits
 
   logic [31:0]  idx_q;            // node being fetched / held
   logic [6:0]   level_q;          // its level (trail and parent schemes)
@@ -200,6 +207,8 @@ module rt_trav_slot #(
   logic [MaxDepth-1:0] tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
+  logic [1:0]   scheme_q;         // cfg_scheme_i and cfg_arity4_i of the ray's launch
+  logic         arity4_q;
 
   // stack: ref, tnear, level, position, last
   logic [31:0]  stk_ref_q   [StackDepth];
@@ -233,79 +242,6 @@ module rt_trav_slot #(
     .result_o (mul_res)
   );
 
-  logic [2:0] arity;
-  assign arity = cfg_arity4_i ? 3'd4 : 3'd2;
-
-  // decode of a node response: child count, references, sign order
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic [31:0] dec_meta;          // count and axis; the other bits are reserved
-  /* verilator lint_on UNUSEDSIGNAL */
-  logic [2:0]  dec_cnt, dec_oct;
-  logic [3:0]  dec_err, dec_seen;
-  logic [7:0]  dec_sord, dec_obyte;
-  logic [1:0]  dec_axis;
-  logic        dec_first;
-  logic [31:0] dec_ref [4];
-  // Node fields (docs/memory-formats.md): boxes at 192 k, then BVH2 refs at
-  // 384, parent 448, meta 480; BVH4 refs at 768, parent 896, meta 928 and
-  // the octant orders at 960. The decode matters only when a node arrives,
-  // so the comb logic below is skipped in every other cycle.
-  logic        node_arrives;
-  logic [31:0] dec_parent;
-  assign node_arrives = (state_q == SNodeWait) && mem_rsp_i;
-  always_comb begin
-    dec_meta   = '0;
-    dec_parent = '0;
-    dec_cnt    = '0;
-    dec_axis   = '0;
-    dec_oct    = '0;
-    dec_obyte  = '0;
-    dec_first  = 1'b0;
-    dec_err    = StOk;
-    dec_seen   = '0;
-    dec_sord   = '0;
-    for (int k = 0; k < 4; k++) dec_ref[k] = '0;
-    if (node_arrives) begin
-      dec_meta   = cfg_arity4_i ? mem_data_i[928 +: 32] : mem_data_i[480 +: 32];
-      dec_parent = cfg_arity4_i ? mem_data_i[896 +: 32] : mem_data_i[448 +: 32];
-      dec_cnt    = dec_meta[2:0];
-      dec_axis   = dec_meta[5:4];
-      dec_oct    = {inv_q[95], inv_q[63], inv_q[31]};
-      dec_obyte  = mem_data_i[960 + 8*dec_oct +: 8];
-      dec_first  = (dec_cnt == 3'd2) ? inv_q[32*dec_axis + 31] : 1'b0;
-      for (int k = 0; k < 4; k++) begin
-        dec_ref[k] = cfg_arity4_i ? mem_data_i[768 + 32*k +: 32] : mem_data_i[384 + 32*k +: 32];
-      end
-      if (dec_cnt == 3'd0 || dec_cnt > arity) begin
-        dec_err = StNode;
-      end else begin
-        // the lowest failing slot decides the code, as in the C model
-        for (int k = 3; k >= 0; k--) begin
-          if (3'(k) < dec_cnt) begin
-            if (!dec_ref[k][31] && {1'b0, dec_ref[k][30:0]} >= cfg_node_count_i)
-              dec_err = StNodeIndex;
-            if (dec_ref[k][31] &&
-                ({5'b0, dec_ref[k][30:4]} + {28'b0, dec_ref[k][3:0]} + 32'd1) > cfg_tri_count_i)
-              dec_err = StTriIndex;
-          end
-        end
-      end
-      if (cfg_arity4_i) begin
-        dec_sord = dec_obyte;
-        for (int j = 0; j < 4; j++) begin
-          if (3'(j) < dec_cnt) dec_seen[dec_obyte[2*j +: 2]] = 1'b1;
-        end
-      end else begin
-        dec_sord = {5'b0, !dec_first, 1'b0, dec_first};
-        dec_seen = (dec_axis == 2'd3) ? 4'b0 : ((dec_cnt == 3'd2) ? 4'b0011 : 4'b0001);
-      end
-      if (dec_err == StOk && cfg_scheme_i == Parent &&
-          dec_seen != 4'((5'd1 << dec_cnt) - 5'd1)) begin
-        dec_err = StNode;
-      end
-    end
-  end
-
   // The child order and the decisions below matter only in the states that
   // use them; in every other state their comb logic is skipped.
   logic use_order;
@@ -337,7 +273,7 @@ module rt_trav_slot #(
   logic [3:0] hp, hlive;
   always_comb begin
     for (int p = 0; p < 4; p++) begin
-      ord[p]   = (cfg_scheme_i == Parent) ? sord_q[2*p +: 2] : dord[p];
+      ord[p]   = (scheme_q == Parent) ? sord_q[2*p +: 2] : dord[p];
       hp[p]    = 1'b0;
       hlive[p] = 1'b0;
       if (use_order) begin
@@ -351,7 +287,7 @@ module rt_trav_slot #(
   logic [2:0] dec_start, dec_q, dec_lastp, scan_p;
   logic       dec_found, scan_found;
   always_comb begin
-    dec_start  = (cfg_scheme_i == FullStack) ? 3'd0 : {1'b0, tpos_q[2*level_q[5:0] +: 2]};
+    dec_start  = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos_q[2*level_q[5:0] +: 2]};
     dec_found  = 1'b0;
     dec_q      = '0;
     dec_lastp  = '0;
@@ -398,63 +334,62 @@ module rt_trav_slot #(
     end
   end
 
-  // a triangle result that beats the leaf's best so far
-  // (compared only in the cycle such a result arrives)
-  logic tri_better;
-  always_comb begin
-    tri_better = 1'b0;
-    if (tri_rsp_i && tri_rsp_hit_i) begin
-      tri_better = f_lt(tri_rsp_t_i, lf_t_q) ||
-                   (f_eq(tri_rsp_t_i, lf_t_q) && tri_rsp_prim_i < lf_prim_q);
-    end
-  end
-
   logic [SpW-1:0] top_m1, bot;
   assign top_m1 = top_q - 1'b1;
   assign bot    = top_q - SpW'(used_q);
 
-  logic [31:0] spill_addr;
-  assign spill_addr = cfg_spill_base_i + SlotIndex * cfg_spill_stride_i + {13'b0, sp_q, 3'b0};
 
   logic [31:0] short_k;
   assign short_k = {28'b0, cfg_short_k_i};
   logic trail_scheme;
-  assign trail_scheme = (cfg_scheme_i == 2'd1) || (cfg_scheme_i == 2'd2);
+  assign trail_scheme = (scheme_q == 2'd1) || (scheme_q == 2'd2);
   logic pushes;
-  assign pushes = (cfg_scheme_i == FullStack) || (cfg_scheme_i == ShortStack);
+  assign pushes = (scheme_q == FullStack) || (scheme_q == ShortStack);
 
   // ---- requests ----
   always_comb begin
     mem_req_o   = 1'b0;
-    mem_addr_o  = '0;
-    mem_size_o  = '0;
+    mem_kind_o  = rt_pkg::MemNode;
+    mem_index_o = '0;
     mem_we_o    = 1'b0;
     mem_wdata_o = '0;
     unique case (state_q)
       SNodeReq: begin
         mem_req_o  = !(trail_scheme && level_q >= 7'(MaxDepth)) &&
-                     (visits_q < cfg_max_visits_i);
-        mem_addr_o = cfg_node_base_i + (cfg_arity4_i ? {idx_q[24:0], 7'b0} : {idx_q[25:0], 6'b0});
-        mem_size_o = cfg_arity4_i ? 8'd128 : 8'd64;
+                     (visits_left_q != '0);
+        mem_index_o = idx_q;
       end
       STriReq: begin
         mem_req_o  = 1'b1;
-        mem_addr_o = cfg_tri_base_i + (lf_first_q + {27'b0, lf_i_q}) * 32'd48;
-        mem_size_o = 8'd48;
+        mem_kind_o  = rt_pkg::MemTri;
+        mem_index_o = lf_first_q + {27'b0, lf_i_q};
       end
       SSpillReq: begin
         mem_req_o   = 1'b1;
-        mem_addr_o  = spill_addr;
-        mem_size_o  = 8'd8;
+        mem_kind_o  = rt_pkg::MemStack;
+        mem_index_o = {16'b0, sp_q};
         mem_we_o    = 1'b1;
         mem_wdata_o = {stk_tnear_q[bot], stk_ref_q[bot]};
       end
       SFillReq: begin
         mem_req_o  = 1'b1;
-        mem_addr_o = spill_addr - 32'd8;
-        mem_size_o = 8'd8;
+        mem_kind_o  = rt_pkg::MemStack;
+        mem_index_o = {16'b0, sp_q - 16'd1};
       end
       default: ;
+    endcase
+  end
+
+  // The states that wait for an event, and for nothing else.
+  always_comb begin
+    unique case (state_q)
+      SIdle, SNodeWait, STriWait, SSpillWait, SFillWait, SBoxIssue, STriIssue, SDone:
+        stall_o = 1'b1;
+      SNodeReq, STriReq, SSpillReq, SFillReq: stall_o = mem_req_o;   // waiting for a grant
+      SBoxWait:  stall_o = (box_rcv_q != cnt_q);
+      STriDrain: stall_o = (lf_rcv_q != lf_cnt_q);
+      SDrain:    stall_o = (tri_inflight_q != '0);
+      default:   stall_o = 1'b0;
     endcase
   end
 
@@ -502,7 +437,10 @@ module rt_trav_slot #(
         hit_q[box_rsp_k_i]   <= box_rsp_hit_i;
         tnear_q[box_rsp_k_i] <= box_rsp_tnear_i;
       end
-      if (tri_rsp_i && tri_better) begin
+      // a triangle result that beats the leaf's best so far
+      if (tri_rsp_i && tri_rsp_hit_i &&
+          (f_lt(tri_rsp_t_i, lf_t_q) ||
+           (f_eq(tri_rsp_t_i, lf_t_q) && tri_rsp_prim_i < lf_prim_q))) begin
         lf_found_q <= 1'b1;
         lf_prim_q  <= tri_rsp_prim_i;
         lf_t_q     <= tri_rsp_t_i;
@@ -529,7 +467,8 @@ module rt_trav_slot #(
           best_v_q    <= '0;
           status_q    <= StOk;
           {c_nodes_q, c_leaves_q, c_box_q, c_tri_q, c_restarts_q} <= '0;
-          {c_maxd_q, c_push_q, c_pop_q, c_spill_q, c_fill_q, visits_q} <= '0;
+          {c_maxd_q, c_push_q, c_pop_q, c_spill_q, c_fill_q} <= '0;
+          visits_left_q <= cfg_max_visits_i;
           idx_q       <= '0;
           level_q     <= '0;
           up_q        <= 1'b0;
@@ -539,6 +478,8 @@ module rt_trav_slot #(
           sp_q        <= '0;
           tlast_q     <= '0;
           tpos_q      <= '0;
+          scheme_q    <= cfg_scheme_i;
+          arity4_q    <= cfg_arity4_i;
           state_q     <= SInit;
         end
 
@@ -551,9 +492,9 @@ module rt_trav_slot #(
           if (cfg_node_count_i == '0) begin
             status_q <= StNodeIndex;
             state_q  <= SDrain;
-          end else if ((cfg_scheme_i == FullStack &&
+          end else if ((scheme_q == FullStack &&
                         (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
-                       (cfg_scheme_i == ShortStack &&
+                       (scheme_q == ShortStack &&
                         (short_k == '0 || short_k > 32'd8))) begin
             status_q <= StStack;
             state_q  <= SDrain;
@@ -566,16 +507,69 @@ module rt_trav_slot #(
           if (trail_scheme && level_q >= 7'(MaxDepth)) begin
             status_q <= StDepth;
             state_q  <= SDrain;
-          end else if (visits_q >= cfg_max_visits_i) begin
+          end else if (visits_left_q == '0) begin
             status_q <= StVisits;
             state_q  <= SDrain;
           end else if (mem_gnt_i) begin
-            visits_q <= visits_q + 32'd1;
+            visits_left_q <= visits_left_q - 32'd1;
             state_q  <= SNodeWait;
           end
         end
 
         SNodeWait: if (mem_rsp_i) begin
+          // Decode the node (docs/memory-formats.md): boxes at 192 k, then
+          // BVH2 refs at 384, parent 448, meta 480; BVH4 refs at 768, parent
+          // 896, meta 928 and the octant orders at 960.
+          /* verilator lint_off UNUSEDSIGNAL */
+          logic [31:0] dec_meta;    // count and axis; the other bits are reserved
+          /* verilator lint_on UNUSEDSIGNAL */
+          logic [31:0] dec_parent;
+          logic [2:0]  dec_cnt, dec_oct, arity;
+          logic [3:0]  dec_err, dec_seen;
+          logic [7:0]  dec_sord, dec_obyte;
+          logic [1:0]  dec_axis;
+          logic        dec_first;
+          logic [127:0] dec_ref;        // reference k at 32 k
+          arity      = arity4_q ? 3'd4 : 3'd2;
+          dec_meta   = arity4_q ? mem_data_i[928 +: 32] : mem_data_i[480 +: 32];
+          dec_parent = arity4_q ? mem_data_i[896 +: 32] : mem_data_i[448 +: 32];
+          dec_cnt    = dec_meta[2:0];
+          dec_axis   = dec_meta[5:4];
+          dec_oct    = {inv_q[95], inv_q[63], inv_q[31]};
+          dec_obyte  = mem_data_i[960 + 8*dec_oct +: 8];
+          dec_first  = (dec_cnt == 3'd2) ? inv_q[32*dec_axis + 31] : 1'b0;
+          dec_err    = StOk;
+          dec_seen   = '0;
+          for (int k = 0; k < 4; k++) begin
+            dec_ref[32*k +: 32] = arity4_q ? mem_data_i[768 + 32*k +: 32] : mem_data_i[384 + 32*k +: 32];
+          end
+          if (dec_cnt == 3'd0 || dec_cnt > arity) begin
+            dec_err = StNode;
+          end else begin
+            // the lowest failing slot decides the code, as in the C model
+            for (int k = 3; k >= 0; k--) begin
+              if (3'(k) < dec_cnt) begin
+                if (!dec_ref[32*k+31] && {1'b0, dec_ref[32*k +: 31]} >= cfg_node_count_i)
+                  dec_err = StNodeIndex;
+                if (dec_ref[32*k+31] &&
+                    ({5'b0, dec_ref[32*k+4 +: 27]} + {28'b0, dec_ref[32*k +: 4]} + 32'd1) > cfg_tri_count_i)
+                  dec_err = StTriIndex;
+              end
+            end
+          end
+          if (arity4_q) begin
+            dec_sord = dec_obyte;
+            for (int j = 0; j < 4; j++) begin
+              if (3'(j) < dec_cnt) dec_seen[dec_obyte[2*j +: 2]] = 1'b1;
+            end
+          end else begin
+            dec_sord = {5'b0, !dec_first, 1'b0, dec_first};
+            dec_seen = (dec_axis == 2'd3) ? 4'b0 : ((dec_cnt == 3'd2) ? 4'b0011 : 4'b0001);
+          end
+          if (dec_err == StOk && scheme_q == Parent &&
+              dec_seen != 4'((5'd1 << dec_cnt) - 5'd1)) begin
+            dec_err = StNode;
+          end
           if (mem_err_i) begin
             status_q <= StMem;
             state_q  <= SDrain;
@@ -583,7 +577,7 @@ module rt_trav_slot #(
             c_nodes_q <= c_nodes_q + 32'd1;
             for (int k = 0; k < 4; k++) begin
               node_box_q[k] <= mem_data_i[192*k +: 192];
-              node_ref_q[k] <= dec_ref[k];
+              node_ref_q[k] <= dec_ref[32*k +: 32];
             end
             node_parent_q <= dec_parent;
             cnt_q     <= dec_cnt;
@@ -607,7 +601,7 @@ module rt_trav_slot #(
         end
 
         SBoxWait: if (box_rcv_q == cnt_q) begin
-          if (cfg_scheme_i == Parent) begin
+          if (scheme_q == Parent) begin
             if (up_q) begin
               state_q <= SPbUpFind;
             end else begin
@@ -645,7 +639,7 @@ module rt_trav_slot #(
             state_q <= SChild;
           end else if (!hp[push_p_q[1:0]]) begin
             push_p_q <= push_p_q - 3'd1;
-          end else if (cfg_scheme_i == FullStack) begin
+          end else if (scheme_q == FullStack) begin
             if (32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack) begin
               status_q <= StStack;
               state_q  <= SDrain;
@@ -705,7 +699,7 @@ module rt_trav_slot #(
         end
 
         SPop: begin
-          if (cfg_scheme_i == FullStack) begin
+          if (scheme_q == FullStack) begin
             if (depth_q == '0) begin
               state_q <= SDone;
             end else if (used_q == '0) begin
@@ -772,11 +766,11 @@ module rt_trav_slot #(
         end
 
         SLeaf: begin
-          if (visits_q >= cfg_max_visits_i) begin
+          if (visits_left_q == '0) begin
             status_q <= StVisits;
             state_q  <= SDrain;
           end else begin
-            visits_q   <= visits_q + 32'd1;
+            visits_left_q <= visits_left_q - 32'd1;
             c_leaves_q <= c_leaves_q + 32'd1;
             lf_first_q <= {5'b0, cref_q[30:4]};
             lf_cnt_q   <= {1'b0, cref_q[3:0]} + 5'd1;
@@ -821,14 +815,14 @@ module rt_trav_slot #(
             tmax_q      <= lf_t_q;
             state_q     <= STmax;
           end else begin
-            state_q <= (cfg_scheme_i == Parent) ? SPbScan : SPop;
+            state_q <= (scheme_q == Parent) ? SPbScan : SPop;
           end
         end
 
         STmax: if (mul_valid) begin
           tmax_s_q <= mul_res;
           if (cfg_any_hit_i) state_q <= SDone;
-          else state_q <= (cfg_scheme_i == Parent) ? SPbScan : SPop;
+          else state_q <= (scheme_q == Parent) ? SPbScan : SPop;
         end
 
         SPbScan: begin

@@ -69,7 +69,7 @@ module rt_tri_unit (
   // ---- shear ----
   logic [31:0] sx_d, sy_d, sz_d;
   rt_delay #(.Width (96), .Depth (TShear)) u_dly_shear (
-    .clk_i (clk_i), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
+    .clk_i (clk_i), .valid_i (valid_i), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
   );
 
   logic [31:0] px [3];
@@ -95,7 +95,7 @@ module rt_tri_unit (
       .a_i (sz_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (pz[j])
     );
     rt_delay #(.Width (64), .Depth (LMul)) u_dly_ab (
-      .clk_i (clk_i), .d_i ({rel[3*j+0], rel[3*j+1]}), .q_o ({ab_x[j], ab_y[j]})
+      .clk_i (clk_i), .valid_i (rel_valid[3*j]), .d_i ({rel[3*j+0], rel[3*j+1]}), .q_o ({ab_x[j], ab_y[j]})
     );
     rt_fp_add u_proj_x (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
@@ -136,7 +136,7 @@ module rt_tri_unit (
   // ---- determinant and scaled distance ----
   logic [95:0] pz_d;
   rt_delay #(.Width (96), .Depth (TEdge - TProj + LDet2)) u_dly_pz (
-    .clk_i (clk_i), .d_i ({pz[2], pz[1], pz[0]}), .q_o (pz_d)
+    .clk_i (clk_i), .valid_i (shear_valid[0]), .d_i ({pz[2], pz[1], pz[0]}), .q_o (pz_d)
   );
 
   logic [31:0] sum_uv, w_d, det, uz, vz, wz, t_uv, wz_d, tscaled;
@@ -147,7 +147,7 @@ module rt_tri_unit (
     .a_i (edge_u), .b_i (edge_v), .valid_o (sum_uv_valid), .result_o (sum_uv)
   );
   rt_delay #(.Width (32), .Depth (LAdd)) u_dly_w (
-    .clk_i (clk_i), .d_i (edge_w), .q_o (w_d)
+    .clk_i (clk_i), .valid_i (edge_valid), .d_i (edge_w), .q_o (w_d)
   );
   rt_fp_add u_det (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sum_uv_valid), .sub_i (1'b0),
@@ -166,17 +166,17 @@ module rt_tri_unit (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
     .a_i (edge_w), .b_i (pz_d[95:64]), .valid_o (), .result_o (wz)
   );
-  logic t_uv_valid;
+  logic t_uv_valid, t_valid;
   rt_fp_add u_t_uv (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (uz_valid), .sub_i (1'b0),
     .a_i (uz), .b_i (vz), .valid_o (t_uv_valid), .result_o (t_uv)
   );
   rt_delay #(.Width (32), .Depth (LAdd)) u_dly_wz (
-    .clk_i (clk_i), .d_i (wz), .q_o (wz_d)
+    .clk_i (clk_i), .valid_i (uz_valid), .d_i (wz), .q_o (wz_d)
   );
   rt_fp_add u_t (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (t_uv_valid), .sub_i (1'b0),
-    .a_i (t_uv), .b_i (wz_d), .valid_o (), .result_o (tscaled)
+    .a_i (t_uv), .b_i (wz_d), .valid_o (t_valid), .result_o (tscaled)
   );
 
   // ---- reciprocal of the determinant and the final scaling ----
@@ -189,10 +189,10 @@ module rt_tri_unit (
   );
   // T is ready one adder latency after the determinant (TSum + LMul + 2 LAdd).
   rt_delay #(.Width (32), .Depth (TScale - (TSum + LMul + 2 * LAdd))) u_dly_t (
-    .clk_i (clk_i), .d_i (tscaled), .q_o (tscaled_d)
+    .clk_i (clk_i), .valid_i (t_valid), .d_i (tscaled), .q_o (tscaled_d)
   );
   rt_delay #(.Width (64), .Depth (TScale - TSum)) u_dly_vw (
-    .clk_i (clk_i), .d_i ({edge_v, edge_w}), .q_o ({v_edge_d, w_edge_d})
+    .clk_i (clk_i), .valid_i (edge_valid), .d_i ({edge_v, edge_w}), .q_o ({v_edge_d, w_edge_d})
   );
 
   logic [31:0] t_hit, u_bary, v_bary;
@@ -256,7 +256,7 @@ module rt_tri_unit (
   assign degenerate = (normal[0][30:23] == 8'd0) && (normal[1][30:23] == 8'd0) &&
                       (normal[2][30:23] == 8'd0);
   rt_delay #(.Width (1), .Depth (TRange + LCmp - TEdge)) u_dly_degenerate (
-    .clk_i (clk_i), .d_i (degenerate), .q_o (degenerate_d)
+    .clk_i (clk_i), .valid_i (1'b1), .d_i (degenerate), .q_o (degenerate_d)
   );
 
   // ---- inside test (sign logic) and range test ----
@@ -273,17 +273,17 @@ module rt_tri_unit (
   assign in_tri = !((is_neg(edge_u) || is_neg(edge_v) || is_neg(edge_w)) &&
                     (is_pos(edge_u) || is_pos(edge_v) || is_pos(edge_w)));
   rt_delay #(.Width (1), .Depth (TRange + LCmp - TSum)) u_dly_inside (
-    .clk_i (clk_i), .d_i (in_tri), .q_o (in_tri_d)
+    .clk_i (clk_i), .valid_i (1'b1), .d_i (in_tri), .q_o (in_tri_d)
   );
   // det == 0 as rt_fp_eq computes it: zero or denormal
   assign det_nonzero = det[30:23] != 8'd0;
   rt_delay #(.Width (1), .Depth (TRange + LCmp - TRcp)) u_dly_det (
-    .clk_i (clk_i), .d_i (det_nonzero), .q_o (det_nonzero_d)
+    .clk_i (clk_i), .valid_i (1'b1), .d_i (det_nonzero), .q_o (det_nonzero_d)
   );
 
   logic [31:0] tmin_d, tmax_d;
   rt_delay #(.Width (64), .Depth (TRange)) u_dly_range (
-    .clk_i (clk_i), .d_i ({tmin_i, tmax_i}), .q_o ({tmin_d, tmax_d})
+    .clk_i (clk_i), .valid_i (valid_i), .d_i ({tmin_i, tmax_i}), .q_o ({tmin_d, tmax_d})
   );
 
   logic above_tmin, below_tmax;
@@ -300,7 +300,7 @@ module rt_tri_unit (
     .min_o (), .max_o ()
   );
   rt_delay #(.Width (96), .Depth (LCmp)) u_dly_out (
-    .clk_i (clk_i), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
+    .clk_i (clk_i), .valid_i (scale_valid), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
   );
 
   assign hit_o = in_tri_d && !degenerate_d && det_nonzero_d && above_tmin && below_tmax;

@@ -56,6 +56,9 @@ class Bench {
   public:
     std::vector<uint8_t> &mem;
     uint64_t cycles = 0;
+    // FNV-1a over (ray id, cycle) of every result taken: the core's timing,
+    // which clock gating must leave unchanged (tests/check_clock_gate.sh)
+    uint64_t timing_digest = 0xcbf29ce484222325ull;
 
     void reset()
     {
@@ -127,6 +130,10 @@ class Bench {
                     r.ctr[i] = m.res_ctr_o[i];
                 done++;
                 last_progress = cycles;
+                for (uint64_t w : {(uint64_t)id, cycles}) {
+                    timing_digest ^= w;
+                    timing_digest *= 0x100000001b3ull;
+                }
             }
             m.clk_i = 1;
             m.eval();
@@ -415,6 +422,8 @@ int main(int argc, char **argv)
                     (unsigned long long)errors);
     }
     std::printf("  %llu cycles simulated\n", (unsigned long long)tb.cycles);
+    std::printf("  timing digest %016llx (ray id and cycle of every result)\n",
+                (unsigned long long)tb.timing_digest);
     for (SceneCase &c : cases)
         rt_scene_free(&c.scene);
     return rt_suite_end(&s);
