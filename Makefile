@@ -80,12 +80,18 @@ ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
 ACCEL_VFLAGS ?= -O3 -fno-split --x-assign fast --x-initial fast --trace-fst
-ACCEL_CFLAGS ?= -O2
+# The C++ of the model is compiled by Verilator's generated makefile, whose
+# OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame about
+# 1.25 times as fast (docs/benchmarks.md).
+ACCEL_OPT ?= -O2
 $(ACCEL_LIB): $(RTL_SRC)
 	@mkdir -p $(BUILD)/vl
-	$(VERILATOR) --cc --build -Wall $(ACCEL_VFLAGS) \
+	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) \
 	  rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f --top-module rt_accel \
-	  -Mdir $(ACCEL_DIR) -CFLAGS "$(ACCEL_CFLAGS)" > $(BUILD)/vl_accel_lib.log 2>&1 || \
+	  -Mdir $(ACCEL_DIR) > $(BUILD)/vl_accel_lib.log 2>&1 || \
+	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
+	$(MAKE) --no-print-directory -C $(ACCEL_DIR) -f Vrt_accel.mk OPT_FAST="$(ACCEL_OPT)" \
+	  Vrt_accel__ALL.a >> $(BUILD)/vl_accel_lib.log 2>&1 || \
 	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
 $(BUILD)/obj/verilated.o: $(VL_INC)/verilated.cpp
 	@mkdir -p $(@D)

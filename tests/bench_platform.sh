@@ -6,10 +6,15 @@
 # second and simulated rays per host second, from each run's stats.txt.
 # BASELINE=path/to/rtsim runs that binary too, alternating with build/rtsim
 # run by run, and prints both medians and their ratio (before/after figures
-# measured side by side). ENGINES="golden" runs one engine only.
+# measured side by side). ENGINES="golden" runs one engine only. Every run
+# is pinned to one CPU, BENCH_CPU (default 0): the two cores of this machine
+# do not run at the same speed (one took 1.4 times as long as the other for
+# the same frame), so runs left to the scheduler mix two speeds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${RUNS:-3}
+cpu=${BENCH_CPU:-0}
+taskset -c "$cpu" true 2> /dev/null || { echo "bench_platform.sh: cannot run on CPU $cpu (BENCH_CPU)" >&2; exit 2; }
 baseline=${BASELINE:-}
 if [ -n "$baseline" ] && [ ! -x "$baseline" ]; then
   echo "bench_platform.sh: BASELINE=$baseline is not an executable" >&2
@@ -27,7 +32,8 @@ median() { printf '%s\n' "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
 run_one() {
   local bin=$1 label=$2 engine=$3 run=$4 dir="$tmp/$2$3$4" s
   s=$(date +%s%N)
-  "$bin" --scene scenes/cornell.json --out "$dir" --engine "$engine" --quiet > /dev/null 2>&1
+  taskset -c "$cpu" "$bin" --scene scenes/cornell.json --out "$dir" --engine "$engine" --quiet \
+    > /dev/null 2>&1
   echo "$(awk -v ns=$(( $(date +%s%N) - s )) 'BEGIN { printf "%.3f", ns / 1e9 }') \
 $(stat "$dir" sim.cycles_per_host_second) $(stat "$dir" sim.rays_per_host_second)" >> "$tmp/$label$engine"
 }
@@ -38,7 +44,7 @@ report() {
     "$(median $(awk '{ print $3 }' "$f"))" "$(stat "$tmp/${label}${engine}1" rays.total)" \
     "$(stat "$tmp/${label}${engine}1" sim.cycles)"
 }
-echo "Platform: Cornell box 128x128, 2 spp, build/rtsim end to end, median of $runs runs"
+echo "Platform: Cornell box 128x128, 2 spp, build/rtsim end to end, median of $runs runs on CPU $cpu"
 for engine in ${ENGINES:-rtl golden}; do
   for run in $(seq "$runs"); do
     run_one build/rtsim new "$engine" "$run"
