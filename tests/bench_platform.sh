@@ -7,9 +7,10 @@
 # BASELINE=path/to/rtsim runs that binary too, alternating with build/rtsim
 # run by run, and prints both medians and their ratio (before/after figures
 # measured side by side). ENGINES="golden" runs one engine only. Every run
-# is pinned to one CPU, BENCH_CPU (default 0): the two cores of this machine
-# do not run at the same speed (one took 1.4 times as long as the other for
-# the same frame), so runs left to the scheduler mix two speeds.
+# is pinned to one CPU, BENCH_CPU (default 0), so that alternating runs
+# share a core: on this machine the speed of each core changes over time
+# with the host's load (the same frame took up to 1.4 times as long on one
+# core as on the other, and minutes later the other way round).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${RUNS:-3}
