@@ -92,6 +92,35 @@ package rt_pkg;
     if (!v[63]) lzc64 = lzc64 + 7'd1;
   endfunction
 
+  // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model (and
+  // rt_fp_cmp): denormals read as zero, -0 == +0, a NaN operand unordered
+  // (both false). Combinational, for the traversal slots and the ray set-up.
+  function automatic logic fp_lt(input logic [31:0] a, input logic [31:0] b);
+    logic [31:0] fa, fb;
+    logic        nan;
+    nan = ((a[30:23] == 8'hff) && (a[22:0] != 23'd0)) ||
+          ((b[30:23] == 8'hff) && (b[22:0] != 23'd0));
+    fa  = (a[30:23] == 8'h00) ? {a[31], 31'b0} : a;
+    fb  = (b[30:23] == 8'h00) ? {b[31], 31'b0} : b;
+    if (nan || (fa[30:0] == 31'd0 && fb[30:0] == 31'd0)) begin
+      fp_lt = 1'b0;
+    end else if (fa[31] != fb[31]) begin
+      fp_lt = fa[31];
+    end else begin
+      // same signs: compare magnitudes, reversed for negatives
+      fp_lt = fa[31] ? (fa[30:0] > fb[30:0]) : (fa[30:0] < fb[30:0]);
+    end
+  endfunction
+  function automatic logic fp_eq(input logic [31:0] a, input logic [31:0] b);
+    logic [31:0] fa, fb;
+    logic        nan;
+    nan   = ((a[30:23] == 8'hff) && (a[22:0] != 23'd0)) ||
+            ((b[30:23] == 8'hff) && (b[22:0] != 23'd0));
+    fa    = (a[30:23] == 8'h00) ? {a[31], 31'b0} : a;
+    fb    = (b[30:23] == 8'h00) ? {b[31], 31'b0} : b;
+    fp_eq = !nan && ((fa == fb) || (fa[30:0] == 31'd0 && fb[30:0] == 31'd0));
+  endfunction
+
   // Round a normalised significand to binary32, nearest-even. The value is
   // sig / 2^63 * 2^(exp - 127) (sig[63] = 1, callers align narrower
   // significands to bit 63), plus a sticky bit for anything below sig.

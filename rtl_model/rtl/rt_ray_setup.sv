@@ -29,16 +29,11 @@ module rt_ray_setup #(
 );
   localparam int unsigned LDiv = rt_pkg::FpDivLatency;
 
-  // |a| < |b| after DAZ, NaN unordered: rt_fp_lt on magnitudes
+  // |a| < |b| after DAZ, NaN unordered: rt_fp_lt on magnitudes (the signs
+  // are not read)
   /* verilator lint_off UNUSEDSIGNAL */
   function automatic logic mag_lt(input logic [31:0] a, input logic [31:0] b);
-    logic [30:0] ma, mb;
-    logic        nan_a, nan_b;
-    ma    = (a[30:23] == 8'h00) ? 31'd0 : a[30:0];
-    mb    = (b[30:23] == 8'h00) ? 31'd0 : b[30:0];
-    nan_a = (a[30:23] == 8'hff) && (a[22:0] != 23'd0);
-    nan_b = (b[30:23] == 8'hff) && (b[22:0] != 23'd0);
-    mag_lt = !nan_a && !nan_b && (ma < mb);
+    mag_lt = rt_pkg::fp_lt({1'b0, a[30:0]}, {1'b0, b[30:0]});
   endfunction
   /* verilator lint_on UNUSEDSIGNAL */
 

@@ -128,34 +128,9 @@ module rt_trav_slot #(
     SPbUpFind, SDrain, SDone
   } state_e;
 
-  // ---- binary32 comparisons of rt_fp_lt / rt_fp_eq (DAZ, NaN unordered) ----
-  /* verilator lint_off UNUSEDSIGNAL */
-  function automatic logic f_nan(input logic [31:0] a);
-    f_nan = (a[30:23] == 8'hff) && (a[22:0] != 23'd0);
-  endfunction
-  /* verilator lint_on UNUSEDSIGNAL */
-  function automatic logic [31:0] f_daz(input logic [31:0] a);
-    f_daz = (a[30:23] == 8'h00) ? {a[31], 31'b0} : a;
-  endfunction
-  function automatic logic f_eq(input logic [31:0] a_in, input logic [31:0] b_in);
-    logic [31:0] a, b;
-    a = f_daz(a_in);
-    b = f_daz(b_in);
-    f_eq = !f_nan(a_in) && !f_nan(b_in) &&
-           ((a == b) || (a[30:0] == 31'd0 && b[30:0] == 31'd0));
-  endfunction
-  function automatic logic f_lt(input logic [31:0] a_in, input logic [31:0] b_in);
-    logic [31:0] a, b;
-    logic        mag_lt;
-    a = f_daz(a_in);
-    b = f_daz(b_in);
-    // same signs: compare magnitudes (reversed for negatives); -0 < +0 is false
-    mag_lt = a[31] ? (a[30:0] > b[30:0]) : (a[30:0] < b[30:0]);
-    f_lt = !f_nan(a_in) && !f_nan(b_in) && !(a[30:0] == 31'd0 && b[30:0] == 31'd0) &&
-           ((a[31] != b[31]) ? a[31] : mag_lt);
-  endfunction
+  // binary32 comparisons: rt_pkg::fp_lt, fp_eq (DAZ, NaN unordered)
   function automatic logic f_le(input logic [31:0] a, input logic [31:0] b);
-    f_le = f_lt(a, b) || f_eq(a, b);
+    f_le = rt_pkg::fp_lt(a, b) || rt_pkg::fp_eq(a, b);
   endfunction
 
   // {found, position}: the first position at or after start set in mask
@@ -260,7 +235,7 @@ module rt_trav_slot #(
       for (int i = 0; i < 4; i++) begin
         for (int j = 0; j < 4; j++) begin
           if (j != i && 3'(j) < cnt_q &&
-              (f_lt(tnear_q[j], tnear_q[i]) || (j < i && f_eq(tnear_q[j], tnear_q[i]))))
+              (rt_pkg::fp_lt(tnear_q[j], tnear_q[i]) || (j < i && rt_pkg::fp_eq(tnear_q[j], tnear_q[i]))))
             rank[i] = rank[i] + 2'd1;
         end
         if (3'(i) < cnt_q) dord[rank[i]] = 2'(i);
@@ -439,8 +414,8 @@ module rt_trav_slot #(
       end
       // a triangle result that beats the leaf's best so far
       if (tri_rsp_i && tri_rsp_hit_i &&
-          (f_lt(tri_rsp_t_i, lf_t_q) ||
-           (f_eq(tri_rsp_t_i, lf_t_q) && tri_rsp_prim_i < lf_prim_q))) begin
+          (rt_pkg::fp_lt(tri_rsp_t_i, lf_t_q) ||
+           (rt_pkg::fp_eq(tri_rsp_t_i, lf_t_q) && tri_rsp_prim_i < lf_prim_q))) begin
         lf_found_q <= 1'b1;
         lf_prim_q  <= tri_rsp_prim_i;
         lf_t_q     <= tri_rsp_t_i;
