@@ -95,30 +95,24 @@ package rt_pkg;
   // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model (and
   // rt_fp_cmp): denormals read as zero, -0 == +0, a NaN operand unordered
   // (both false). Combinational, for the traversal slots and the ray set-up.
-  function automatic logic fp_lt(input logic [31:0] a, input logic [31:0] b);
-    logic [31:0] fa, fb;
-    logic        nan;
-    nan = ((a[30:23] == 8'hff) && (a[22:0] != 23'd0)) ||
-          ((b[30:23] == 8'hff) && (b[22:0] != 23'd0));
-    fa  = (a[30:23] == 8'h00) ? {a[31], 31'b0} : a;
-    fb  = (b[30:23] == 8'h00) ? {b[31], 31'b0} : b;
-    if (nan || (fa[30:0] == 31'd0 && fb[30:0] == 31'd0)) begin
-      fp_lt = 1'b0;
-    end else if (fa[31] != fb[31]) begin
-      fp_lt = fa[31];
-    end else begin
-      // same signs: compare magnitudes, reversed for negatives
-      fp_lt = fa[31] ? (fa[30:0] > fb[30:0]) : (fa[30:0] < fb[30:0]);
-    end
+  function automatic logic fp_lt(input logic [31:0] a_in, input logic [31:0] b_in);
+    logic [31:0] a, b;
+    logic        mag_lt;
+    a = (a_in[30:23] == 8'h00) ? {a_in[31], 31'b0} : a_in;
+    b = (b_in[30:23] == 8'h00) ? {b_in[31], 31'b0} : b_in;
+    // same signs: compare magnitudes (reversed for negatives); -0 < +0 is false
+    mag_lt = a[31] ? (a[30:0] > b[30:0]) : (a[30:0] < b[30:0]);
+    fp_lt  = !((a_in[30:23] == 8'hff) && (a_in[22:0] != 23'd0)) &&
+             !((b_in[30:23] == 8'hff) && (b_in[22:0] != 23'd0)) &&
+             !(a[30:0] == 31'd0 && b[30:0] == 31'd0) && ((a[31] != b[31]) ? a[31] : mag_lt);
   endfunction
-  function automatic logic fp_eq(input logic [31:0] a, input logic [31:0] b);
-    logic [31:0] fa, fb;
-    logic        nan;
-    nan   = ((a[30:23] == 8'hff) && (a[22:0] != 23'd0)) ||
-            ((b[30:23] == 8'hff) && (b[22:0] != 23'd0));
-    fa    = (a[30:23] == 8'h00) ? {a[31], 31'b0} : a;
-    fb    = (b[30:23] == 8'h00) ? {b[31], 31'b0} : b;
-    fp_eq = !nan && ((fa == fb) || (fa[30:0] == 31'd0 && fb[30:0] == 31'd0));
+  function automatic logic fp_eq(input logic [31:0] a_in, input logic [31:0] b_in);
+    logic [31:0] a, b;
+    a     = (a_in[30:23] == 8'h00) ? {a_in[31], 31'b0} : a_in;
+    b     = (b_in[30:23] == 8'h00) ? {b_in[31], 31'b0} : b_in;
+    fp_eq = !((a_in[30:23] == 8'hff) && (a_in[22:0] != 23'd0)) &&
+            !((b_in[30:23] == 8'hff) && (b_in[22:0] != 23'd0)) &&
+            ((a == b) || (a[30:0] == 31'd0 && b[30:0] == 31'd0));
   endfunction
 
   // Round a normalised significand to binary32, nearest-even. The value is
