@@ -28,9 +28,10 @@ module rt_accel #(
   input  logic            clk_i,
   input  logic            rst_ni,
 
-  // CSR port: a read returns csr_rdata_o in the same cycle; a write takes
-  // effect at the clock edge. csr_err_o flags an unknown or misaligned
-  // address, or a write to a read-only register.
+  // CSR port: a read returns csr_rdata_o in the same cycle (zero while
+  // csr_valid_i is low); a write takes effect at the clock edge. csr_err_o
+  // flags an unknown or misaligned address, or a write to a read-only
+  // register.
   input  logic            csr_valid_i,
   input  logic            csr_we_i,
   input  logic [11:0]     csr_addr_i,
@@ -365,57 +366,61 @@ module rt_accel #(
   end
 
   // ---- CSR reads ----
+  // The read mux works only while the CPU drives the port (csr_rdata_o is
+  // zero otherwise), so a simulator skips it in the cycles between accesses.
   logic known, read_only;
   always_comb begin
     csr_rdata_o = '0;
     known       = 1'b1;
     read_only   = 1'b0;
-    unique case (csr_addr_i)
-      rt_regs_pkg::RegId:            begin csr_rdata_o = rt_regs_pkg::IdValue; read_only = 1'b1; end
-      rt_regs_pkg::RegVersion:       begin csr_rdata_o = rt_regs_pkg::VersionValue; read_only = 1'b1; end
-      rt_regs_pkg::RegCtrl:          csr_rdata_o = '0;
-      rt_regs_pkg::RegStatus: begin
-        csr_rdata_o[rt_regs_pkg::StatusBusy]  = busy_q;
-        csr_rdata_o[rt_regs_pkg::StatusDone]  = done_q;
-        csr_rdata_o[rt_regs_pkg::StatusError] = err_q;
-        read_only = 1'b1;
-      end
-      rt_regs_pkg::RegIrqEnable:     csr_rdata_o = {31'b0, irq_en_q};
-      rt_regs_pkg::RegMode:          csr_rdata_o = mode_q;
-      rt_regs_pkg::RegNodeBase:      csr_rdata_o = node_base_q;
-      rt_regs_pkg::RegNodeCount:     csr_rdata_o = node_count_q;
-      rt_regs_pkg::RegTriBase:       csr_rdata_o = tri_base_q;
-      rt_regs_pkg::RegTriCount:      csr_rdata_o = tri_count_q;
-      rt_regs_pkg::RegRayBase:       csr_rdata_o = ray_base_q;
-      rt_regs_pkg::RegRayCount:      csr_rdata_o = ray_count_q;
-      rt_regs_pkg::RegHitBase:       csr_rdata_o = hit_base_q;
-      rt_regs_pkg::RegSpillBase:     csr_rdata_o = spill_base_q;
-      rt_regs_pkg::RegSpillStride:   csr_rdata_o = spill_stride_q;
-      rt_regs_pkg::RegStackOnchip:   csr_rdata_o = stack_onchip_q;
-      rt_regs_pkg::RegStackCapacity: csr_rdata_o = stack_capacity_q;
-      rt_regs_pkg::RegMaxVisits:     csr_rdata_o = max_visits_q;
-      rt_regs_pkg::RegErrStatus:     begin csr_rdata_o = err_status_q; read_only = 1'b1; end
-      rt_regs_pkg::RegErrRay:        begin csr_rdata_o = err_ray_q; read_only = 1'b1; end
-      rt_regs_pkg::RegErrAddr:       begin csr_rdata_o = err_addr_q; read_only = 1'b1; end
-      rt_regs_pkg::RegErrUnit:       begin csr_rdata_o = err_unit_q; read_only = 1'b1; end
-      rt_regs_pkg::RegCycles:        begin csr_rdata_o = cycles_q; read_only = 1'b1; end
-      rt_regs_pkg::RegRays:          begin csr_rdata_o = c_stat_rays; read_only = 1'b1; end
-      rt_regs_pkg::RegErrors:        begin csr_rdata_o = c_stat_errors; read_only = 1'b1; end
-      rt_regs_pkg::RegBoxBusy:       begin csr_rdata_o = c_box_busy; read_only = 1'b1; end
-      rt_regs_pkg::RegTriBusy:       begin csr_rdata_o = c_tri_busy; read_only = 1'b1; end
-      rt_regs_pkg::RegMemReqs:       begin csr_rdata_o = mem_reqs_q; read_only = 1'b1; end
-      rt_regs_pkg::RegMemReadBytes:  begin csr_rdata_o = rd_bytes_q; read_only = 1'b1; end
-      rt_regs_pkg::RegMemWriteBytes: begin csr_rdata_o = wr_bytes_q; read_only = 1'b1; end
-      default: begin
-        known = 1'b0;
-        if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
-            csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
-          csr_rdata_o = c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
-          known       = 1'b1;
-          read_only   = 1'b1;
+    if (csr_valid_i) begin
+      unique case (csr_addr_i)
+        rt_regs_pkg::RegId:            begin csr_rdata_o = rt_regs_pkg::IdValue; read_only = 1'b1; end
+        rt_regs_pkg::RegVersion:       begin csr_rdata_o = rt_regs_pkg::VersionValue; read_only = 1'b1; end
+        rt_regs_pkg::RegCtrl:          csr_rdata_o = '0;
+        rt_regs_pkg::RegStatus: begin
+          csr_rdata_o[rt_regs_pkg::StatusBusy]  = busy_q;
+          csr_rdata_o[rt_regs_pkg::StatusDone]  = done_q;
+          csr_rdata_o[rt_regs_pkg::StatusError] = err_q;
+          read_only = 1'b1;
         end
-      end
-    endcase
+        rt_regs_pkg::RegIrqEnable:     csr_rdata_o = {31'b0, irq_en_q};
+        rt_regs_pkg::RegMode:          csr_rdata_o = mode_q;
+        rt_regs_pkg::RegNodeBase:      csr_rdata_o = node_base_q;
+        rt_regs_pkg::RegNodeCount:     csr_rdata_o = node_count_q;
+        rt_regs_pkg::RegTriBase:       csr_rdata_o = tri_base_q;
+        rt_regs_pkg::RegTriCount:      csr_rdata_o = tri_count_q;
+        rt_regs_pkg::RegRayBase:       csr_rdata_o = ray_base_q;
+        rt_regs_pkg::RegRayCount:      csr_rdata_o = ray_count_q;
+        rt_regs_pkg::RegHitBase:       csr_rdata_o = hit_base_q;
+        rt_regs_pkg::RegSpillBase:     csr_rdata_o = spill_base_q;
+        rt_regs_pkg::RegSpillStride:   csr_rdata_o = spill_stride_q;
+        rt_regs_pkg::RegStackOnchip:   csr_rdata_o = stack_onchip_q;
+        rt_regs_pkg::RegStackCapacity: csr_rdata_o = stack_capacity_q;
+        rt_regs_pkg::RegMaxVisits:     csr_rdata_o = max_visits_q;
+        rt_regs_pkg::RegErrStatus:     begin csr_rdata_o = err_status_q; read_only = 1'b1; end
+        rt_regs_pkg::RegErrRay:        begin csr_rdata_o = err_ray_q; read_only = 1'b1; end
+        rt_regs_pkg::RegErrAddr:       begin csr_rdata_o = err_addr_q; read_only = 1'b1; end
+        rt_regs_pkg::RegErrUnit:       begin csr_rdata_o = err_unit_q; read_only = 1'b1; end
+        rt_regs_pkg::RegCycles:        begin csr_rdata_o = cycles_q; read_only = 1'b1; end
+        rt_regs_pkg::RegRays:          begin csr_rdata_o = c_stat_rays; read_only = 1'b1; end
+        rt_regs_pkg::RegErrors:        begin csr_rdata_o = c_stat_errors; read_only = 1'b1; end
+        rt_regs_pkg::RegBoxBusy:       begin csr_rdata_o = c_box_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegTriBusy:       begin csr_rdata_o = c_tri_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegMemReqs:       begin csr_rdata_o = mem_reqs_q; read_only = 1'b1; end
+        rt_regs_pkg::RegMemReadBytes:  begin csr_rdata_o = rd_bytes_q; read_only = 1'b1; end
+        rt_regs_pkg::RegMemWriteBytes: begin csr_rdata_o = wr_bytes_q; read_only = 1'b1; end
+        default: begin
+          known = 1'b0;
+          if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
+              csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
+            csr_rdata_o = c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
+            known       = 1'b1;
+            read_only   = 1'b1;
+          end
+        end
+      endcase
+    end
   end
   assign csr_err_o = csr_valid_i &&
                      (!known || csr_addr_i[1:0] != 2'b00 || (csr_we_i && read_only));

@@ -78,18 +78,29 @@ package rt_pkg;
     end
   endfunction
 
-  // Count of leading zeros of x (64 when x is zero), by halving.
+  // Count of leading zeros of x (64 when x is zero), by halving: each step
+  // tests the upper half of what is left and shifts it out when it is zero.
+  // Written with selects rather than if statements, so that a simulator
+  // compiles it without data-dependent branches.
   function automatic logic [6:0] lzc64(input logic [63:0] x);
-    logic [63:0] v;
-    v = x;
-    lzc64 = '0;
-    for (int i = 0; i < 6; i++) begin
-      if ((v >> (64 - (32 >> i))) == 64'd0) begin
-        lzc64 = lzc64 + 7'(32 >> i);
-        v     = v << (32 >> i);
-      end
-    end
-    if (!v[63]) lzc64 = lzc64 + 7'd1;
+    logic [63:0] v0, v1, v2, v3;
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic [63:0] v4;   // only its top two bits are read
+    /* verilator lint_on UNUSEDSIGNAL */
+    logic [5:0]  z;
+    z[5] = x[63:32] == 32'd0;
+    v0   = z[5] ? {x[31:0], 32'd0} : x;
+    z[4] = v0[63:48] == 16'd0;
+    v1   = z[4] ? {v0[47:0], 16'd0} : v0;
+    z[3] = v1[63:56] == 8'd0;
+    v2   = z[3] ? {v1[55:0], 8'd0} : v1;
+    z[2] = v2[63:60] == 4'd0;
+    v3   = z[2] ? {v2[59:0], 4'd0} : v2;
+    z[1] = v3[63:62] == 2'd0;
+    v4   = z[1] ? {v3[61:0], 2'd0} : v3;
+    z[0] = !v4[63];
+    // a zero x leaves v4[62] zero as well: one more count
+    lzc64 = {1'b0, z} + {6'd0, z[0] && !v4[62]};
   endfunction
 
   // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model (and
