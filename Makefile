@@ -28,7 +28,11 @@ CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror -Isim/mem -Itests/sim
 
 JOBS      ?= $(shell nproc 2>/dev/null || echo 2)
 VERILATOR := verilator
-VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast \
+# The C++ of a Verilated model is compiled by Verilator's generated makefile,
+# whose OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame
+# about 1.25 times as fast (docs/benchmarks.md). One word (no spaces).
+ACCEL_OPT ?= -O2
+VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
 VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
@@ -80,10 +84,6 @@ ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
 ACCEL_VFLAGS ?= -O3 -fno-split --x-assign fast --x-initial fast --trace-fst
-# The C++ of the model is compiled by Verilator's generated makefile, whose
-# OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame about
-# 1.25 times as fast (docs/benchmarks.md).
-ACCEL_OPT ?= -O2
 $(ACCEL_LIB): $(RTL_SRC)
 	@mkdir -p $(BUILD)/vl
 	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) \
