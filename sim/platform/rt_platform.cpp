@@ -107,17 +107,23 @@ void Accelerator::tick()
     m.mem_rsp_valid_i = offer;
     m.mem_rsp_err_i = 0;
     if (offer) {
-        for (int w = 0; w < 32; w++)
-            m.mem_rsp_data_i[w] = 0;
         const Pending &p = pending_.top();
         bool ok = (uint64_t)p.addr + p.size <= mem_.bytes.size() && p.size <= 128;
         m.mem_rsp_tag_i = p.tag;
         m.mem_rsp_err_i = !ok;
         if (ok && p.we)
             std::memcpy(mem_.bytes.data() + p.addr, p.wdata, p.size > 32 ? 32 : p.size);
-        else if (ok)
-            for (uint32_t b = 0; b < p.size; b++)
-                m.mem_rsp_data_i[b / 4] |= (uint32_t)mem_.bytes[p.addr + b] << (8 * (b % 4));
+        // A read's bytes, little-endian words (byte b at bits 8 * (b % 4) of
+        // word b / 4), zero beyond its size; a write's response carries none.
+        uint32_t words = ok && !p.we ? p.size / 4 : 0;
+        const uint8_t *src = mem_.bytes.data() + p.addr;
+        for (uint32_t w = 0; w < words; w++)
+            m.mem_rsp_data_i[w] = rt_le32(src + 4 * w);
+        uint32_t tail = 0;
+        for (uint32_t b = 4 * words; ok && !p.we && b < p.size; b++)
+            tail |= (uint32_t)src[b] << (8 * (b % 4));
+        for (uint32_t w = words; w < 32; w++)
+            m.mem_rsp_data_i[w] = w == words ? tail : 0;
     }
     m.mem_req_ready_i = 1;
     m.clk_i = 0;
@@ -131,8 +137,8 @@ void Accelerator::tick()
         p.addr = m.mem_req_addr_o;
         p.size = m.mem_req_size_o;
         p.we = m.mem_req_we_o;
-        for (unsigned b = 0; b < 32; b++)
-            p.wdata[b] = (uint8_t)(m.mem_req_wdata_o[b / 4] >> (8 * (b % 4)));
+        for (unsigned w = 0; w < 8; w++)
+            rt_put_le32(p.wdata + 4 * w, m.mem_req_wdata_o[w]);
         p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we);
         p.seq = seq_++;
         pending_.push(p);
