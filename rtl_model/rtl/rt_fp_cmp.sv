@@ -29,7 +29,7 @@ module rt_fp_cmp (
   // Computed only for a valid operation (enable flops).
   always_ff @(posedge clk_i) begin
     if (valid_i) begin
-      logic        a_nan, b_nan, both_zero;
+      logic        a_nan, b_nan;
       logic [31:0] a_flush, b_flush;
       logic        a_below;   // total order on flushed values, -0 below +0
       logic        lt, eq;
@@ -38,15 +38,15 @@ module rt_fp_cmp (
       b_nan     = (b_i[30:23] == 8'hff) && (b_i[22:0] != 23'd0);
       a_flush   = (a_i[30:23] == 8'd0) ? {a_i[31], 31'd0} : a_i;
       b_flush   = (b_i[30:23] == 8'd0) ? {b_i[31], 31'd0} : b_i;
-      both_zero = (a_flush[30:0] == 31'd0) && (b_flush[30:0] == 31'd0);
       unique case ({a_flush[31], b_flush[31]})
         2'b00:   a_below = a_flush[30:0] < b_flush[30:0];
         2'b11:   a_below = a_flush[30:0] > b_flush[30:0];
         2'b10:   a_below = 1'b1;
         default: a_below = 1'b0;   // 2'b01
       endcase
-      eq = !a_nan && !b_nan && (both_zero || a_flush == b_flush);
-      lt = !a_nan && !b_nan && !both_zero && a_below;
+      // the comparisons of the slots and the ray set-up (rt_pkg)
+      eq = rt_pkg::fp_eq(a_i, b_i);
+      lt = rt_pkg::fp_lt(a_i, b_i);
 
       lt_o        <= lt;
       le_o        <= lt | eq;

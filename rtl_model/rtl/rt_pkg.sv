@@ -103,9 +103,9 @@ package rt_pkg;
     lzc64 = {1'b0, z} + {6'd0, z[0] && !v4[62]};
   endfunction
 
-  // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model (and
-  // rt_fp_cmp): denormals read as zero, -0 == +0, a NaN operand unordered
-  // (both false). Combinational, for the traversal slots and the ray set-up.
+  // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model:
+  // denormals read as zero, -0 == +0, a NaN operand unordered (both false).
+  // Combinational, for the traversal slots, the ray set-up and rt_fp_cmp.
   function automatic logic fp_lt(input logic [31:0] a_in, input logic [31:0] b_in);
     logic [31:0] a, b;
     logic        mag_lt;
