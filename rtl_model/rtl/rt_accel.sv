@@ -149,7 +149,7 @@ module rt_accel #(
   localparam logic [1:0] EntFree = 2'd0, EntPending = 2'd1, EntReady = 2'd2;
   logic [1:0]   ent_state_q [FetchDepth];
   logic [31:0]  ent_id_q    [FetchDepth];
-  logic [255:0] ent_ray_q   [FetchDepth];
+  logic [256*FetchDepth-1:0] ent_ray_q;   // entry e at bits 256 e
   logic [31:0]  ent_addr_q  [FetchDepth];
   logic [EntW-1:0] free_ent, ready_ent;
   logic         have_free, have_ready;
@@ -173,7 +173,7 @@ module rt_accel #(
   assign fetch_req   = busy_q && fetch_idx_q < ray_count_q && have_free;
   assign c_ray_valid = have_ready;
   assign c_ray_id    = ent_id_q[ready_ent];
-  assign c_ray       = ent_ray_q[ready_ent];
+  assign c_ray       = ent_ray_q[256*ready_ent +: 256];
 
   // ---- launch engine: hit writes ----
   logic         res_buf_q;
@@ -310,7 +310,7 @@ module rt_accel #(
         fetch_idx_q           <= fetch_idx_q + 32'd1;
       end
       if (rsp_fetch) begin
-        ent_ray_q[mem_rsp_tag_i[EntW-1:0]] <= mem_rsp_data_i[255:0];
+        ent_ray_q[256*mem_rsp_tag_i[EntW-1:0] +: 256] <= mem_rsp_data_i[255:0];
         ent_state_q[mem_rsp_tag_i[EntW-1:0]] <= mem_rsp_err_i ? EntFree : EntReady;
       end
       if (c_ray_valid && c_ray_ready) ent_state_q[ready_ent] <= EntFree;

@@ -145,9 +145,6 @@ module rt_trav_slot #(
   function automatic logic [MaxDepth-1:0] keep_last(input logic [5:0] l);
     keep_last = ~({MaxDepth{1'b1}} << (32'(l) + 1));
   endfunction
-  function automatic logic [2*MaxDepth-1:0] keep_pos(input logic [5:0] l);
-    keep_pos = ~({(2*MaxDepth){1'b1}} << (2 * (32'(l) + 1)));
-  endfunction
 
   // ---- state ----
   state_e       state_q;
@@ -166,7 +163,7 @@ module rt_trav_slot #(
   logic [6:0]   level_q;          // its level (trail and parent schemes)
   logic         up_q;             // parent scheme: this fetch climbs back up
   logic [31:0]  from_q;           // parent scheme: the child climbed from
-  logic [191:0] node_box_q [4];   // the held node: boxes {hi, lo},
+  logic [767:0] node_box_q;       // the held node: box k {hi, lo} at 192 k,
   logic [31:0]  node_ref_q [4];   // child references
   logic [31:0]  node_parent_q;    // and parent
   logic [2:0]   cnt_q;
@@ -176,9 +173,10 @@ module rt_trav_slot #(
   logic [2:0]   box_k_q, box_rcv_q;
   logic [2:0]   next_q;           // parent scheme: next position to look at
   logic signed [7:0] pop_level_q; // trail schemes: levels below are finished
-  // trail: position (2 bits) and last flag per level, packed so that a
-  // whole trail is cleared in one step
-  logic [2*MaxDepth-1:0] tpos_q;
+  // trail: position (2 bits: tpos1_q, tpos0_q) and last flag per level,
+  // one bit per level in each vector, so that a whole trail is cleared in
+  // one step and no vector is wider than 64 bits
+  logic [MaxDepth-1:0] tpos1_q, tpos0_q;
   logic [MaxDepth-1:0] tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
@@ -262,7 +260,7 @@ module rt_trav_slot #(
   logic [2:0] dec_start, dec_q, dec_lastp, scan_p;
   logic       dec_found, scan_found;
   always_comb begin
-    dec_start  = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos_q[2*level_q[5:0] +: 2]};
+    dec_start  = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
     dec_found  = 1'b0;
     dec_q      = '0;
     dec_lastp  = '0;
@@ -370,8 +368,8 @@ module rt_trav_slot #(
 
   assign box_req_o = (state_q == SBoxIssue);
   assign box_k_o   = box_k_q[1:0];
-  assign box_lo_o  = node_box_q[box_k_q[1:0]][95:0];
-  assign box_hi_o  = node_box_q[box_k_q[1:0]][191:96];
+  assign box_lo_o  = node_box_q[192*box_k_q[1:0] +: 96];
+  assign box_hi_o  = node_box_q[192*box_k_q[1:0] + 96 +: 96];
   assign tri_req_o  = (state_q == STriIssue);
   assign tri_vert_o = tri_vert_q;
   assign tri_prim_o = tri_prim_q;
@@ -452,7 +450,8 @@ module rt_trav_slot #(
           depth_q     <= '0;
           sp_q        <= '0;
           tlast_q     <= '0;
-          tpos_q      <= '0;
+          tpos1_q     <= '0;
+          tpos0_q     <= '0;
           scheme_q    <= cfg_scheme_i;
           arity4_q    <= cfg_arity4_i;
           state_q     <= SInit;
@@ -551,9 +550,9 @@ module rt_trav_slot #(
           end else begin
             c_nodes_q <= c_nodes_q + 32'd1;
             for (int k = 0; k < 4; k++) begin
-              node_box_q[k] <= mem_data_i[192*k +: 192];
               node_ref_q[k] <= dec_ref[32*k +: 32];
             end
+            node_box_q    <= mem_data_i[767:0];
             node_parent_q <= dec_parent;
             cnt_q     <= dec_cnt;
             sord_q    <= dec_sord;
@@ -595,10 +594,12 @@ module rt_trav_slot #(
           end else begin
             if (trail_scheme) begin
               if (dec_q != dec_start) begin
-                tpos_q  <= tpos_q & keep_pos(level_q[5:0]);
+                tpos1_q <= tpos1_q & keep_last(level_q[5:0]);
+                tpos0_q <= tpos0_q & keep_last(level_q[5:0]);
                 tlast_q <= tlast_q & keep_last(level_q[5:0]);
               end
-              tpos_q[2*level_q[5:0] +: 2] <= dec_q[1:0];
+              tpos1_q[level_q[5:0]] <= dec_q[1];
+              tpos0_q[level_q[5:0]] <= dec_q[0];
               tlast_q[level_q[5:0]]       <= (dec_lastp == dec_q);
             end
             q_q      <= dec_q;
@@ -695,9 +696,11 @@ module rt_trav_slot #(
             top_q   <= top_m1;
             used_q  <= used_q - 1'b1;
             c_pop_q <= c_pop_q + ShortEntryBytes;
-            tpos_q  <= tpos_q & keep_pos(el);
+            tpos1_q <= tpos1_q & keep_last(el);
+            tpos0_q <= tpos0_q & keep_last(el);
             tlast_q <= tlast_q & keep_last(el);
-            tpos_q[2*el +: 2] <= stk_pos_q[top_m1];
+            tpos1_q[el] <= stk_pos_q[top_m1][1];
+            tpos0_q[el] <= stk_pos_q[top_m1][0];
             tlast_q[el]       <= stk_last_q[top_m1];
             pop_level_q <= 8'(el);
             if (f_le(stk_tnear_q[top_m1], tmax_s_q)) begin
@@ -709,9 +712,12 @@ module rt_trav_slot #(
           end else if (!tr_found) begin
             state_q <= SDone;
           end else begin
-            tpos_q  <= tpos_q & keep_pos(tr_level);
+            tpos1_q <= tpos1_q & keep_last(tr_level);
+            tpos0_q <= tpos0_q & keep_last(tr_level);
             tlast_q <= tlast_q & keep_last(tr_level);
-            tpos_q[2*tr_level +: 2] <= tpos_q[2*tr_level +: 2] + 2'd1;
+            // the position at tr_level moves on by one
+            tpos1_q[tr_level] <= tpos1_q[tr_level] ^ tpos0_q[tr_level];
+            tpos0_q[tr_level] <= !tpos0_q[tr_level];
             tlast_q[tr_level]       <= 1'b0;
             c_restarts_q <= c_restarts_q + 32'd1;
             idx_q   <= '0;
