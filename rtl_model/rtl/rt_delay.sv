@@ -7,9 +7,16 @@
 // rather than an element of an unpacked array, which a simulator updates
 // directly instead of through a per-element update flag. A short line (at
 // most 128 bits in all) is one shift register that moves every cycle.
+// Ring = 1 (for lines of three stages or more) makes the line a ring of
+// Depth entries instead, with a pointer that advances every cycle: the entry
+// under the pointer is read (it was written Depth cycles ago) and, for a
+// valid operation, rewritten in the same cycle. A cycle then costs one read
+// and at most one write at any depth, and no stage needs a clock of its own
+// (a latency-matching register file; its read multiplexer costs area).
 module rt_delay #(
   parameter int unsigned Width = 32,
-  parameter int unsigned Depth = 1
+  parameter int unsigned Depth = 1,
+  parameter bit          Ring  = 1'b0
 ) (
   input  logic             clk_i,
   input  logic             valid_i,
@@ -22,6 +29,17 @@ module rt_delay #(
     logic unused_valid;
     /* verilator lint_on UNUSEDSIGNAL */
     assign unused_valid = valid_i;
+  end else if (Ring && Depth >= 3) begin : g_ring
+    localparam int unsigned PtrW = $clog2(Depth);
+    // The pointer needs no reset: any value is back in range after the first
+    // clock edge, and reset lasts longer than that.
+    logic [PtrW-1:0]  ptr_q;
+    logic [Width-1:0] ring_q [Depth];
+    always_ff @(posedge clk_i) begin
+      ptr_q <= (ptr_q >= PtrW'(Depth - 1)) ? '0 : ptr_q + 1'b1;
+      if (valid_i) ring_q[ptr_q] <= d_i;
+    end
+    assign q_o = ring_q[ptr_q];
   end else if (Width * Depth <= 128) begin : g_packed
     // a short line: one shift register, a single operation per cycle
     /* verilator lint_off UNUSEDSIGNAL */

@@ -283,7 +283,7 @@ module rt_trav_core #(
     .u_o     (tri_u_o),
     .v_o     (tri_v_o)
   );
-  rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency)) u_tri_tag (
+  rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency), .Ring (1'b1)) u_tri_tag (
     .clk_i (clk_i), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
   );
 

@@ -282,7 +282,8 @@ module rt_tri_unit (
   );
 
   logic [31:0] tmin_d, tmax_d;
-  rt_delay #(.Width (64), .Depth (TRange)) u_dly_range (
+  // a ring: one read and at most one write a cycle at this depth
+  rt_delay #(.Width (64), .Depth (TRange), .Ring (1'b1)) u_dly_range (
     .clk_i (clk_i), .valid_i (valid_i), .d_i ({tmin_i, tmax_i}), .q_o ({tmin_d, tmax_d})
   );
 
