@@ -14,16 +14,26 @@ module rt_rr_arb #(
 );
   logic [IdxW-1:0] ptr_q;
 
+  // Rotate the requests so that the pointer's requester is bit 0, find the
+  // lowest requester of the rotated vector by halving (log2 N steps of
+  // selects, no loop over the requesters), and rotate its index back.
+  localparam int unsigned P = 1 << IdxW;   // N rounded up to a power of two
+  logic [P-1:0]    rot;
+  logic [IdxW-1:0] first;
   always_comb begin
-    valid_o = |req_i;
-    idx_o   = '0;
-    // Scan from the farthest requester back to the pointer: the last match
-    // is the nearest one at or after the pointer.
-    for (int unsigned i = N; i > 0; i--) begin
-      logic [IdxW-1:0] j;
-      j = IdxW'((32'(ptr_q) + i - 1) % N);
-      if (req_i[j]) idx_o = IdxW'(j);
+    logic [P-1:0] v;
+    rot   = P'(N'({req_i, req_i} >> ptr_q));
+    v     = rot;
+    first = '0;
+    for (int unsigned b = IdxW; b > 0; b--) begin
+      // no requester in the lower half of what is left: look at the upper
+      first[b-1] = (v & ((P'(1) << (1 << (b - 1))) - P'(1))) == '0;
+      v          = first[b-1] ? v >> (1 << (b - 1)) : v;
     end
+    valid_o = |req_i;
+    // (index 0 while nothing is requested)
+    idx_o   = !valid_o ? '0 : (32'(ptr_q) + 32'(first) >= N) ? IdxW'(32'(ptr_q) + 32'(first) - N)
+                                                               : ptr_q + first;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
