@@ -31,7 +31,8 @@ VERILATOR := verilator
 # The C++ of a Verilated model is compiled by Verilator's generated makefile,
 # whose OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame
 # about 1.25 times as fast, -O3 another 1.04 times (docs/benchmarks.md).
-# One word (no spaces).
+# The unit testbenches pass it through -MAKEFLAGS, so keep it one word for
+# them; the accelerator library (rtsim, the platform test) takes any flags.
 ACCEL_OPT ?= -O3
 VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
