@@ -115,12 +115,13 @@ void Accelerator::tick()
             std::memcpy(mem_.bytes.data() + p.addr, p.wdata, p.size > 32 ? 32 : p.size);
         // A read's bytes, little-endian words (byte b at bits 8 * (b % 4) of
         // word b / 4), zero beyond its size; a write's response carries none.
-        uint32_t words = ok && !p.we ? p.size / 4 : 0;
+        bool read = ok && !p.we;
+        uint32_t words = read ? p.size / 4 : 0;
         const uint8_t *src = mem_.bytes.data() + p.addr;
         for (uint32_t w = 0; w < words; w++)
             m.mem_rsp_data_i[w] = rt_le32(src + 4 * w);
         uint32_t tail = 0;
-        for (uint32_t b = 4 * words; ok && !p.we && b < p.size; b++)
+        for (uint32_t b = 4 * words; read && b < p.size; b++)
             tail |= (uint32_t)src[b] << (8 * (b % 4));
         for (uint32_t w = words; w < 32; w++)
             m.mem_rsp_data_i[w] = w == words ? tail : 0;
