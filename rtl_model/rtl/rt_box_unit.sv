@@ -14,6 +14,10 @@
 // The growth g keeps the entry distance below the t the triangle unit returns
 // for any triangle inside the box, whose error scales with the vertices'
 // offsets from the origin rather than with t (docs/datapath.md).
+// The unit is busy in most cycles (util.box_unit about 0.7 on the Cornell
+// box), so its operators run without enable flops (Gate = 0) and its long
+// delay lines are shift registers (Shift = 1): every stage moves in every
+// cycle and valid_o marks the cycles that carry a test.
 module rt_box_unit (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -43,13 +47,13 @@ module rt_box_unit (
   logic [31:0]       tslab [6];
   logic [95:0]       inv_dir_d;
 
-  rt_delay #(.Width (96), .Depth (LAdd + TGrow)) u_dly_inv (
+  rt_delay #(.Width (96), .Depth (LAdd + TGrow), .Shift (1'b1)) u_dly_inv (
     .clk_i (clk_i), .valid_i (valid_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
   );
 
   for (genvar k = 0; k < 6; k++) begin : g_diff
     // k = 0..2: lo planes of axes 0..2; k = 3..5: hi planes
-    rt_fp_add u_sub (
+    rt_fp_add #(.Gate (1'b0)) u_sub (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (valid_i),
@@ -59,7 +63,7 @@ module rt_box_unit (
       .valid_o  (sub_valid[k]),
       .result_o (diff[k])
     );
-    rt_delay #(.Width (32), .Depth (TGrow - LAdd)) u_dly_diff (
+    rt_delay #(.Width (32), .Depth (TGrow - LAdd), .Shift (1'b1)) u_dly_diff (
       .clk_i (clk_i), .valid_i (sub_valid[k]), .d_i (diff[k]), .q_o (diff_d[k])
     );
   end
@@ -70,14 +74,14 @@ module rt_box_unit (
   logic [2:0]  ext_valid;
   logic        ext01_valid, ext_max_valid, grow_ok;
   for (genvar a = 0; a < 3; a++) begin : g_ext
-    rt_fp_cmp u_ext (
+    rt_fp_cmp #(.Gate (1'b0)) u_ext (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sub_valid[a]),
       .a_i ({1'b0, diff[a][30:0]}), .b_i ({1'b0, diff[a+3][30:0]}),
       .valid_o (ext_valid[a]), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
       .min_o (), .max_o (ext[a])
     );
   end
-  rt_fp_cmp u_ext01 (
+  rt_fp_cmp #(.Gate (1'b0)) u_ext01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext_valid[0]),
     .a_i (ext[0]), .b_i (ext[1]),
     .valid_o (ext01_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
@@ -86,13 +90,13 @@ module rt_box_unit (
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_ext2 (
     .clk_i (clk_i), .valid_i (ext_valid[2]), .d_i (ext[2]), .q_o (ext2_d)
   );
-  rt_fp_cmp u_ext_max (
+  rt_fp_cmp #(.Gate (1'b0)) u_ext_max (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext01_valid),
     .a_i (ext01), .b_i (ext2_d),
     .valid_o (ext_max_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (ext_max)
   );
-  rt_fp_mul u_grow (
+  rt_fp_mul #(.Gate (1'b0)) u_grow (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext_max_valid),
     .a_i (ext_max), .b_i (rt_pkg::BoxGrow),
     .valid_o (grow_ok), .result_o (grow)
@@ -100,7 +104,7 @@ module rt_box_unit (
 
   // ---- slab distances of the grown box ----
   for (genvar k = 0; k < 6; k++) begin : g_slab
-    rt_fp_add u_grow_add (
+    rt_fp_add #(.Gate (1'b0)) u_grow_add (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (grow_ok),
@@ -110,7 +114,7 @@ module rt_box_unit (
       .valid_o  (grow_valid[k]),
       .result_o (grown[k])
     );
-    rt_fp_mul u_mul (
+    rt_fp_mul #(.Gate (1'b0)) u_mul (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (grow_valid[k]),
@@ -135,7 +139,7 @@ module rt_box_unit (
   logic [31:0]      axis_far [3];
 
   for (genvar a = 0; a < 3; a++) begin : g_axis
-    rt_fp_cmp u_cmp (
+    rt_fp_cmp #(.Gate (1'b0)) u_cmp (
       .clk_i       (clk_i),
       .rst_ni      (rst_ni),
       .valid_i     (mul_valid[a]),
@@ -159,54 +163,54 @@ module rt_box_unit (
   logic [31:0] near01, near2m, far01, tnear, far_box, far_clip, tfar, tnear_d, tfar_d;
   logic        red1_valid, red2_valid, red3_valid, robust_valid;
 
-  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + LCmp)) u_dly_tmin (
+  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + LCmp), .Shift (1'b1)) u_dly_tmin (
     .clk_i (clk_i), .valid_i (valid_i), .d_i (tmin_i), .q_o (tmin_d)
   );
-  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + 3 * LCmp)) u_dly_tmax (
+  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + 3 * LCmp), .Shift (1'b1)) u_dly_tmax (
     .clk_i (clk_i), .valid_i (valid_i), .d_i (tmax_i), .q_o (tmax_d)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_far2 (
     .clk_i (clk_i), .valid_i (axis_valid[2]), .d_i (axis_far[2]), .q_o (far2_d)
   );
 
-  rt_fp_cmp u_near01 (
+  rt_fp_cmp #(.Gate (1'b0)) u_near01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[0]),
     .a_i (axis_near[0]), .b_i (axis_near[1]),
     .valid_o (red1_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near01)
   );
-  rt_fp_cmp u_near2m (
+  rt_fp_cmp #(.Gate (1'b0)) u_near2m (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[2]),
     .a_i (axis_near[2]), .b_i (tmin_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near2m)
   );
-  rt_fp_cmp u_far01 (
+  rt_fp_cmp #(.Gate (1'b0)) u_far01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[1]),
     .a_i (axis_far[0]), .b_i (axis_far[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far01), .max_o ()
   );
-  rt_fp_cmp u_tnear (
+  rt_fp_cmp #(.Gate (1'b0)) u_tnear (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
     .a_i (near01), .b_i (near2m),
     .valid_o (red2_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (tnear)
   );
-  rt_fp_cmp u_far_box (
+  rt_fp_cmp #(.Gate (1'b0)) u_far_box (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
     .a_i (far01), .b_i (far2_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_box), .max_o ()
   );
-  rt_fp_cmp u_far_clip (
+  rt_fp_cmp #(.Gate (1'b0)) u_far_clip (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red2_valid),
     .a_i (far_box), .b_i (tmax_d),
     .valid_o (red3_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_clip), .max_o ()
   );
   // Widen the exit distance so rounding cannot lose a box the ray touches.
-  rt_fp_mul u_robust (
+  rt_fp_mul #(.Gate (1'b0)) u_robust (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red3_valid),
     .a_i (far_clip), .b_i (rt_pkg::BoxRobustScale),
     .valid_o (robust_valid), .result_o (tfar)
@@ -214,7 +218,7 @@ module rt_box_unit (
   rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
     .clk_i (clk_i), .valid_i (red2_valid), .d_i (tnear), .q_o (tnear_d)
   );
-  rt_fp_cmp u_hit (
+  rt_fp_cmp #(.Gate (1'b0)) u_hit (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (robust_valid),
     .a_i (tnear_d), .b_i (tfar),
     .valid_o (valid_o), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),

@@ -1,6 +1,9 @@
 // rt_fp_add: binary32 a + b (sub_i = 0) or a - b (sub_i = 1).
-// Latency rt_pkg::FpAddLatency (3) cycles, one operation per cycle.
-module rt_fp_add (
+// Latency rt_pkg::FpAddLatency (3) cycles, one operation per cycle. Gate:
+// enable flops (rt_fp_addcore).
+module rt_fp_add #(
+  parameter bit Gate = 1'b1
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
   input  logic        valid_i,
@@ -13,7 +16,8 @@ module rt_fp_add (
   // Operands unpacked: class (denormals read as zero), sign, biased
   // exponent, significand with the hidden one.
   rt_fp_addcore #(
-    .SigW (24)
+    .SigW (24),
+    .Gate (Gate)
   ) u_core (
     .clk_i    (clk_i),
     .rst_ni   (rst_ni),

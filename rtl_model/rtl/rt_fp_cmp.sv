@@ -4,7 +4,9 @@
 // minimumNumber/maximumNumber: a NaN operand (quiet or signalling) is
 // ignored, two NaNs give the canonical NaN, and -0 orders below +0; their
 // result is the DAZ-flushed operand.
-module rt_fp_cmp (
+module rt_fp_cmp #(
+  parameter bit Gate = 1'b1
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
   input  logic        valid_i,
@@ -26,9 +28,10 @@ module rt_fp_cmp (
     end
   end
 
-  // Computed only for a valid operation (enable flops).
+  // Computed only for a valid operation (enable flops), or with Gate = 0 in
+  // every cycle (as rt_fp_addcore's Gate).
   always_ff @(posedge clk_i) begin
-    if (valid_i) begin
+    if (valid_i || !Gate) begin
       logic        a_nan, b_nan;
       logic [31:0] a_flush, b_flush;
       logic        a_below;   // total order on flushed values, -0 below +0

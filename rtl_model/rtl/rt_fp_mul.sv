@@ -1,8 +1,11 @@
 // rt_fp_mul: binary32 a * b. Latency rt_pkg::FpMulLatency (2) cycles, one
 // operation per cycle: stage 1 multiplies the significands exactly, stage 2
 // normalises and rounds. Each stage computes only for a valid operation
-// (enable flops; the result holds otherwise).
-module rt_fp_mul (
+// (enable flops; the result holds otherwise), or with Gate = 0 in every
+// cycle (as rt_fp_addcore's Gate).
+module rt_fp_mul #(
+  parameter bit Gate = 1'b1
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
   input  logic        valid_i,
@@ -28,7 +31,7 @@ module rt_fp_mul (
 
   // ---- stage 1 ----
   always_ff @(posedge clk_i) begin
-    if (valid_i) begin
+    if (valid_i || !Gate) begin
       logic sign;
       rt_pkg::fp_class_e cls;
       sign = a_i[31] ^ b_i[31];
@@ -50,7 +53,7 @@ module rt_fp_mul (
 
   // ---- stage 2 ----
   always_ff @(posedge clk_i) begin
-    if (valid_q1) begin
+    if (valid_q1 || !Gate) begin
       logic [47:0] prod_norm;
       logic signed [rt_pkg::ExpW-1:0] exp_norm;
       prod_norm = prod_q1[47] ? prod_q1 : {prod_q1[46:0], 1'b0};
