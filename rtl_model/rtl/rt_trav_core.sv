@@ -92,7 +92,8 @@ module rt_trav_core #(
 
   // ---- per-slot signals ----
   logic [R-1:0]  s_idle, s_start, s_mem_req, s_mem_gnt, s_mem_we, s_mem_rsp;
-  logic [R-1:0]  s_box_req, s_box_gnt, s_box_rsp, s_tri_req, s_tri_gnt, s_tri_rsp;
+  logic [R-1:0]  s_box_req, s_tri_req, s_tri_gnt, s_tri_rsp;
+  logic [R-1:0]  bx_issued_q, bx_done_q;   // box phase, see below
   logic [R-1:0]  s_done, s_ack, s_stall, s_clk_en;
   logic [1:0]    s_mem_kind [R];
   logic [31:0]   s_mem_index [R];
@@ -103,9 +104,8 @@ module rt_trav_core #(
   logic [31:0]   s_tmax [R];
   logic [5:0]    s_k [R];
   logic [95:0]   s_shear [R];
-  logic [1:0]    s_box_k [R];
-  logic [95:0]   s_box_lo [R];
-  logic [95:0]   s_box_hi [R];
+  logic [2:0]    s_box_cnt [R];
+  logic [767:0]  s_box_node [R];
   logic [287:0]  s_tri_vert [R];
   logic [31:0]   s_tri_prim [R];
   logic [31:0]   s_res_id [R];
@@ -182,7 +182,7 @@ module rt_trav_core #(
     .advance_i (mem_req_ready_i), .valid_o (mem_valid), .idx_o (mem_idx)
   );
   rt_rr_arb #(.N (R)) u_box_arb (
-    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_box_req),
+    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_box_req & ~bx_issued_q),
     .advance_i (1'b1), .valid_o (box_valid), .idx_o (box_idx)
   );
   rt_rr_arb #(.N (R)) u_tri_arb (
@@ -196,11 +196,9 @@ module rt_trav_core #(
 
   always_comb begin
     s_mem_gnt = '0;
-    s_box_gnt = '0;
     s_tri_gnt = '0;
     s_ack     = '0;
     if (mem_valid && mem_req_ready_i) s_mem_gnt[mem_idx] = 1'b1;
-    if (box_valid) s_box_gnt[box_idx] = 1'b1;
     if (tri_valid) s_tri_gnt[tri_idx] = 1'b1;
     if (res_valid && res_ready_i) s_ack[res_idx] = 1'b1;
   end
@@ -236,11 +234,80 @@ module rt_trav_core #(
 
   always_comb begin
     s_mem_rsp = '0;
-    s_box_rsp = '0;
     s_tri_rsp = '0;
     if (mem_rsp_valid_i) s_mem_rsp[mem_rsp_tag_i] = 1'b1;
-    if (box_valid_o) s_box_rsp[box_tag_d[TagW+1:2]] = 1'b1;
     if (tri_valid_o) s_tri_rsp[tri_tag_d[TagW+31:32]] = 1'b1;
+  end
+
+  // ---- box phase ----
+  // A slot in SBox holds a decoded node of s_box_cnt boxes. The core issues
+  // them in order (bx_k_q: the next box; bx_issued_q: all issued), keeps the
+  // results (bx_hit_q, bx_tnear_q) and counts them (bx_rcv_q); in the cycle
+  // after the last, bx_done_q wakes the slot, which then reads the results
+  // until it holds its next node. The slot sleeps through the whole phase,
+  // as it would in hardware that lets the unit's front end walk the node.
+  logic [1:0]   bx_k_q [R];
+  logic [1:0]   bx_rcv_q [R];
+  logic [3:0]   bx_hit_q [R];
+  logic [127:0] bx_tnear_q [R];
+  logic [1:0]   box_k, rsp_k;
+  logic [TagW-1:0] rsp_slot, bx_done_idx_q;
+  assign box_k    = bx_k_q[box_idx];
+  // box k {hi, lo} of the granted slot's node
+  logic [191:0] box_pair;
+  always_comb begin
+    unique case (box_k)
+      2'd0:    box_pair = s_box_node[box_idx][191:0];
+      2'd1:    box_pair = s_box_node[box_idx][383:192];
+      2'd2:    box_pair = s_box_node[box_idx][575:384];
+      default: box_pair = s_box_node[box_idx][767:576];
+    endcase
+  end
+  assign rsp_k    = box_tag_d[1:0];
+  assign rsp_slot = box_tag_d[TagW+1:2];
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      bx_issued_q <= '0;
+      bx_done_q   <= '0;
+      bx_done_idx_q <= '0;
+      for (int i = 0; i < R; i++) begin
+        bx_k_q[i]   <= '0;
+        bx_rcv_q[i] <= '0;
+      end
+    end else begin
+      bx_done_q   <= '0;
+      bx_issued_q <= bx_issued_q & ~bx_done_q;
+      if (box_valid) begin
+        if (3'(box_k) + 3'd1 == s_box_cnt[box_idx]) begin
+          bx_k_q[box_idx] <= '0;
+          bx_issued_q[box_idx] <= 1'b1;
+        end else begin
+          bx_k_q[box_idx] <= box_k + 2'd1;
+        end
+      end
+      if (box_valid_o) begin
+        if (3'(bx_rcv_q[rsp_slot]) + 3'd1 == s_box_cnt[rsp_slot]) begin
+          bx_rcv_q[rsp_slot] <= '0;
+          bx_done_q[rsp_slot] <= 1'b1;
+          bx_done_idx_q <= rsp_slot;
+        end else begin
+          bx_rcv_q[rsp_slot] <= bx_rcv_q[rsp_slot] + 2'd1;
+        end
+      end
+    end
+  end
+  // The results of the slot being woken, on one bus to every slot.
+  logic [3:0]   bx_res_hit;
+  logic [127:0] bx_res_tnear;
+  assign bx_res_hit   = bx_hit_q[bx_done_idx_q];
+  assign bx_res_tnear = bx_tnear_q[bx_done_idx_q];
+  // The results (no reset: a slot reads them only after its node's phase).
+  always_ff @(posedge clk_i) begin
+    if (box_valid && box_k == 2'd0) bx_hit_q[box_idx] <= '0;
+    if (box_valid_o) begin
+      bx_hit_q[rsp_slot][rsp_k] <= box_hit_o;
+      bx_tnear_q[rsp_slot][32*rsp_k +: 32] <= box_tnear_o;
+    end
   end
 
   // ---- shared units ----
@@ -252,15 +319,15 @@ module rt_trav_core #(
     .inv_dir_i (s_inv[box_idx]),
     .tmin_i    (s_tmin[box_idx]),
     .tmax_i    (s_tmax[box_idx]),
-    .lo_i      (s_box_lo[box_idx]),
-    .hi_i      (s_box_hi[box_idx]),
+    .lo_i      (box_pair[95:0]),
+    .hi_i      (box_pair[191:96]),
     .valid_o   (box_valid_o),
     .hit_o     (box_hit_o),
     .tnear_o   (box_tnear_o),
     .tfar_o    ()
   );
   rt_delay #(.Width (TagW + 2), .Depth (rt_pkg::BoxLatency)) u_box_tag (
-    .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, s_box_k[box_idx]}), .q_o (box_tag_d)
+    .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, box_k}), .q_o (box_tag_d)
   );
 
   rt_tri_unit u_tri (
@@ -288,7 +355,7 @@ module rt_trav_core #(
   );
 
   // ---- slots ----
-  assign s_clk_en = ~s_stall | s_start | s_mem_gnt | s_mem_rsp | s_box_gnt | s_box_rsp |
+  assign s_clk_en = ~s_stall | s_start | s_mem_gnt | s_mem_rsp | bx_done_q |
                     s_tri_gnt | s_tri_rsp | s_ack;
   for (genvar s = 0; s < R; s++) begin : g_slot
     logic slot_clk;
@@ -335,14 +402,11 @@ module rt_trav_core #(
       .mem_err_i            (mem_rsp_err_i),
       .mem_data_i           (mem_rsp_data_i),
       .box_req_o            (s_box_req[s]),
-      .box_gnt_i            (s_box_gnt[s]),
-      .box_k_o              (s_box_k[s]),
-      .box_lo_o             (s_box_lo[s]),
-      .box_hi_o             (s_box_hi[s]),
-      .box_rsp_i            (s_box_rsp[s]),
-      .box_rsp_k_i          (box_tag_d[1:0]),
-      .box_rsp_hit_i        (box_hit_o),
-      .box_rsp_tnear_i      (box_tnear_o),
+      .box_cnt_o            (s_box_cnt[s]),
+      .box_node_o           (s_box_node[s]),
+      .box_done_i           (bx_done_q[s]),
+      .box_hit_i            (bx_res_hit),
+      .box_tnear_i          (bx_res_tnear),
       .tri_req_o            (s_tri_req[s]),
       .tri_gnt_i            (s_tri_gnt[s]),
       .tri_vert_o           (s_tri_vert[s]),

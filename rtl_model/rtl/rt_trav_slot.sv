@@ -63,16 +63,17 @@ module rt_trav_slot #(
   input  logic          mem_err_i,
   input  logic [1023:0] mem_data_i,
 
-  // box unit
+  // box unit: the core issues the held node's boxes and collects their
+  // results while the slot waits in SBox (stalled), and raises box_done_i
+  // in the cycle after the last result; box_hit_i / box_tnear_i are the
+  // results of box k at bit k / 32 k, held by the core until the slot's
+  // next node
   output logic          box_req_o,
-  input  logic          box_gnt_i,
-  output logic [1:0]    box_k_o,
-  output logic [95:0]   box_lo_o,
-  output logic [95:0]   box_hi_o,
-  input  logic          box_rsp_i,
-  input  logic [1:0]    box_rsp_k_i,
-  input  logic          box_rsp_hit_i,
-  input  logic [31:0]   box_rsp_tnear_i,
+  output logic [2:0]    box_cnt_o,
+  output logic [767:0]  box_node_o,      // box k {hi, lo} at 192 k
+  input  logic          box_done_i,
+  input  logic [3:0]    box_hit_i,
+  input  logic [127:0]  box_tnear_i,
 
   // triangle unit
   output logic          tri_req_o,
@@ -122,7 +123,7 @@ module rt_trav_slot #(
   localparam logic [3:0] StVisits    = 4'd8;
 
   typedef enum logic [4:0] {
-    SIdle, SInit, SCheck, SNodeReq, SNodeWait, SBoxIssue, SBoxWait, SDecide,
+    SIdle, SInit, SCheck, SNodeReq, SNodeWait, SBox, SDecide,
     SPush, SSpillReq, SSpillWait, SChild, SPop, SFillReq, SFillWait, SLeaf,
     STriReq, STriWait, STriIssue, STriDrain, SLeafEnd, STmax, SPbScan, SPbUp,
     SPbUpFind, SDrain, SDone
@@ -168,9 +169,10 @@ module rt_trav_slot #(
   logic [31:0]  node_parent_q;    // and parent
   logic [2:0]   cnt_q;
   logic [7:0]   sord_q;           // sign order, slot of position j at 2j
+  // the held node's box results, copied from the core when the slot wakes
+  // (so that the slot's logic reads only its own registers)
   logic [3:0]   hit_q;
   logic [31:0]  tnear_q [4];
-  logic [2:0]   box_k_q, box_rcv_q;
   logic [2:0]   next_q;           // parent scheme: next position to look at
   logic signed [7:0] pop_level_q; // trail schemes: levels below are finished
   // trail: position (2 bits: tpos1_q, tpos0_q) and last flag per level,
@@ -356,20 +358,18 @@ module rt_trav_slot #(
   // The states that wait for an event, and for nothing else.
   always_comb begin
     unique case (state_q)
-      SIdle, SNodeWait, STriWait, SSpillWait, SFillWait, SBoxIssue, STriIssue, SDone:
+      SIdle, SNodeWait, STriWait, SSpillWait, SFillWait, SBox, STriIssue, SDone:
         stall_o = 1'b1;
       SNodeReq, STriReq, SSpillReq, SFillReq: stall_o = mem_req_o;   // waiting for a grant
-      SBoxWait:  stall_o = (box_rcv_q != cnt_q);
       STriDrain: stall_o = (lf_rcv_q != lf_cnt_q);
       SDrain:    stall_o = (tri_inflight_q != '0);
       default:   stall_o = 1'b0;
     endcase
   end
 
-  assign box_req_o = (state_q == SBoxIssue);
-  assign box_k_o   = box_k_q[1:0];
-  assign box_lo_o  = node_box_q[192*box_k_q[1:0] +: 96];
-  assign box_hi_o  = node_box_q[192*box_k_q[1:0] + 96 +: 96];
+  assign box_req_o  = (state_q == SBox);
+  assign box_cnt_o  = cnt_q;
+  assign box_node_o = node_box_q;
   assign tri_req_o  = (state_q == STriIssue);
   assign tri_vert_o = tri_vert_q;
   assign tri_prim_o = tri_prim_q;
@@ -402,14 +402,8 @@ module rt_trav_slot #(
       state_q <= SIdle;
       status_q <= StOk;
       tri_inflight_q <= '0;
-      box_rcv_q <= '0;
       lf_rcv_q <= '0;
     end else begin
-      // results of the shared units arrive whatever the state
-      if (box_rsp_i) begin
-        hit_q[box_rsp_k_i]   <= box_rsp_hit_i;
-        tnear_q[box_rsp_k_i] <= box_rsp_tnear_i;
-      end
       // a triangle result that beats the leaf's best so far
       if (tri_rsp_i && tri_rsp_hit_i &&
           (rt_pkg::fp_lt(tri_rsp_t_i, lf_t_q) ||
@@ -421,7 +415,6 @@ module rt_trav_slot #(
         lf_v_q     <= tri_rsp_v_i;
       end
       tri_inflight_q <= tri_inflight_q + {4'b0, tri_req_o && tri_gnt_i} - {4'b0, tri_rsp_i};
-      box_rcv_q      <= box_rcv_q + {2'b0, box_rsp_i};
       lf_rcv_q       <= lf_rcv_q + {4'b0, tri_rsp_i};
 
       unique case (state_q)
@@ -556,25 +549,19 @@ module rt_trav_slot #(
             node_parent_q <= dec_parent;
             cnt_q     <= dec_cnt;
             sord_q    <= dec_sord;
-            hit_q     <= '0;
-            box_k_q   <= '0;
-            box_rcv_q <= '0;
             if (dec_err != StOk) begin
               status_q <= dec_err;
               state_q  <= SDrain;
             end else begin
-              state_q <= SBoxIssue;
+              state_q <= SBox;
             end
           end
         end
 
-        SBoxIssue: if (box_gnt_i) begin
-          c_box_q <= c_box_q + 32'd1;
-          box_k_q <= box_k_q + 3'd1;
-          if (box_k_q + 3'd1 == cnt_q) state_q <= SBoxWait;
-        end
-
-        SBoxWait: if (box_rcv_q == cnt_q) begin
+        SBox: if (box_done_i) begin
+          c_box_q <= c_box_q + 32'(cnt_q);
+          hit_q   <= box_hit_i;
+          for (int k = 0; k < 4; k++) tnear_q[k] <= box_tnear_i[32*k +: 32];
           if (scheme_q == Parent) begin
             if (up_q) begin
               state_q <= SPbUpFind;
