@@ -19,8 +19,8 @@
 module rt_accel #(
   parameter int unsigned NumSlots   = 16,
   parameter int unsigned StackDepth = 8,
-  localparam int unsigned FetchDepth = 16,   // ray fetches in flight, <= 64
-  localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 64
+  localparam int unsigned FetchDepth = 16,   // ray fetches in flight, <= 16 (rt_pkg::lowest16)
+  localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 16
   localparam int unsigned EntW       = $clog2(FetchDepth),
   localparam int unsigned WrW        = $clog2(WriteDepth),
   localparam int unsigned CoreTagW   = (NumSlots > 1) ? $clog2(NumSlots) : 1
@@ -145,30 +145,19 @@ module rt_accel #(
   /* verilator lint_on PINCONNECTEMPTY */
 
   // ---- launch engine: ray fetch buffer ----
-  // entry state: free, fetch in flight, ray ready for the core
-  localparam logic [1:0] EntFree = 2'd0, EntPending = 2'd1, EntReady = 2'd2;
-  logic [1:0]   ent_state_q [FetchDepth];
+  // entry state: free, fetch in flight (ent_pend_q), ray ready for the core
+  // (ent_ready_q)
+  logic [FetchDepth-1:0] ent_pend_q, ent_ready_q;
   logic [31:0]  ent_id_q    [FetchDepth];
   logic [256*FetchDepth-1:0] ent_ray_q;   // entry e at bits 256 e
   logic [31:0]  ent_addr_q  [FetchDepth];
   logic [EntW-1:0] free_ent, ready_ent;
   logic         have_free, have_ready;
-  always_comb begin
-    have_free  = 1'b0;
-    have_ready = 1'b0;
-    free_ent   = '0;
-    ready_ent  = '0;
-    for (int e = FetchDepth - 1; e >= 0; e--) begin
-      if (ent_state_q[e] == EntFree) begin
-        have_free = 1'b1;
-        free_ent  = EntW'(e);
-      end
-      if (ent_state_q[e] == EntReady) begin
-        have_ready = 1'b1;
-        ready_ent  = EntW'(e);
-      end
-    end
-  end
+  // the lowest free and the lowest ready entry
+  assign have_free  = !(&(ent_pend_q | ent_ready_q));
+  assign have_ready = |ent_ready_q;
+  assign free_ent   = rt_pkg::lowest16(16'(~(ent_pend_q | ent_ready_q)));
+  assign ready_ent  = rt_pkg::lowest16(16'(ent_ready_q));
   logic fetch_req;
   assign fetch_req   = busy_q && fetch_idx_q < ray_count_q && have_free;
   assign c_ray_valid = have_ready;
@@ -183,16 +172,8 @@ module rt_accel #(
   logic [31:0]  wr_addr_q [WriteDepth];
   logic [WrW-1:0] free_wr;
   logic         have_wr;
-  always_comb begin
-    have_wr = 1'b0;
-    free_wr = '0;
-    for (int w = WriteDepth - 1; w >= 0; w--) begin
-      if (!wr_busy_q[w]) begin
-        have_wr = 1'b1;
-        free_wr = WrW'(w);
-      end
-    end
-  end
+  assign have_wr = !(&wr_busy_q);
+  assign free_wr = rt_pkg::lowest16(16'(~wr_busy_q));
   logic write_req;
   assign write_req   = res_buf_q && have_wr;
   assign c_res_ready = !res_buf_q;
@@ -255,7 +236,8 @@ module rt_accel #(
       max_visits_q     <= 32'd1048576;
       {err_status_q, err_ray_q, err_addr_q, err_unit_q} <= '0;
       {cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q, fetch_idx_q, retired_q} <= '0;
-      for (int e = 0; e < FetchDepth; e++) ent_state_q[e] <= EntFree;
+      ent_pend_q  <= '0;
+      ent_ready_q <= '0;
       res_buf_q <= 1'b0;
       wr_busy_q <= '0;
     end else begin
@@ -304,16 +286,17 @@ module rt_accel #(
 
       // ray fetches
       if (gnt_fetch) begin
-        ent_state_q[free_ent] <= EntPending;
+        ent_pend_q[free_ent]  <= 1'b1;
         ent_id_q[free_ent]    <= fetch_idx_q;
         ent_addr_q[free_ent]  <= mem_req_addr_o;
         fetch_idx_q           <= fetch_idx_q + 32'd1;
       end
       if (rsp_fetch) begin
         ent_ray_q[256*mem_rsp_tag_i[EntW-1:0] +: 256] <= mem_rsp_data_i[255:0];
-        ent_state_q[mem_rsp_tag_i[EntW-1:0]] <= mem_rsp_err_i ? EntFree : EntReady;
+        ent_pend_q[mem_rsp_tag_i[EntW-1:0]]  <= 1'b0;
+        ent_ready_q[mem_rsp_tag_i[EntW-1:0]] <= !mem_rsp_err_i;
       end
-      if (c_ray_valid && c_ray_ready) ent_state_q[ready_ent] <= EntFree;
+      if (c_ray_valid && c_ray_ready) ent_ready_q[ready_ent] <= 1'b0;
 
       // results into hit records
       if (c_res_valid && c_res_ready) begin

@@ -103,6 +103,20 @@ package rt_pkg;
     lzc64 = {1'b0, z} + {6'd0, z[0] && !v4[62]};
   endfunction
 
+  // Index of the lowest set bit of x (0 when x is zero), by halving: four
+  // selects instead of a loop over the bits.
+  function automatic logic [3:0] lowest16(input logic [15:0] x);
+    logic [15:0] v;
+    v = x;
+    lowest16[3] = v[7:0] == 8'd0;
+    v = lowest16[3] ? {8'd0, v[15:8]} : v;
+    lowest16[2] = v[3:0] == 4'd0;
+    v = lowest16[2] ? {4'd0, v[15:4]} : v;
+    lowest16[1] = v[1:0] == 2'd0;
+    v = lowest16[1] ? {2'd0, v[15:2]} : v;
+    lowest16[0] = !v[0];
+  endfunction
+
   // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model:
   // denormals read as zero, -0 == +0, a NaN operand unordered (both false).
   // Combinational, for the traversal slots, the ray set-up and rt_fp_cmp.
