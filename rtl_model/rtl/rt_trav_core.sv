@@ -162,6 +162,25 @@ module rt_trav_core #(
     s_start = '0;
     if (setup_valid) s_start[setup_slot] = 1'b1;
   end
+
+  // tmax * (1 + 2^-21) of each ray as it reaches its slot, which waits for
+  // it in SInit: one multiplier for all slots (a slot keeps its own for the
+  // tmax of its hits).
+  logic            init_valid;
+  logic [31:0]     init_tmax_s;
+  logic [TagW-1:0] init_slot;
+  logic [R-1:0]    s_init;
+  rt_fp_mul u_init_mul (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (setup_valid), .a_i (setup_tmax),
+    .b_i (rt_pkg::BoxRobustScale), .valid_o (init_valid), .result_o (init_tmax_s)
+  );
+  rt_delay #(.Width (TagW), .Depth (rt_pkg::FpMulLatency)) u_init_slot (
+    .clk_i (clk_i), .valid_i (setup_valid), .d_i (setup_slot), .q_o (init_slot)
+  );
+  always_comb begin
+    s_init = '0;
+    if (init_valid) s_init[init_slot] = 1'b1;
+  end
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       reserved_q <= '0;
@@ -355,7 +374,7 @@ module rt_trav_core #(
   );
 
   // ---- slots ----
-  assign s_clk_en = ~s_stall | s_start | s_mem_gnt | s_mem_rsp | bx_done_q |
+  assign s_clk_en = ~s_stall | s_start | s_init | s_mem_gnt | s_mem_rsp | bx_done_q |
                     s_tri_gnt | s_tri_rsp | s_ack;
   for (genvar s = 0; s < R; s++) begin : g_slot
     logic slot_clk;
@@ -385,6 +404,8 @@ module rt_trav_core #(
       .ray_k_i              (setup_k),
       .ray_shear_i          (setup_shear),
       .idle_o               (s_idle[s]),
+      .init_i               (s_init[s]),
+      .init_tmax_s_i        (init_tmax_s),
       .stall_o              (s_stall[s]),
       .org_o                (s_org[s]),
       .inv_dir_o            (s_inv[s]),

@@ -41,6 +41,9 @@ module rt_trav_slot #(
   input  logic [5:0]    ray_k_i,         // {kz, ky, kx}
   input  logic [95:0]   ray_shear_i,     // {sz, sy, sx}
   output logic          idle_o,
+  // the ray's tmax * (1 + 2^-21), from the core's multiplier, in SInit
+  input  logic          init_i,
+  input  logic [31:0]   init_tmax_s_i,
   output logic          stall_o,      // nothing can change without an event
 
   // the slot's ray as the units need it (tmax: the current closest hit)
@@ -204,7 +207,8 @@ module rt_trav_slot #(
   logic [287:0] tri_vert_q;
   logic [31:0]  tri_prim_q;
 
-  // ---- tmax * (1 + 2^-21), recomputed whenever tmax changes ----
+  // ---- tmax * (1 + 2^-21), recomputed whenever a leaf lowers tmax (the
+  // core computes it for the ray's first tmax: init_i) ----
   logic        mul_start, mul_valid;
   logic [31:0] mul_a, mul_res;
   rt_fp_mul u_tmax_mul (
@@ -358,7 +362,7 @@ module rt_trav_slot #(
   // The states that wait for an event, and for nothing else.
   always_comb begin
     unique case (state_q)
-      SIdle, SNodeWait, STriWait, SSpillWait, SFillWait, SBox, STriIssue, SDone:
+      SIdle, SInit, SNodeWait, STriWait, SSpillWait, SFillWait, SBox, STriIssue, SDone:
         stall_o = 1'b1;
       SNodeReq, STriReq, SSpillReq, SFillReq: stall_o = mem_req_o;   // waiting for a grant
       STriDrain: stall_o = (lf_rcv_q != lf_cnt_q);
@@ -393,8 +397,8 @@ module rt_trav_slot #(
   assign res_ctr_o    = {c_fill_q, c_spill_q, c_pop_q, c_push_q, c_maxd_q, c_restarts_q,
                          c_tri_q, c_box_q, c_leaves_q, c_nodes_q};
 
-  assign mul_start = (state_q == SIdle && start_i) || (state_q == SLeafEnd && lf_found_q);
-  assign mul_a     = (state_q == SIdle) ? ray_tmax_i : lf_t_q;
+  assign mul_start = (state_q == SLeafEnd) && lf_found_q;
+  assign mul_a     = lf_t_q;
 
   // ---- the state machine ----
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -450,8 +454,8 @@ module rt_trav_slot #(
           state_q     <= SInit;
         end
 
-        SInit: if (mul_valid) begin
-          tmax_s_q <= mul_res;
+        SInit: if (init_i) begin
+          tmax_s_q <= init_tmax_s_i;
           state_q  <= SCheck;
         end
 
