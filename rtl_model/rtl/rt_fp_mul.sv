@@ -2,9 +2,12 @@
 // operation per cycle: stage 1 multiplies the significands exactly, stage 2
 // normalises and rounds. Each stage computes only for a valid operation
 // (enable flops; the result holds otherwise), or with Gate = 0 in every
-// cycle (as rt_fp_addcore's Gate).
+// cycle (as rt_fp_addcore's Gate). SyncReset = 1 resets the valid flops at
+// a clock edge instead of asynchronously (for a traversal slot, whose whole
+// clock domain then needs no reset trigger of its own).
 module rt_fp_mul #(
-  parameter bit Gate = 1'b1
+  parameter bit Gate = 1'b1,
+  parameter bit SyncReset = 1'b0
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -19,13 +22,25 @@ module rt_fp_mul #(
   logic signed [rt_pkg::ExpW-1:0] exp_q1;
   logic [47:0] prod_q1;
 
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      valid_q1 <= 1'b0;
-      valid_o  <= 1'b0;
-    end else begin
-      valid_q1 <= valid_i;
-      valid_o  <= valid_q1;
+  if (SyncReset) begin : g_sync
+    always_ff @(posedge clk_i) begin
+      if (!rst_ni) begin
+        valid_q1 <= 1'b0;
+        valid_o  <= 1'b0;
+      end else begin
+        valid_q1 <= valid_i;
+        valid_o  <= valid_q1;
+      end
+    end
+  end else begin : g_async
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        valid_q1 <= 1'b0;
+        valid_o  <= 1'b0;
+      end else begin
+        valid_q1 <= valid_i;
+        valid_o  <= valid_q1;
+      end
     end
   end
 

@@ -374,7 +374,8 @@ module rt_trav_core #(
   );
 
   // ---- slots ----
-  assign s_clk_en = ~s_stall | s_start | s_init | s_mem_gnt | s_mem_rsp | bx_done_q |
+  // Every slot is clocked during reset: the slots reset synchronously.
+  assign s_clk_en = ~s_stall | {R{~rst_ni}} | s_start | s_init | s_mem_gnt | s_mem_rsp | bx_done_q |
                     s_tri_gnt | s_tri_rsp | s_ack;
   for (genvar s = 0; s < R; s++) begin : g_slot
     logic slot_clk;

@@ -211,7 +211,7 @@ module rt_trav_slot #(
   // core computes it for the ray's first tmax: init_i) ----
   logic        mul_start, mul_valid;
   logic [31:0] mul_a, mul_res;
-  rt_fp_mul u_tmax_mul (
+  rt_fp_mul #(.SyncReset (1'b1)) u_tmax_mul (
     .clk_i    (clk_i),
     .rst_ni   (rst_ni),
     .valid_i  (mul_start),
@@ -401,7 +401,10 @@ module rt_trav_slot #(
   assign mul_a     = lf_t_q;
 
   // ---- the state machine ----
-  always_ff @(posedge clk_i or negedge rst_ni) begin
+  // Synchronous reset (the core clocks every slot while rst_ni is low): a
+  // simulator then schedules the slot's logic on one trigger, its clock, and
+  // not on a second one for the reset.
+  always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= SIdle;
       status_q <= StOk;
