@@ -32,8 +32,12 @@ VERILATOR := verilator
 # whose OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame
 # about 1.25 times as fast, -O3 another 1.04 times (docs/benchmarks.md).
 # The unit testbenches pass it through -MAKEFLAGS, so keep it one word for
-# them; the accelerator library (rtsim, the platform test) takes any flags.
+# them; the accelerator library (rtsim, the platform test) takes any flags,
+# and ACCEL_LIB_OPT adds its own: no control-flow protection instrumentation
+# (Debian's gcc enables -fcf-protection by default; without it the frame
+# runs about 1.007 times as fast, docs/benchmarks.md).
 ACCEL_OPT ?= -O3
+ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
 VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
 VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
@@ -92,7 +96,7 @@ $(ACCEL_LIB): $(RTL_SRC)
 	  rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f --top-module rt_accel \
 	  -Mdir $(ACCEL_DIR) > $(BUILD)/vl_accel_lib.log 2>&1 || \
 	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
-	$(MAKE) --no-print-directory -C $(ACCEL_DIR) -f Vrt_accel.mk OPT_FAST="$(ACCEL_OPT)" \
+	$(MAKE) --no-print-directory -C $(ACCEL_DIR) -f Vrt_accel.mk OPT_FAST="$(ACCEL_LIB_OPT)" \
 	  Vrt_accel__ALL.a >> $(BUILD)/vl_accel_lib.log 2>&1 || \
 	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
 $(BUILD)/obj/verilated.o: $(VL_INC)/verilated.cpp
