@@ -105,7 +105,7 @@ module rt_trav_core #(
   logic [5:0]    s_k [R];
   logic [95:0]   s_shear [R];
   logic [2:0]    s_box_cnt [R];
-  logic [767:0]  s_box_node [R];
+  logic [R-1:0]  s_node_wait;
   logic [287:0]  s_tri_vert [R];
   logic [31:0]   s_tri_prim [R];
   logic [31:0]   s_res_id [R];
@@ -265,6 +265,7 @@ module rt_trav_core #(
   // after the last, bx_done_q wakes the slot, which then reads the results
   // until it holds its next node. The slot sleeps through the whole phase,
   // as it would in hardware that lets the unit's front end walk the node.
+  logic [767:0] bx_node_q [R];     // the held node's boxes
   logic [1:0]   bx_k_q [R];
   logic [1:0]   bx_rcv_q [R];
   logic [3:0]   bx_hit_q [R];
@@ -276,10 +277,10 @@ module rt_trav_core #(
   logic [191:0] box_pair;
   always_comb begin
     unique case (box_k)
-      2'd0:    box_pair = s_box_node[box_idx][191:0];
-      2'd1:    box_pair = s_box_node[box_idx][383:192];
-      2'd2:    box_pair = s_box_node[box_idx][575:384];
-      default: box_pair = s_box_node[box_idx][767:576];
+      2'd0:    box_pair = bx_node_q[box_idx][191:0];
+      2'd1:    box_pair = bx_node_q[box_idx][383:192];
+      2'd2:    box_pair = bx_node_q[box_idx][575:384];
+      default: box_pair = bx_node_q[box_idx][767:576];
     endcase
   end
   assign rsp_k    = box_tag_d[1:0];
@@ -320,6 +321,12 @@ module rt_trav_core #(
   logic [127:0] bx_res_tnear;
   assign bx_res_hit   = bx_hit_q[bx_done_idx_q];
   assign bx_res_tnear = bx_tnear_q[bx_done_idx_q];
+  // The node's boxes, taken from the memory response of a slot waiting for
+  // its node (docs/memory-formats.md: box k {hi, lo} at 192 k); the slot
+  // keeps the rest of the node.
+  always_ff @(posedge clk_i) begin
+    if (mem_rsp_valid_i && s_node_wait[mem_rsp_tag_i]) bx_node_q[mem_rsp_tag_i] <= mem_rsp_data_i[767:0];
+  end
   // The results (no reset: a slot reads them only after its node's phase).
   always_ff @(posedge clk_i) begin
     if (box_valid && box_k == 2'd0) bx_hit_q[box_idx] <= '0;
@@ -425,7 +432,7 @@ module rt_trav_core #(
       .mem_data_i           (mem_rsp_data_i),
       .box_req_o            (s_box_req[s]),
       .box_cnt_o            (s_box_cnt[s]),
-      .box_node_o           (s_box_node[s]),
+      .node_wait_o          (s_node_wait[s]),
       .box_done_i           (bx_done_q[s]),
       .box_hit_i            (bx_res_hit),
       .box_tnear_i          (bx_res_tnear),

@@ -66,14 +66,15 @@ module rt_trav_slot #(
   input  logic          mem_err_i,
   input  logic [1023:0] mem_data_i,
 
-  // box unit: the core issues the held node's boxes and collects their
-  // results while the slot waits in SBox (stalled), and raises box_done_i
+  // box unit: the core keeps the node's boxes (from the memory response
+  // while the slot waits for its node: node_wait_o), issues them and
+  // collects their results while the slot waits in SBox (stalled), and raises box_done_i
   // in the cycle after the last result; box_hit_i / box_tnear_i are the
   // results of box k at bit k / 32 k, held by the core until the slot's
   // next node
   output logic          box_req_o,
   output logic [2:0]    box_cnt_o,
-  output logic [767:0]  box_node_o,      // box k {hi, lo} at 192 k
+  output logic          node_wait_o,     // SNodeWait: the core keeps the node's boxes
   input  logic          box_done_i,
   input  logic [3:0]    box_hit_i,
   input  logic [127:0]  box_tnear_i,
@@ -167,8 +168,7 @@ module rt_trav_slot #(
   logic [6:0]   level_q;          // its level (trail and parent schemes)
   logic         up_q;             // parent scheme: this fetch climbs back up
   logic [31:0]  from_q;           // parent scheme: the child climbed from
-  logic [767:0] node_box_q;       // the held node: box k {hi, lo} at 192 k,
-  logic [31:0]  node_ref_q [4];   // child references
+  logic [31:0]  node_ref_q [4];   // the held node (its boxes: in the core): child references
   logic [31:0]  node_parent_q;    // and parent
   logic [2:0]   cnt_q;
   logic [7:0]   sord_q;           // sign order, slot of position j at 2j
@@ -373,7 +373,7 @@ module rt_trav_slot #(
 
   assign box_req_o  = (state_q == SBox);
   assign box_cnt_o  = cnt_q;
-  assign box_node_o = node_box_q;
+  assign node_wait_o = (state_q == SNodeWait);
   assign tri_req_o  = (state_q == STriIssue);
   assign tri_vert_o = tri_vert_q;
   assign tri_prim_o = tri_prim_q;
@@ -552,7 +552,6 @@ module rt_trav_slot #(
             for (int k = 0; k < 4; k++) begin
               node_ref_q[k] <= dec_ref[32*k +: 32];
             end
-            node_box_q    <= mem_data_i[767:0];
             node_parent_q <= dec_parent;
             cnt_q     <= dec_cnt;
             sord_q    <= dec_sord;
