@@ -22,25 +22,13 @@ module rt_fp_mul #(
   logic signed [rt_pkg::ExpW-1:0] exp_q1;
   logic [47:0] prod_q1;
 
+  // the valid pipeline: {valid_q1, valid_o} shifts in valid_i
   if (SyncReset) begin : g_sync
-    always_ff @(posedge clk_i) begin
-      if (!rst_ni) begin
-        valid_q1 <= 1'b0;
-        valid_o  <= 1'b0;
-      end else begin
-        valid_q1 <= valid_i;
-        valid_o  <= valid_q1;
-      end
-    end
+    always_ff @(posedge clk_i) {valid_q1, valid_o} <= rst_ni ? {valid_i, valid_q1} : 2'b00;
   end else begin : g_async
     always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        valid_q1 <= 1'b0;
-        valid_o  <= 1'b0;
-      end else begin
-        valid_q1 <= valid_i;
-        valid_o  <= valid_q1;
-      end
+      if (!rst_ni) {valid_q1, valid_o} <= 2'b00;
+      else         {valid_q1, valid_o} <= {valid_i, valid_q1};
     end
   end
 
