@@ -5,8 +5,10 @@
 //
 // Each slot has its own gated clock (ClockGate): it runs only in the cycles
 // in which it can change, i.e. when it is not stalled (rt_trav_slot's
-// stall_o) or when one of its events arrives: a ray, a grant, a memory, box
-// or triangle response, or the acknowledge of its result. Gating changes no
+// stall_o) or when one of its events arrives: a ray, its first tmax
+// product, a grant, a memory or triangle response, the end of its node's box
+// phase (which the core runs), the acknowledge of its result, and every
+// cycle of reset (the slots reset synchronously). Gating changes no
 // cycle of the behaviour (tests/check_clock_gate.sh compares both builds);
 // it saves the power of the slots that wait, most of them in most cycles,
 // and a simulator the time to evaluate them.
@@ -259,7 +261,8 @@ module rt_trav_core #(
   end
 
   // ---- box phase ----
-  // A slot in SBox holds a decoded node of s_box_cnt boxes. The core issues
+  // A slot in SBox has decoded a node of s_box_cnt boxes, which the core
+  // took from the node's memory response (bx_node_q). The core issues
   // them in order (bx_k_q: the next box; bx_issued_q: all issued), keeps the
   // results (bx_hit_q, bx_tnear_q) and counts them (bx_rcv_q); in the cycle
   // after the last, bx_done_q wakes the slot, which then reads the results

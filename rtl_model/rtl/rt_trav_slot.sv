@@ -7,8 +7,9 @@
 // the core's grant. It has at most one memory request outstanding.
 //
 // The core may gate the slot's clock: stall_o says that the slot's state
-// cannot change in this cycle unless one of its events arrives (a grant, a
-// memory, box or triangle response, a ray, the result's acknowledge), and
+// cannot change in this cycle unless one of its events arrives (a ray, its
+// first tmax product, a grant, a memory or triangle response, the end of its
+// box phase, the result's acknowledge), and
 // the core then stops its clock until one does. For that, everything the
 // slot computes from those inputs is computed inside its clocked process,
 // and its combinational logic reads only its own registers (the launch
