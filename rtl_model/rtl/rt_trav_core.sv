@@ -328,7 +328,8 @@ module rt_trav_core #(
   // its node (docs/memory-formats.md: box k {hi, lo} at 192 k); the slot
   // keeps the rest of the node.
   always_ff @(posedge clk_i) begin
-    if (mem_rsp_valid_i && s_node_wait[mem_rsp_tag_i]) bx_node_q[mem_rsp_tag_i] <= mem_rsp_data_i[767:0];
+    if (mem_rsp_valid_i && s_node_wait[mem_rsp_tag_i])
+      bx_node_q[mem_rsp_tag_i] <= mem_rsp_data_i[767:0];
   end
   // The results (no reset: a slot reads them only after its node's phase).
   always_ff @(posedge clk_i) begin

@@ -69,10 +69,9 @@ module rt_trav_slot #(
 
   // box unit: the core keeps the node's boxes (from the memory response
   // while the slot waits for its node: node_wait_o), issues them and
-  // collects their results while the slot waits in SBox (stalled), and raises box_done_i
-  // in the cycle after the last result; box_hit_i / box_tnear_i are the
-  // results of box k at bit k / 32 k, held by the core until the slot's
-  // next node
+  // collects their results while the slot waits in SBox (stalled), and
+  // raises box_done_i in the cycle after the last result; box_hit_i and
+  // box_tnear_i carry the results of box k at bit k / 32 k in that cycle
   output logic          box_req_o,
   output logic [2:0]    box_cnt_o,
   output logic          node_wait_o,     // SNodeWait: the core keeps the node's boxes
@@ -169,7 +168,8 @@ module rt_trav_slot #(
   logic [6:0]   level_q;          // its level (trail and parent schemes)
   logic         up_q;             // parent scheme: this fetch climbs back up
   logic [31:0]  from_q;           // parent scheme: the child climbed from
-  logic [31:0]  node_ref_q [4];   // the held node (its boxes: in the core): child references
+  logic [31:0]  node_ref_q [4];   // the held node (its boxes are in the core):
+                                  // child references
   logic [31:0]  node_parent_q;    // and parent
   logic [2:0]   cnt_q;
   logic [7:0]   sord_q;           // sign order, slot of position j at 2j
