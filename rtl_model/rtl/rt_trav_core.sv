@@ -8,10 +8,13 @@
 // stall_o) or when one of its events arrives: a ray, its first tmax
 // product, a grant, a memory or triangle response, the end of its node's box
 // phase (which the core runs), the acknowledge of its result, and every
-// cycle of reset (the slots reset synchronously). Gating changes no
-// cycle of the behaviour (tests/check_clock_gate.sh compares both builds);
-// it saves the power of the slots that wait, most of them in most cycles,
-// and a simulator the time to evaluate them.
+// cycle of reset (the slots reset synchronously). The ray set-up unit and
+// the triangle unit have gated clocks too, which run while an operation is
+// in them (the box unit is busy in most cycles and keeps the core's clock).
+// Gating changes no cycle of the behaviour (tests/check_clock_gate.sh
+// compares both builds); it saves the power of the slots that wait, most of
+// them in most cycles, and of idle units, and a simulator the time to
+// evaluate them.
 //
 // Memory port: a request carries address, size in bytes (<= 128), tag (the
 // slot), a write flag and 8 bytes of write data (stack spills); every request
@@ -142,10 +145,24 @@ module rt_trav_core #(
   logic [31:0]     setup_id, setup_tmin, setup_tmax;
   logic [95:0]     setup_org, setup_inv, setup_shear;
   logic [5:0]      setup_k;
+  // The set-up unit has its own gated clock (ClockGate) that runs while a ray
+  // is in it: from the cycle the ray enters to the edge after its result,
+  // which clears valid_o (setup_flight_q holds one bit per cycle of latency),
+  // and in every cycle of reset.
+  logic setup_in, setup_clk;
+  logic [rt_pkg::RaySetupLatency-1:0] setup_flight_q;
+  assign setup_in = ray_valid_i && ray_ready_o;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) setup_flight_q <= '0;
+    else         setup_flight_q <= {setup_flight_q[rt_pkg::RaySetupLatency-2:0], setup_in};
+  end
+  rt_clk_gate #(.Enabled (ClockGate)) u_setup_gate (
+    .clk_i (clk_i), .en_i (setup_in || (|setup_flight_q) || !rst_ni), .clk_o (setup_clk)
+  );
   rt_ray_setup #(.TagW (TagW + 32)) u_setup (
-    .clk_i     (clk_i),
+    .clk_i     (setup_clk),
     .rst_ni    (rst_ni),
-    .valid_i   (ray_valid_i && ray_ready_o),
+    .valid_i   (setup_in),
     .tag_i     ({free_idx, ray_id_i}),
     .org_i     (ray_org_i),
     .dir_i     (ray_dir_i),
@@ -360,8 +377,20 @@ module rt_trav_core #(
     .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, box_k}), .q_o (box_tag_d)
   );
 
+  // The triangle unit and its tag line have their own gated clock, run like
+  // the set-up unit's while a test is in the unit (tri_flight_q). Its ring
+  // pointers need the clock of reset to come into range.
+  logic tri_clk;
+  logic [rt_pkg::TriLatency-1:0] tri_flight_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) tri_flight_q <= '0;
+    else         tri_flight_q <= {tri_flight_q[rt_pkg::TriLatency-2:0], tri_valid};
+  end
+  rt_clk_gate #(.Enabled (ClockGate)) u_tri_gate (
+    .clk_i (clk_i), .en_i (tri_valid || (|tri_flight_q) || !rst_ni), .clk_o (tri_clk)
+  );
   rt_tri_unit u_tri (
-    .clk_i   (clk_i),
+    .clk_i   (tri_clk),
     .rst_ni  (rst_ni),
     .valid_i (tri_valid),
     .org_i   (s_org[tri_idx]),
@@ -381,7 +410,7 @@ module rt_trav_core #(
     .v_o     (tri_v_o)
   );
   rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency), .Ring (1'b1)) u_tri_tag (
-    .clk_i (clk_i), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
+    .clk_i (tri_clk), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
   );
 
   // ---- slots ----
