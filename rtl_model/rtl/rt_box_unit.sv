@@ -74,14 +74,14 @@ module rt_box_unit (
   logic [2:0]  ext_valid;
   logic        ext01_valid, ext_max_valid, grow_ok;
   for (genvar a = 0; a < 3; a++) begin : g_ext
-    rt_fp_cmp #(.Gate (1'b0)) u_ext (
+    rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sub_valid[a]),
       .a_i ({1'b0, diff[a][30:0]}), .b_i ({1'b0, diff[a+3][30:0]}),
       .valid_o (ext_valid[a]), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
       .min_o (), .max_o (ext[a])
     );
   end
-  rt_fp_cmp #(.Gate (1'b0)) u_ext01 (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext_valid[0]),
     .a_i (ext[0]), .b_i (ext[1]),
     .valid_o (ext01_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
@@ -90,7 +90,7 @@ module rt_box_unit (
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_ext2 (
     .clk_i (clk_i), .valid_i (ext_valid[2]), .d_i (ext[2]), .q_o (ext2_d)
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_ext_max (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext_max (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext01_valid),
     .a_i (ext01), .b_i (ext2_d),
     .valid_o (ext_max_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
@@ -173,37 +173,37 @@ module rt_box_unit (
     .clk_i (clk_i), .valid_i (axis_valid[2]), .d_i (axis_far[2]), .q_o (far2_d)
   );
 
-  rt_fp_cmp #(.Gate (1'b0)) u_near01 (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_near01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[0]),
     .a_i (axis_near[0]), .b_i (axis_near[1]),
     .valid_o (red1_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near01)
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_near2m (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_near2m (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[2]),
     .a_i (axis_near[2]), .b_i (tmin_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near2m)
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_far01 (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[1]),
     .a_i (axis_far[0]), .b_i (axis_far[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far01), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_tnear (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_tnear (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
     .a_i (near01), .b_i (near2m),
     .valid_o (red2_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (tnear)
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_far_box (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far_box (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
     .a_i (far01), .b_i (far2_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_box), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_far_clip (
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far_clip (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red2_valid),
     .a_i (far_box), .b_i (tmax_d),
     .valid_o (red3_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
@@ -218,7 +218,7 @@ module rt_box_unit (
   rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
     .clk_i (clk_i), .valid_i (red2_valid), .d_i (tnear), .q_o (tnear_d)
   );
-  rt_fp_cmp #(.Gate (1'b0)) u_hit (
+  rt_fp_cmp #(.Gate (1'b0), .MinMax (1'b0)) u_hit (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (robust_valid),
     .a_i (tnear_d), .b_i (tfar),
     .valid_o (valid_o), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),

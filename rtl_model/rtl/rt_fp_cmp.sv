@@ -5,7 +5,9 @@
 // ignored, two NaNs give the canonical NaN, and -0 orders below +0; their
 // result is the DAZ-flushed operand.
 module rt_fp_cmp #(
-  parameter bit Gate = 1'b1
+  parameter bit Gate   = 1'b1,
+  parameter bit Order  = 1'b1,   // lt_o, le_o, eq_o, unordered_o
+  parameter bit MinMax = 1'b1    // min_o, max_o
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -29,45 +31,59 @@ module rt_fp_cmp #(
   end
 
   // Computed only for a valid operation (enable flops), or with Gate = 0 in
-  // every cycle (as rt_fp_addcore's Gate).
-  always_ff @(posedge clk_i) begin
-    if (valid_i || !Gate) begin
-      logic        a_nan, b_nan;
-      logic [31:0] a_flush, b_flush;
-      logic        a_below;   // total order on flushed values, -0 below +0
-      logic        lt, eq;
-
-      a_nan     = (a_i[30:23] == 8'hff) && (a_i[22:0] != 23'd0);
-      b_nan     = (b_i[30:23] == 8'hff) && (b_i[22:0] != 23'd0);
-      a_flush   = (a_i[30:23] == 8'd0) ? {a_i[31], 31'd0} : a_i;
-      b_flush   = (b_i[30:23] == 8'd0) ? {b_i[31], 31'd0} : b_i;
-      unique case ({a_flush[31], b_flush[31]})
-        2'b00:   a_below = a_flush[30:0] < b_flush[30:0];
-        2'b11:   a_below = a_flush[30:0] > b_flush[30:0];
-        2'b10:   a_below = 1'b1;
-        default: a_below = 1'b0;   // 2'b01
-      endcase
-      // the comparisons of the slots and the ray set-up (rt_pkg)
-      eq = rt_pkg::fp_eq(a_i, b_i);
-      lt = rt_pkg::fp_lt(a_i, b_i);
-
-      lt_o        <= lt;
-      le_o        <= lt | eq;
-      eq_o        <= eq;
-      unordered_o <= a_nan | b_nan;
-      if (a_nan && b_nan) begin
-        min_o <= rt_pkg::F32QNaN;
-        max_o <= rt_pkg::F32QNaN;
-      end else if (a_nan) begin
-        min_o <= b_flush;
-        max_o <= b_flush;
-      end else if (b_nan) begin
-        min_o <= a_flush;
-        max_o <= a_flush;
-      end else begin
-        min_o <= (a_below || a_flush == b_flush) ? a_flush : b_flush;
-        max_o <= a_below ? b_flush : a_flush;
+  // every cycle (as rt_fp_addcore's Gate). Order = 0 leaves lt, le, eq and
+  // unordered out, MinMax = 0 min and max (their outputs read zero): a unit
+  // builds only the results it reads.
+  if (Order) begin : g_order
+    always_ff @(posedge clk_i) begin
+      if (valid_i || !Gate) begin
+        logic lt, eq;
+        // the comparisons of the slots and the ray set-up (rt_pkg)
+        eq = rt_pkg::fp_eq(a_i, b_i);
+        lt = rt_pkg::fp_lt(a_i, b_i);
+        lt_o        <= lt;
+        le_o        <= lt | eq;
+        eq_o        <= eq;
+        unordered_o <= rt_pkg::fp_is_nan(a_i[30:0]) | rt_pkg::fp_is_nan(b_i[30:0]);
       end
     end
+  end else begin : g_no_order
+    assign {lt_o, le_o, eq_o, unordered_o} = '0;
+  end
+
+  if (MinMax) begin : g_minmax
+    always_ff @(posedge clk_i) begin
+      if (valid_i || !Gate) begin
+        logic        a_nan, b_nan;
+        logic [31:0] a_flush, b_flush;
+        logic        a_below;   // total order on flushed values, -0 below +0
+
+        a_nan     = rt_pkg::fp_is_nan(a_i[30:0]);
+        b_nan     = rt_pkg::fp_is_nan(b_i[30:0]);
+        a_flush   = (a_i[30:23] == 8'd0) ? {a_i[31], 31'd0} : a_i;
+        b_flush   = (b_i[30:23] == 8'd0) ? {b_i[31], 31'd0} : b_i;
+        unique case ({a_flush[31], b_flush[31]})
+          2'b00:   a_below = a_flush[30:0] < b_flush[30:0];
+          2'b11:   a_below = a_flush[30:0] > b_flush[30:0];
+          2'b10:   a_below = 1'b1;
+          default: a_below = 1'b0;   // 2'b01
+        endcase
+        if (a_nan && b_nan) begin
+          min_o <= rt_pkg::F32QNaN;
+          max_o <= rt_pkg::F32QNaN;
+        end else if (a_nan) begin
+          min_o <= b_flush;
+          max_o <= b_flush;
+        end else if (b_nan) begin
+          min_o <= a_flush;
+          max_o <= a_flush;
+        end else begin
+          min_o <= (a_below || a_flush == b_flush) ? a_flush : b_flush;
+          max_o <= a_below ? b_flush : a_flush;
+        end
+      end
+    end
+  end else begin : g_no_minmax
+    assign {min_o, max_o} = '0;
   end
 endmodule

@@ -117,6 +117,12 @@ package rt_pkg;
     lowest16[0] = !v[0];
   endfunction
 
+  // A binary32 with these exponent and fraction fields is a NaN (quiet or
+  // signalling).
+  function automatic logic fp_is_nan(input logic [30:0] x);
+    fp_is_nan = (x[30:23] == 8'hff) && (x[22:0] != 23'd0);
+  endfunction
+
   // binary32 a < b and a == b as rt_fp_lt / rt_fp_eq of the C model:
   // denormals read as zero, -0 == +0, a NaN operand unordered (both false).
   // Combinational, for the traversal slots, the ray set-up and rt_fp_cmp.

@@ -288,13 +288,13 @@ module rt_tri_unit (
   );
 
   logic above_tmin, below_tmax;
-  rt_fp_cmp u_cmp_tmin (
+  rt_fp_cmp #(.MinMax (1'b0)) u_cmp_tmin (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
     .a_i (tmin_d), .b_i (t_hit),
     .valid_o (valid_o), .lt_o (), .le_o (above_tmin), .eq_o (), .unordered_o (),
     .min_o (), .max_o ()
   );
-  rt_fp_cmp u_cmp_tmax (
+  rt_fp_cmp #(.MinMax (1'b0)) u_cmp_tmax (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
     .a_i (t_hit), .b_i (tmax_d),
     .valid_o (), .lt_o (), .le_o (below_tmax), .eq_o (), .unordered_o (),
