@@ -52,6 +52,9 @@ module rt_fp_addcore #(
   end
 
   // ---- stage 1: special cases, order by magnitude, align ----
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
     if (valid_i || !Gate) begin
       logic              special, a_is_big, small_zero;
@@ -102,8 +105,10 @@ module rt_fp_addcore #(
       small_q1       <= (small_ext >> shift) | {{(ExtW-1){1'b0}}, |(small_ext & lost_mask)};
     end
   end
+  /* verilator tracing_on */
 
   // ---- stage 2: add or subtract, normalise ----
+  /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
     if (valid_q1 || !Gate) begin
       logic [ExtW-1:0] sum;
@@ -122,6 +127,7 @@ module rt_fp_addcore #(
       sig_q2         <= sum << lead_zeros;
     end
   end
+  /* verilator tracing_on */
 
   // ---- stage 3: round ----
   always_ff @(posedge clk_i) begin

@@ -35,6 +35,9 @@ module rt_fp_cmp #(
   // unordered out, MinMax = 0 min and max (their outputs read zero): a unit
   // builds only the results it reads.
   if (Order) begin : g_order
+    // tracing_off/on around a process: its block-local temporaries stay out
+    // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+    /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
       if (valid_i || !Gate) begin
         logic lt, eq;
@@ -47,11 +50,13 @@ module rt_fp_cmp #(
         unordered_o <= rt_pkg::fp_is_nan(a_i[30:0]) | rt_pkg::fp_is_nan(b_i[30:0]);
       end
     end
+    /* verilator tracing_on */
   end else begin : g_no_order
     assign {lt_o, le_o, eq_o, unordered_o} = '0;
   end
 
   if (MinMax) begin : g_minmax
+    /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
       if (valid_i || !Gate) begin
         logic        a_nan, b_nan;
@@ -83,6 +88,7 @@ module rt_fp_cmp #(
         end
       end
     end
+    /* verilator tracing_on */
   end else begin : g_no_minmax
     assign {min_o, max_o} = '0;
   end

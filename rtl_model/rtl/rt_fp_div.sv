@@ -38,6 +38,9 @@ module rt_fp_div (
       end
 
       // ---- stage 0: special cases, exponent, operand alignment ----
+      // tracing_off/on around a process: its block-local temporaries stay out
+      // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+      /* verilator tracing_off */
       always_ff @(posedge clk_i) begin
         if (valid_i) begin
           rt_pkg::fp_class_e a_cls, b_cls;
@@ -76,6 +79,7 @@ module rt_fp_div (
           quot_q        <= '0;
         end
       end
+      /* verilator tracing_on */
     end else begin : g_divide
       always_ff @(posedge clk_i or negedge rst_ni) begin
         if (!rst_ni) begin
@@ -86,6 +90,7 @@ module rt_fp_div (
       end
 
       // ---- stages 1..NumStages: BitsPerStage quotient bits each ----
+      /* verilator tracing_off */
       always_ff @(posedge clk_i) begin
         if (g_st[s-1].valid_q) begin
           logic [25:0] rem_next;
@@ -109,6 +114,7 @@ module rt_fp_div (
           quot_q        <= quot_next;
         end
       end
+      /* verilator tracing_on */
     end
   end
 

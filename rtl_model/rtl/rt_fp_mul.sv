@@ -33,6 +33,9 @@ module rt_fp_mul #(
   end
 
   // ---- stage 1 ----
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
     if (valid_i || !Gate) begin
       logic sign;
@@ -53,8 +56,10 @@ module rt_fp_mul #(
       prod_q1 <= {1'b1, a_i[22:0]} * {1'b1, b_i[22:0]};
     end
   end
+  /* verilator tracing_on */
 
   // ---- stage 2 ----
+  /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
     if (valid_q1 || !Gate) begin
       logic [47:0] prod_norm;
@@ -65,4 +70,5 @@ module rt_fp_mul #(
                              : rt_pkg::fp_round(sign_q1, exp_norm, {prod_norm, 16'd0}, 1'b0);
     end
   end
+  /* verilator tracing_on */
 endmodule

@@ -61,6 +61,9 @@ module rt_ray_setup #(
   logic [31:0] den [5];
   logic [31:0] quo [5];
   logic [4:0]  div_valid;
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_comb begin
     for (int i = 0; i < 3; i++) begin
       num[i] = rt_pkg::F32One;
@@ -71,6 +74,7 @@ module rt_ray_setup #(
     num[4] = dir_i[32*ky +: 32];
     den[4] = dkz;
   end
+  /* verilator tracing_on */
   for (genvar i = 0; i < 5; i++) begin : g_div
     rt_fp_div u_div (
       .clk_i    (clk_i),

@@ -20,6 +20,9 @@ module rt_rr_arb #(
   localparam int unsigned P = 1 << IdxW;   // N rounded up to a power of two
   logic [P-1:0]    rot;
   logic [IdxW-1:0] first;
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_comb begin
     logic [P-1:0] v;
     rot   = P'(N'({req_i, req_i} >> ptr_q));
@@ -35,6 +38,7 @@ module rt_rr_arb #(
     idx_o   = !valid_o ? '0 : (32'(ptr_q) + 32'(first) >= N) ? IdxW'(32'(ptr_q) + 32'(first) - N)
                                                                : ptr_q + first;
   end
+  /* verilator tracing_on */
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin

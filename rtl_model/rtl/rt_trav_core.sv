@@ -132,12 +132,16 @@ module rt_trav_core #(
   logic [R-1:0]    reserved_q, free;
   logic [TagW-1:0] free_idx;
   assign free = s_idle & ~reserved_q;
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_comb begin
     free_idx = '0;
     for (int i = R - 1; i >= 0; i--) begin
       if (free[i]) free_idx = TagW'(i);
     end
   end
+  /* verilator tracing_on */
   assign ray_ready_o = |free;
 
   logic            setup_valid;
@@ -200,6 +204,7 @@ module rt_trav_core #(
     s_init = '0;
     if (init_valid) s_init[init_slot] = 1'b1;
   end
+  /* verilator tracing_off */
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       reserved_q <= '0;
@@ -210,6 +215,7 @@ module rt_trav_core #(
       end
     end
   end
+  /* verilator tracing_on */
 
   // ---- arbiters ----
   logic            mem_valid, box_valid, tri_valid, res_valid;
@@ -243,6 +249,7 @@ module rt_trav_core #(
 
   // The granted slot's request: its node, triangle or stack entry (slot s
   // spills at cfg_spill_base_i + s * cfg_spill_stride_i, 8 bytes an entry).
+  /* verilator tracing_off */
   always_comb begin
     logic [31:0] ix;
     ix = s_mem_index[mem_idx];
@@ -261,6 +268,7 @@ module rt_trav_core #(
       end
     endcase
   end
+  /* verilator tracing_on */
   assign mem_req_valid_o = mem_valid;
   assign mem_req_tag_o   = mem_idx;
   assign mem_req_we_o    = s_mem_we[mem_idx];
@@ -305,6 +313,7 @@ module rt_trav_core #(
   end
   assign rsp_k    = box_tag_d[1:0];
   assign rsp_slot = box_tag_d[TagW+1:2];
+  /* verilator tracing_off */
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       bx_issued_q <= '0;
@@ -336,6 +345,7 @@ module rt_trav_core #(
       end
     end
   end
+  /* verilator tracing_on */
   // The results of the slot being woken, on one bus to every slot.
   logic [3:0]   bx_res_hit;
   logic [127:0] bx_res_tnear;
@@ -507,6 +517,7 @@ module rt_trav_core #(
   logic [319:0] sum_q;
   logic [31:0]  rays_q, errors_q, box_busy_q, tri_busy_q, cycles_q;
   logic         error_q;
+  /* verilator tracing_off */
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       sum_q <= '0;
@@ -530,6 +541,7 @@ module rt_trav_core #(
       if (busy_o) cycles_q <= cycles_q + 32'd1;
     end
   end
+  /* verilator tracing_on */
   assign stat_ctr_o      = sum_q;
   assign stat_rays_o     = rays_q;
   assign stat_errors_o   = errors_q;

@@ -231,6 +231,9 @@ module rt_trav_slot #(
   // distance order of the held node: rank by (tnear, slot)
   logic [1:0] dord [4];
   logic [1:0] rank [4];
+  // tracing_off/on around a process: its block-local temporaries stay out
+  // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
+  /* verilator tracing_off */
   always_comb begin
     for (int p = 0; p < 4; p++) begin
       dord[p] = 2'(p);
@@ -247,10 +250,12 @@ module rt_trav_slot #(
       end
     end
   end
+  /* verilator tracing_on */
 
   // slot at each position, whether it hits, whether it is still worth a visit
   logic [1:0] ord [4];
   logic [3:0] hp, hlive;
+  /* verilator tracing_off */
   always_comb begin
     for (int p = 0; p < 4; p++) begin
       ord[p]   = (scheme_q == Parent) ? sord_q[2*p +: 2] : dord[p];
@@ -262,10 +267,12 @@ module rt_trav_slot #(
       end
     end
   end
+  /* verilator tracing_on */
 
   // first hit position at or after the start, and the last hit position
   logic [2:0] dec_start, dec_q, dec_lastp, scan_p;
   logic       dec_found, scan_found;
+  /* verilator tracing_off */
   always_comb begin
     dec_start  = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
     dec_found  = 1'b0;
@@ -281,10 +288,12 @@ module rt_trav_slot #(
       end
     end
   end
+  /* verilator tracing_on */
 
   // trail: the deepest level at or above pop_level with a child left
   logic       tr_found;
   logic [5:0] tr_level;
+  /* verilator tracing_off */
   always_comb begin
     tr_found = 1'b0;
     tr_level = '0;
@@ -297,10 +306,12 @@ module rt_trav_slot #(
       end
     end
   end
+  /* verilator tracing_on */
 
   // parent scheme: position of the child climbed from
   logic       up_found;
   logic [2:0] up_q_pos;
+  /* verilator tracing_off */
   always_comb begin
     up_found = 1'b0;
     up_q_pos = '0;
@@ -313,6 +324,7 @@ module rt_trav_slot #(
       end
     end
   end
+  /* verilator tracing_on */
 
   logic [SpW-1:0] top_m1, bot;
   assign top_m1 = top_q - 1'b1;
@@ -405,6 +417,7 @@ module rt_trav_slot #(
   // Synchronous reset (the core clocks every slot while rst_ni is low): a
   // simulator then schedules the slot's logic on one trigger, its clock, and
   // not on a second one for the reset.
+  /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= SIdle;
@@ -872,4 +885,5 @@ module rt_trav_slot #(
       endcase
     end
   end
+  /* verilator tracing_on */
 endmodule
