@@ -30,13 +30,15 @@ JOBS      ?= $(shell nproc 2>/dev/null || echo 2)
 VERILATOR := verilator
 # The C++ of a Verilated model is compiled by Verilator's generated makefile,
 # whose OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame
-# about 1.25 times as fast, -O3 another 1.04 times (docs/benchmarks.md).
+# about 1.25 times as fast. -O3 was 1.04 times faster again while the model
+# was split into several files; in one file (--output-split 0, below) -O2 is
+# about 1% faster than -O3 (docs/benchmarks.md).
 # The unit testbenches pass it through -MAKEFLAGS, so keep it one word for
 # them; the accelerator library (rtsim, the platform test) takes any flags,
 # and ACCEL_LIB_OPT adds its own: no control-flow protection instrumentation
 # (Debian's gcc enables -fcf-protection by default; without it the frame
 # runs about 1.007 times as fast, docs/benchmarks.md).
-ACCEL_OPT ?= -O3
+ACCEL_OPT ?= -O2
 ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
 VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
