@@ -18,7 +18,14 @@
 // box), so its operators run without enable flops (Gate = 0) and its long
 // delay lines are shift registers (Shift = 1): every stage moves in every
 // cycle and valid_o marks the cycles that carry a test.
-module rt_box_unit (
+// LateRay = 1 takes inv_dir_i, tmin_i and tmax_i not with the test but in
+// the cycles its stages read them, rt_pkg::BoxInvDelay, BoxTminDelay and
+// BoxTmaxDelay cycles after valid_i, so that a parent whose ray state holds
+// still during the test (rt_trav_core: the slot sleeps in its box phase)
+// reads it there instead of the unit carrying it in delay lines.
+module rt_box_unit #(
+  parameter bit LateRay = 1'b0
+) (
   input  logic             clk_i,
   input  logic             rst_ni,
   input  logic             valid_i,
@@ -47,9 +54,22 @@ module rt_box_unit (
   logic [31:0]       tslab [6];
   logic [95:0]       inv_dir_d;
 
-  rt_delay #(.Width (96), .Depth (LAdd + TGrow), .Shift (1'b1)) u_dly_inv (
-    .clk_i (clk_i), .valid_i (valid_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
-  );
+  logic [31:0] tmin_d, tmax_d;
+  if (LateRay) begin : g_late_ray
+    assign inv_dir_d = inv_dir_i;
+    assign tmin_d    = tmin_i;
+    assign tmax_d    = tmax_i;
+  end else begin : g_ray_lines
+    rt_delay #(.Width (96), .Depth (rt_pkg::BoxInvDelay), .Shift (1'b1)) u_dly_inv (
+      .clk_i (clk_i), .valid_i (valid_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
+    );
+    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTminDelay), .Shift (1'b1)) u_dly_tmin (
+      .clk_i (clk_i), .valid_i (valid_i), .d_i (tmin_i), .q_o (tmin_d)
+    );
+    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTmaxDelay), .Shift (1'b1)) u_dly_tmax (
+      .clk_i (clk_i), .valid_i (valid_i), .d_i (tmax_i), .q_o (tmax_d)
+    );
+  end
 
   for (genvar k = 0; k < 6; k++) begin : g_diff
     // k = 0..2: lo planes of axes 0..2; k = 3..5: hi planes
@@ -159,16 +179,10 @@ module rt_box_unit (
   end
 
   // ---- reduction tree ----
-  logic [31:0] tmin_d, tmax_d, far2_d;
+  logic [31:0] far2_d;
   logic [31:0] near01, near2m, far01, tnear, far_box, far_clip, tfar, tnear_d, tfar_d;
   logic        red1_valid, red2_valid, red3_valid, robust_valid;
 
-  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + LCmp), .Shift (1'b1)) u_dly_tmin (
-    .clk_i (clk_i), .valid_i (valid_i), .d_i (tmin_i), .q_o (tmin_d)
-  );
-  rt_delay #(.Width (32), .Depth (LAdd + TGrow + LMul + 3 * LCmp), .Shift (1'b1)) u_dly_tmax (
-    .clk_i (clk_i), .valid_i (valid_i), .d_i (tmax_i), .q_o (tmax_d)
-  );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_far2 (
     .clk_i (clk_i), .valid_i (axis_valid[2]), .d_i (axis_far[2]), .q_o (far2_d)
   );

@@ -25,6 +25,11 @@ package rt_pkg;
   localparam int unsigned BoxLatency    = FpAddLatency + (3 * FpCmpLatency + FpMulLatency
                                           + FpAddLatency) + FpMulLatency + 5 * FpCmpLatency
                                           + FpMulLatency;
+  // Cycles after a box test enters the box unit at which its stages read
+  // the ray's inverse direction, tmin and tmax (rt_box_unit's LateRay).
+  localparam int unsigned BoxInvDelay  = 2 * FpAddLatency + 3 * FpCmpLatency + FpMulLatency;
+  localparam int unsigned BoxTminDelay = BoxInvDelay + FpMulLatency + FpCmpLatency;
+  localparam int unsigned BoxTmaxDelay = BoxTminDelay + 2 * FpCmpLatency;
   localparam int unsigned TriLatency    = 2 * FpAddLatency + FpMulLatency + FpDet2Latency
                                           + 2 * FpAddLatency + FpDivLatency + FpMulLatency
                                           + FpCmpLatency;

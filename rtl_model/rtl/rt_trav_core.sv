@@ -368,14 +368,28 @@ module rt_trav_core #(
   end
 
   // ---- shared units ----
-  rt_box_unit u_box (
+  // The box unit reads the ray's inverse direction, tmin and tmax from the
+  // slot in the cycles its stages use them (LateRay): the slot sleeps through
+  // its node's box phase, so they hold still, and the unit needs no delay
+  // lines for them.
+  logic [TagW-1:0] box_idx_inv, box_idx_tmin, box_idx_tmax;
+  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxInvDelay)) u_box_idx_inv (
+    .clk_i (clk_i), .valid_i (box_valid), .d_i (box_idx), .q_o (box_idx_inv)
+  );
+  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTminDelay - rt_pkg::BoxInvDelay)) u_box_idx_tmin (
+    .clk_i (clk_i), .valid_i (1'b1), .d_i (box_idx_inv), .q_o (box_idx_tmin)
+  );
+  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTmaxDelay - rt_pkg::BoxTminDelay)) u_box_idx_tmax (
+    .clk_i (clk_i), .valid_i (1'b1), .d_i (box_idx_tmin), .q_o (box_idx_tmax)
+  );
+  rt_box_unit #(.LateRay (1'b1)) u_box (
     .clk_i     (clk_i),
     .rst_ni    (rst_ni),
     .valid_i   (box_valid),
     .org_i     (s_org[box_idx]),
-    .inv_dir_i (s_inv[box_idx]),
-    .tmin_i    (s_tmin[box_idx]),
-    .tmax_i    (s_tmax[box_idx]),
+    .inv_dir_i (s_inv[box_idx_inv]),
+    .tmin_i    (s_tmin[box_idx_tmin]),
+    .tmax_i    (s_tmax[box_idx_tmax]),
     .lo_i      (box_pair[95:0]),
     .hi_i      (box_pair[191:96]),
     .valid_o   (box_valid_o),
