@@ -149,19 +149,12 @@ module rt_trav_core #(
   logic [31:0]     setup_id, setup_tmin, setup_tmax;
   logic [95:0]     setup_org, setup_inv, setup_shear;
   logic [5:0]      setup_k;
-  // The set-up unit has its own gated clock (ClockGate) that runs while a ray
-  // is in it: from the cycle the ray enters to the edge after its result,
-  // which clears valid_o (setup_flight_q holds one bit per cycle of latency),
-  // and in every cycle of reset.
+  // The set-up unit has its own gated clock (ClockGate), running while a ray
+  // is in it (rt_pipe_gate).
   logic setup_in, setup_clk;
-  logic [rt_pkg::RaySetupLatency-1:0] setup_flight_q;
   assign setup_in = ray_valid_i && ray_ready_o;
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) setup_flight_q <= '0;
-    else         setup_flight_q <= {setup_flight_q[rt_pkg::RaySetupLatency-2:0], setup_in};
-  end
-  rt_clk_gate #(.Enabled (ClockGate)) u_setup_gate (
-    .clk_i (clk_i), .en_i (setup_in || (|setup_flight_q) || !rst_ni), .clk_o (setup_clk)
+  rt_pipe_gate #(.Latency (rt_pkg::RaySetupLatency), .Enabled (ClockGate)) u_setup_gate (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (setup_in), .clk_o (setup_clk)
   );
   rt_ray_setup #(.TagW (TagW + 32)) u_setup (
     .clk_i     (setup_clk),
@@ -401,17 +394,11 @@ module rt_trav_core #(
     .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, box_k}), .q_o (box_tag_d)
   );
 
-  // The triangle unit and its tag line have their own gated clock, run like
-  // the set-up unit's while a test is in the unit (tri_flight_q). Its ring
-  // pointers need the clock of reset to come into range.
+  // The triangle unit and its tag line have their own gated clock, running
+  // while a test is in the unit.
   logic tri_clk;
-  logic [rt_pkg::TriLatency-1:0] tri_flight_q;
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) tri_flight_q <= '0;
-    else         tri_flight_q <= {tri_flight_q[rt_pkg::TriLatency-2:0], tri_valid};
-  end
-  rt_clk_gate #(.Enabled (ClockGate)) u_tri_gate (
-    .clk_i (clk_i), .en_i (tri_valid || (|tri_flight_q) || !rst_ni), .clk_o (tri_clk)
+  rt_pipe_gate #(.Latency (rt_pkg::TriLatency), .Enabled (ClockGate)) u_tri_gate (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (tri_valid), .clk_o (tri_clk)
   );
   rt_tri_unit u_tri (
     .clk_i   (tri_clk),
