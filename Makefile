@@ -88,13 +88,14 @@ build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS) $(BENCHES) $(SIM_TESTS) $(BUILD)/rts
 # one block of C++ (about 3% faster than split); --output-split 0 puts the
 # model in one C++ file, so the compiler inlines its functions into the
 # scheduler (about 2% faster, one compile job instead of several); -fno-dfg
-# skips Verilator's data-flow graph pass (about 1%; docs/benchmarks.md).
+# skips Verilator's data-flow graph pass and -fno-table its case-to-table
+# conversion (about 1% each; docs/benchmarks.md).
 VL_ROOT   := $(shell $(VERILATOR) --getenv VERILATOR_ROOT 2>/dev/null)
 VL_INC    := $(VL_ROOT)/include
 ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
-ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg \
+ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg -fno-table \
                 --x-assign fast --x-initial fast --trace-fst
 $(ACCEL_LIB): $(RTL_SRC)
 	@mkdir -p $(BUILD)/vl
