@@ -45,11 +45,18 @@ report() {
     "$(median $(awk '{ print $3 }' "$f"))" "$(stat "$tmp/${label}${engine}1" rays.total)" \
     "$(stat "$tmp/${label}${engine}1" sim.cycles)"
 }
+# Both binaries run from copies at paths of the same length: the same
+# binary ran about 2.5% slower from build/rtsim than from a copy in /tmp
+# (the memory layout moves with the path; docs/benchmarks.md), which would
+# bias the ratio.
+mkdir "$tmp/new.bin" "$tmp/base.bin"
+cp build/rtsim "$tmp/new.bin/rtsim"
+if [ -n "$baseline" ]; then cp "$baseline" "$tmp/base.bin/rtsim"; fi
 echo "Platform: Cornell box 128x128, 2 spp, build/rtsim end to end, median of $runs runs on CPU $cpu"
 for engine in ${ENGINES:-rtl golden}; do
   for run in $(seq "$runs"); do
-    run_one build/rtsim new "$engine" "$run"
-    if [ -n "$baseline" ]; then run_one "$baseline" base "$engine" "$run"; fi
+    run_one "$tmp/new.bin/rtsim" new "$engine" "$run"
+    if [ -n "$baseline" ]; then run_one "$tmp/base.bin/rtsim" base "$engine" "$run"; fi
   done
   report new "$engine" "this"
   if [ -n "$baseline" ]; then
