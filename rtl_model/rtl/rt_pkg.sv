@@ -138,16 +138,16 @@ package rt_pkg;
     b = (b_in[30:23] == 8'h00) ? {b_in[31], 31'b0} : b_in;
     // same signs: compare magnitudes (reversed for negatives); -0 < +0 is false
     mag_lt = a[31] ? (a[30:0] > b[30:0]) : (a[30:0] < b[30:0]);
-    fp_lt  = !((a_in[30:23] == 8'hff) && (a_in[22:0] != 23'd0)) &&
-             !((b_in[30:23] == 8'hff) && (b_in[22:0] != 23'd0)) &&
+    fp_lt  = !fp_is_nan(a_in[30:0]) &&
+             !fp_is_nan(b_in[30:0]) &&
              !(a[30:0] == 31'd0 && b[30:0] == 31'd0) && ((a[31] != b[31]) ? a[31] : mag_lt);
   endfunction
   function automatic logic fp_eq(input logic [31:0] a_in, input logic [31:0] b_in);
     logic [31:0] a, b;
     a     = (a_in[30:23] == 8'h00) ? {a_in[31], 31'b0} : a_in;
     b     = (b_in[30:23] == 8'h00) ? {b_in[31], 31'b0} : b_in;
-    fp_eq = !((a_in[30:23] == 8'hff) && (a_in[22:0] != 23'd0)) &&
-            !((b_in[30:23] == 8'hff) && (b_in[22:0] != 23'd0)) &&
+    fp_eq = !fp_is_nan(a_in[30:0]) &&
+            !fp_is_nan(b_in[30:0]) &&
             ((a == b) || (a[30:0] == 31'd0 && b[30:0] == 31'd0));
   endfunction
 

@@ -263,10 +263,10 @@ module rt_tri_unit (
   // x < 0 and 0 < x as rt_fp_lt computes them: denormals read as zero, NaN
   // compares false.
   function automatic logic is_neg(logic [31:0] x);
-    is_neg = x[31] && (x[30:23] != 8'd0) && !((x[30:23] == 8'hff) && (x[22:0] != 23'd0));
+    is_neg = x[31] && (x[30:23] != 8'd0) && !rt_pkg::fp_is_nan(x[30:0]);
   endfunction
   function automatic logic is_pos(logic [31:0] x);
-    is_pos = !x[31] && (x[30:23] != 8'd0) && !((x[30:23] == 8'hff) && (x[22:0] != 23'd0));
+    is_pos = !x[31] && (x[30:23] != 8'd0) && !rt_pkg::fp_is_nan(x[30:0]);
   endfunction
 
   logic in_tri, in_tri_d, det_nonzero, det_nonzero_d;
