@@ -45,9 +45,26 @@ module rt_box_unit #(
   localparam int unsigned LCmp = rt_pkg::FpCmpLatency;
   // growth stage: |offset| max tree, the 2^-18 product, the add
   localparam int unsigned TGrow = 3 * LCmp + LMul + LAdd;
+  // Cycle at which each step's inputs are ready.
+  localparam int unsigned TExt   = LAdd;
+  localparam int unsigned TScale = LAdd + 3 * LCmp;
+  localparam int unsigned TSlab  = TScale + LMul;
+  localparam int unsigned TMul   = LAdd + TGrow;
+  localparam int unsigned TAxis  = TMul + LMul;
+  localparam int unsigned TRed   = TAxis + LCmp;
+  localparam int unsigned TRobust = TRed + 3 * LCmp;
+  localparam int unsigned THit   = TRobust + LMul;
+
+  // The valid tracker: vt[i] marks the test that entered i cycles ago
+  // (vt[0] = valid_i); the operators take their valid bits from it
+  // (ExtValid) instead of keeping copies of their own.
+  logic [rt_pkg::BoxLatency-1:0] vt_q;
+  logic [rt_pkg::BoxLatency:0]   vt;
+  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[rt_pkg::BoxLatency-1:0] : '0;
+  assign vt = {vt_q, valid_i};
+  assign valid_o = vt[rt_pkg::BoxLatency];
 
   // ---- offsets of the slab planes from the origin: 2 x 3 subtractions ----
-  logic [5:0]        sub_valid, grow_valid, mul_valid;
   logic [31:0]       diff [6];
   logic [31:0]       diff_d [6];
   logic [31:0]       grown [6];
@@ -73,99 +90,91 @@ module rt_box_unit #(
 
   for (genvar k = 0; k < 6; k++) begin : g_diff
     // k = 0..2: lo planes of axes 0..2; k = 3..5: hi planes
-    rt_fp_add #(.Gate (1'b0)) u_sub (
+    rt_fp_add #(.Gate (1'b0), .ExtValid (1'b1)) u_sub (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
-      .valid_i  (valid_i),
+      .valid_i  (vt[0 +: LAdd+1]),
       .sub_i    (1'b1),
       .a_i      ((k < 3) ? lo_i[32*(k%3) +: 32] : hi_i[32*(k%3) +: 32]),
       .b_i      (org_i[32*(k%3) +: 32]),
-      .valid_o  (sub_valid[k]),
+      .valid_o  (),
       .result_o (diff[k])
     );
     rt_delay #(.Width (32), .Depth (TGrow - LAdd), .Shift (1'b1)) u_dly_diff (
-      .clk_i (clk_i), .valid_i (sub_valid[k]), .d_i (diff[k]), .q_o (diff_d[k])
+      .clk_i (clk_i), .valid_i (vt[TExt]), .d_i (diff[k]), .q_o (diff_d[k])
     );
   end
 
   // ---- growth: 2^-18 of the largest |offset| ----
   logic [31:0] ext [3];
   logic [31:0] ext01, ext2_d, ext_max, grow;
-  logic [2:0]  ext_valid;
-  logic        ext01_valid, ext_max_valid, grow_ok;
   for (genvar a = 0; a < 3; a++) begin : g_ext
-    rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sub_valid[a]),
+    rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt +: LCmp+1]),
       .a_i ({1'b0, diff[a][30:0]}), .b_i ({1'b0, diff[a+3][30:0]}),
-      .valid_o (ext_valid[a]), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+      .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
       .min_o (), .max_o (ext[a])
     );
   end
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext01 (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext_valid[0]),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext01 (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt+LCmp +: LCmp+1]),
     .a_i (ext[0]), .b_i (ext[1]),
-    .valid_o (ext01_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (ext01)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_ext2 (
-    .clk_i (clk_i), .valid_i (ext_valid[2]), .d_i (ext[2]), .q_o (ext2_d)
+    .clk_i (clk_i), .valid_i (vt[TExt+LCmp]), .d_i (ext[2]), .q_o (ext2_d)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_ext_max (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext01_valid),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext_max (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt+2*LCmp +: LCmp+1]),
     .a_i (ext01), .b_i (ext2_d),
-    .valid_o (ext_max_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (ext_max)
   );
-  rt_fp_mul #(.Gate (1'b0)) u_grow (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (ext_max_valid),
+  rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_grow (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TScale +: LMul+1]),
     .a_i (ext_max), .b_i (rt_pkg::BoxGrow),
-    .valid_o (grow_ok), .result_o (grow)
+    .valid_o (), .result_o (grow)
   );
 
   // ---- slab distances of the grown box ----
   for (genvar k = 0; k < 6; k++) begin : g_slab
-    rt_fp_add #(.Gate (1'b0)) u_grow_add (
+    rt_fp_add #(.Gate (1'b0), .ExtValid (1'b1)) u_grow_add (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
-      .valid_i  (grow_ok),
+      .valid_i  (vt[TSlab +: LAdd+1]),
       .sub_i    (k < 3),             // lo planes move down, hi planes up
       .a_i      (diff_d[k]),
       .b_i      (grow),
-      .valid_o  (grow_valid[k]),
+      .valid_o  (),
       .result_o (grown[k])
     );
-    rt_fp_mul #(.Gate (1'b0)) u_mul (
+    rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_mul (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
-      .valid_i  (grow_valid[k]),
+      .valid_i  (vt[TMul +: LMul+1]),
       .a_i      (grown[k]),
       .b_i      (inv_dir_d[32*(k%3) +: 32]),
-      .valid_o  (mul_valid[k]),
+      .valid_o  (),
       .result_o (tslab[k])
     );
   end
 
-  // The other lanes run in step with lane 0.
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic unused_valid;
-  /* verilator lint_on UNUSEDSIGNAL */
-  assign unused_valid = ^{sub_valid[5:3], mul_valid[5:3], grow_valid[5:1], ext_valid[2:1]};
-
   // ---- per-axis entry and exit ----
-  logic [2:0]       axis_valid, axis_in_plane;
+  logic [2:0]       axis_in_plane;
   logic [31:0]      axis_min [3];
   logic [31:0]      axis_max [3];
   logic [31:0]      axis_near [3];
   logic [31:0]      axis_far [3];
 
   for (genvar a = 0; a < 3; a++) begin : g_axis
-    rt_fp_cmp #(.Gate (1'b0)) u_cmp (
+    rt_fp_cmp #(.Gate (1'b0), .ExtValid (1'b1)) u_cmp (
       .clk_i       (clk_i),
       .rst_ni      (rst_ni),
-      .valid_i     (mul_valid[a]),
+      .valid_i     (vt[TAxis +: LCmp+1]),
       .a_i         (tslab[a]),
       .b_i         (tslab[a+3]),
-      .valid_o     (axis_valid[a]),
+      .valid_o     (),
       .lt_o        (),
       .le_o        (),
       .eq_o        (),
@@ -181,68 +190,67 @@ module rt_box_unit #(
   // ---- reduction tree ----
   logic [31:0] far2_d;
   logic [31:0] near01, near2m, far01, tnear, far_box, far_clip, tfar, tnear_d, tfar_d;
-  logic        red1_valid, red2_valid, red3_valid, robust_valid;
 
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_far2 (
-    .clk_i (clk_i), .valid_i (axis_valid[2]), .d_i (axis_far[2]), .q_o (far2_d)
+    .clk_i (clk_i), .valid_i (vt[TRed]), .d_i (axis_far[2]), .q_o (far2_d)
   );
 
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_near01 (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[0]),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_near01 (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_near[0]), .b_i (axis_near[1]),
-    .valid_o (red1_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near01)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_near2m (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[2]),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_near2m (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_near[2]), .b_i (tmin_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near2m)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far01 (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (axis_valid[1]),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far01 (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_far[0]), .b_i (axis_far[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far01), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_tnear (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_tnear (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+LCmp +: LCmp+1]),
     .a_i (near01), .b_i (near2m),
-    .valid_o (red2_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (tnear)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far_box (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red1_valid),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far_box (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+LCmp +: LCmp+1]),
     .a_i (far01), .b_i (far2_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_box), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0)) u_far_clip (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red2_valid),
+  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far_clip (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+2*LCmp +: LCmp+1]),
     .a_i (far_box), .b_i (tmax_d),
-    .valid_o (red3_valid), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_clip), .max_o ()
   );
   // Widen the exit distance so rounding cannot lose a box the ray touches.
-  rt_fp_mul #(.Gate (1'b0)) u_robust (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (red3_valid),
+  rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_robust (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRobust +: LMul+1]),
     .a_i (far_clip), .b_i (rt_pkg::BoxRobustScale),
-    .valid_o (robust_valid), .result_o (tfar)
+    .valid_o (), .result_o (tfar)
   );
   rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
-    .clk_i (clk_i), .valid_i (red2_valid), .d_i (tnear), .q_o (tnear_d)
+    .clk_i (clk_i), .valid_i (vt[TRed+LCmp]), .d_i (tnear), .q_o (tnear_d)
   );
-  rt_fp_cmp #(.Gate (1'b0), .MinMax (1'b0)) u_hit (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (robust_valid),
+  rt_fp_cmp #(.Gate (1'b0), .MinMax (1'b0), .ExtValid (1'b1)) u_hit (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[THit +: LCmp+1]),
     .a_i (tnear_d), .b_i (tfar),
-    .valid_o (valid_o), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),
     .min_o (), .max_o ()
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tnear_out (
-    .clk_i (clk_i), .valid_i (robust_valid), .d_i (tnear_d), .q_o (tnear_o)
+    .clk_i (clk_i), .valid_i (vt[THit]), .d_i (tnear_d), .q_o (tnear_o)
   );
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_tfar_out (
-    .clk_i (clk_i), .valid_i (robust_valid), .d_i (tfar), .q_o (tfar_d)
+    .clk_i (clk_i), .valid_i (vt[THit]), .d_i (tfar), .q_o (tfar_d)
   );
   assign tfar_o = tfar_d;
 endmodule

@@ -16,14 +16,18 @@
 // Shift = 1 makes any line one shift register that moves every cycle, for a
 // pipeline that holds an operation in most cycles: a simulator then copies
 // the line's words instead of testing each stage's valid bit.
+// ExtValid = 1 takes the stages' valid bits from the unit's valid tracker
+// (as rt_fp_addcore's ExtValid): valid_i[k] marks the operation that entered
+// k cycles ago, for k < Depth, and a long line keeps no valid bits of its own.
 module rt_delay #(
-  parameter int unsigned Width = 32,
-  parameter int unsigned Depth = 1,
-  parameter bit          Ring  = 1'b0,
-  parameter bit          Shift = 1'b0
+  parameter int unsigned Width    = 32,
+  parameter int unsigned Depth    = 1,
+  parameter bit          Ring     = 1'b0,
+  parameter bit          Shift    = 1'b0,
+  parameter bit          ExtValid = 1'b0
 ) (
   input  logic             clk_i,
-  input  logic             valid_i,
+  input  logic [((ExtValid && Depth > 1) ? Depth - 1 : 0):0] valid_i,
   input  logic [Width-1:0] d_i,
   output logic [Width-1:0] q_o
 );
@@ -32,7 +36,7 @@ module rt_delay #(
     /* verilator lint_off UNUSEDSIGNAL */
     logic unused_valid;
     /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_valid = valid_i;
+    assign unused_valid = ^valid_i;
   end else if (Ring && Depth >= 3) begin : g_ring
     localparam int unsigned PtrW = $clog2(Depth);
     // The pointer needs no reset: any value is back in range after the first
@@ -41,15 +45,21 @@ module rt_delay #(
     logic [Width-1:0] ring_q [Depth];
     always_ff @(posedge clk_i) begin
       ptr_q <= (ptr_q >= PtrW'(Depth - 1)) ? '0 : ptr_q + 1'b1;
-      if (valid_i) ring_q[ptr_q] <= d_i;
+      if (valid_i[0]) ring_q[ptr_q] <= d_i;
     end
     assign q_o = ring_q[ptr_q];
+    if (ExtValid) begin : g_ext_unused
+      /* verilator lint_off UNUSEDSIGNAL */
+      logic unused_valid;
+      /* verilator lint_on UNUSEDSIGNAL */
+      assign unused_valid = ^valid_i;
+    end
   end else if (Shift || Width * Depth <= 128) begin : g_packed
     // a short line (or Shift): one shift register, a single operation per cycle
     /* verilator lint_off UNUSEDSIGNAL */
     logic unused_valid;
     /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_valid = valid_i;
+    assign unused_valid = ^valid_i;
     logic [Width*Depth-1:0] sh;
     if (Depth == 1) begin : g_one
       always_ff @(posedge clk_i) sh <= d_i;
@@ -60,7 +70,7 @@ module rt_delay #(
   end else begin : g_regs
     // v[i]: stage i - 1 holds an operation (v[0]: the input does)
     logic [Depth-1:0] v;
-    if (Depth == 1) begin : g_v1
+    if (Depth == 1 || ExtValid) begin : g_v1
       assign v = valid_i;
     end else begin : g_vn
       logic [Depth-2:0] v_q;

@@ -1,12 +1,13 @@
 // rt_fp_add: binary32 a + b (sub_i = 0) or a - b (sub_i = 1).
 // Latency rt_pkg::FpAddLatency (3) cycles, one operation per cycle. Gate:
-// enable flops (rt_fp_addcore).
+// enable flops; ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
 module rt_fp_add #(
-  parameter bit Gate = 1'b1
+  parameter bit Gate     = 1'b1,
+  parameter bit ExtValid = 1'b0
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
-  input  logic        valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpAddLatency : 0):0] valid_i,
   input  logic        sub_i,
   input  logic [31:0] a_i,
   input  logic [31:0] b_i,
@@ -16,8 +17,9 @@ module rt_fp_add #(
   // Operands unpacked: class (denormals read as zero), sign, biased
   // exponent, significand with the hidden one.
   rt_fp_addcore #(
-    .SigW (24),
-    .Gate (Gate)
+    .SigW     (24),
+    .Gate     (Gate),
+    .ExtValid (ExtValid)
   ) u_core (
     .clk_i    (clk_i),
     .rst_ni   (rst_ni),

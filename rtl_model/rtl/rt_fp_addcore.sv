@@ -7,13 +7,18 @@
 // Gate = 0 every stage computes in every cycle (plain flops, for a unit that
 // is busy most cycles, where the enables cost a simulator more than they
 // save; the result is then defined only in the cycles valid_o marks).
+// ExtValid = 1 takes the valid bits of the stages from the unit's valid
+// tracker instead of flip-flops of its own: valid_i then carries one bit per
+// stage, valid_i[k] for the operation that entered k cycles ago (valid_i[0]
+// the one entering, valid_i[Latency] = valid_o), and rst_ni is unused.
 module rt_fp_addcore #(
-  parameter int unsigned SigW = 24,
-  parameter bit          Gate = 1'b1    // enable flops, see above
+  parameter int unsigned SigW     = 24,
+  parameter bit          Gate     = 1'b1,   // enable flops, see above
+  parameter bit          ExtValid = 1'b0    // stage valid bits in valid_i
 ) (
   input  logic                            clk_i,
   input  logic                            rst_ni,
-  input  logic                            valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpAddLatency : 0):0] valid_i,
   input  rt_pkg::fp_class_e               a_cls_i,
   input  logic                            a_sign_i,
   input  logic signed [rt_pkg::ExpW-1:0]  a_exp_i,
@@ -39,15 +44,23 @@ module rt_fp_addcore #(
   logic signed [rt_pkg::ExpW-1:0] exp_q2;
   logic [ExtW-1:0] sig_q2;
 
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      valid_q1 <= 1'b0;
-      valid_q2 <= 1'b0;
-      valid_o  <= 1'b0;
-    end else begin
-      valid_q1 <= valid_i;
-      valid_q2 <= valid_q1;
-      valid_o  <= valid_q2;
+  if (ExtValid) begin : g_ext_valid
+    assign {valid_o, valid_q2, valid_q1} = valid_i[3:1];
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_rst;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_rst = rst_ni;
+  end else begin : g_own_valid
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        valid_q1 <= 1'b0;
+        valid_q2 <= 1'b0;
+        valid_o  <= 1'b0;
+      end else begin
+        valid_q1 <= valid_i[0];
+        valid_q2 <= valid_q1;
+        valid_o  <= valid_q2;
+      end
     end
   end
 
@@ -56,7 +69,7 @@ module rt_fp_addcore #(
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i || !Gate) begin
+    if (valid_i[0] || !Gate) begin
       logic              special, a_is_big, small_zero;
       logic [31:0]       special_val;
       logic signed [rt_pkg::ExpW-1:0] exp_diff;

@@ -4,14 +4,16 @@
 // minimumNumber/maximumNumber: a NaN operand (quiet or signalling) is
 // ignored, two NaNs give the canonical NaN, and -0 orders below +0; their
 // result is the DAZ-flushed operand.
+// ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
 module rt_fp_cmp #(
-  parameter bit Gate   = 1'b1,
-  parameter bit Order  = 1'b1,   // lt_o, le_o, eq_o, unordered_o
-  parameter bit MinMax = 1'b1    // min_o, max_o
+  parameter bit Gate     = 1'b1,
+  parameter bit Order    = 1'b1,   // lt_o, le_o, eq_o, unordered_o
+  parameter bit MinMax   = 1'b1,   // min_o, max_o
+  parameter bit ExtValid = 1'b0
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
-  input  logic        valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpCmpLatency : 0):0] valid_i,
   input  logic [31:0] a_i,
   input  logic [31:0] b_i,
   output logic        valid_o,
@@ -22,11 +24,19 @@ module rt_fp_cmp #(
   output logic [31:0] min_o,
   output logic [31:0] max_o
 );
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      valid_o <= 1'b0;
-    end else begin
-      valid_o <= valid_i;
+  if (ExtValid) begin : g_ext_valid
+    assign valid_o = valid_i[1];
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_rst;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_rst = rst_ni;
+  end else begin : g_own_valid
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        valid_o <= 1'b0;
+      end else begin
+        valid_o <= valid_i[0];
+      end
     end
   end
 
@@ -39,7 +49,7 @@ module rt_fp_cmp #(
     // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i || !Gate) begin
+      if (valid_i[0] || !Gate) begin
         logic lt, eq;
         // the comparisons of the slots and the ray set-up (rt_pkg)
         eq = rt_pkg::fp_eq(a_i, b_i);
@@ -58,7 +68,7 @@ module rt_fp_cmp #(
   if (MinMax) begin : g_minmax
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i || !Gate) begin
+      if (valid_i[0] || !Gate) begin
         logic        a_nan, b_nan;
         logic [31:0] a_flush, b_flush;
         logic        a_below;   // total order on flushed values, -0 below +0

@@ -2,11 +2,14 @@
 // of the result is always exact (the edge functions of the watertight
 // triangle test). Latency rt_pkg::FpDet2Latency (4): one stage of
 // multipliers, then rt_fp_addcore on the 48-bit products. Each stage
-// computes only for a valid operation (enable flops).
-module rt_fp_det2 (
+// computes only for a valid operation (enable flops). ExtValid: the stages'
+// valid bits in valid_i (rt_fp_addcore).
+module rt_fp_det2 #(
+  parameter bit ExtValid = 1'b0
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
-  input  logic        valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpDet2Latency : 0):0] valid_i,
   input  logic [31:0] a_i,
   input  logic [31:0] b_i,
   input  logic [31:0] c_i,
@@ -14,23 +17,30 @@ module rt_fp_det2 (
   output logic        valid_o,
   output logic [31:0] result_o
 );
-  logic valid_q1;
   rt_pkg::fp_class_e p_cls_q1, q_cls_q1;
   logic p_sign_q1, q_sign_q1;
   logic signed [rt_pkg::ExpW-1:0] p_exp_q1, q_exp_q1;
   logic [47:0] p_q1, q_q1;
 
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      valid_q1 <= 1'b0;
-    end else begin
-      valid_q1 <= valid_i;
+  // the adder's valid bits: from stage 1 on
+  logic [(ExtValid ? rt_pkg::FpAddLatency : 0):0] core_valid;
+  if (ExtValid) begin : g_ext_valid
+    assign core_valid = valid_i[rt_pkg::FpDet2Latency:1];
+  end else begin : g_own_valid
+    logic valid_q1;
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        valid_q1 <= 1'b0;
+      end else begin
+        valid_q1 <= valid_i[0];
+      end
     end
+    assign core_valid = valid_q1;
   end
 
   // Class of each exact product: NaN for a NaN operand or 0 * inf.
   always_ff @(posedge clk_i) begin
-    if (valid_i) begin
+    if (valid_i[0]) begin
       p_cls_q1  <= rt_pkg::prod_class(rt_pkg::fp_class(a_i[30:0]), rt_pkg::fp_class(b_i[30:0]));
       q_cls_q1  <= rt_pkg::prod_class(rt_pkg::fp_class(c_i[30:0]), rt_pkg::fp_class(d_i[30:0]));
       p_sign_q1 <= a_i[31] ^ b_i[31];
@@ -52,11 +62,12 @@ module rt_fp_det2 (
   assign q_exp  = q_exp_q1 + {{(rt_pkg::ExpW-1){1'b0}}, q_q1[47]};
 
   rt_fp_addcore #(
-    .SigW (48)
+    .SigW     (48),
+    .ExtValid (ExtValid)
   ) u_core (
     .clk_i    (clk_i),
     .rst_ni   (rst_ni),
-    .valid_i  (valid_q1),
+    .valid_i  (core_valid),
     .a_cls_i  (p_cls_q1),
     .a_sign_i (p_sign_q1),
     .a_exp_i  (p_exp),

@@ -2,10 +2,13 @@
 // rt_pkg::FpDivBitsPerStage quotient bits per stage, one operation accepted
 // per cycle, latency rt_pkg::FpDivLatency (15) cycles. Each stage computes
 // only for a valid operation (enable flops; the result holds otherwise).
-module rt_fp_div (
+// ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
+module rt_fp_div #(
+  parameter bit ExtValid = 1'b0
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
-  input  logic        valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpDivLatency : 0):0] valid_i,
   input  logic [31:0] a_i,
   input  logic [31:0] b_i,
   output logic        valid_o,
@@ -28,21 +31,34 @@ module rt_fp_div (
     logic [25:0] rem_q;
     logic [QuotBits-1:0] quot_q;
 
-    if (s == 0) begin : g_align
+    if (ExtValid) begin : g_ext_valid
+      assign valid_q = valid_i[s+1];
+    end else if (s == 0) begin : g_own_valid
       always_ff @(posedge clk_i or negedge rst_ni) begin
         if (!rst_ni) begin
           valid_q <= 1'b0;
         end else begin
-          valid_q <= valid_i;
+          valid_q <= valid_i[0];
         end
       end
+    end else begin : g_own_valid
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) begin
+          valid_q <= 1'b0;
+        end else begin
+          valid_q <= g_st[s-1].valid_q;
+        end
+      end
+    end
+
+    if (s == 0) begin : g_align
 
       // ---- stage 0: special cases, exponent, operand alignment ----
       // tracing_off/on around a process: its block-local temporaries stay out
       // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
       /* verilator tracing_off */
       always_ff @(posedge clk_i) begin
-        if (valid_i) begin
+        if (valid_i[0]) begin
           rt_pkg::fp_class_e a_cls, b_cls;
           logic        sign, a_below_b, special;
           logic [31:0] special_val;
@@ -81,14 +97,6 @@ module rt_fp_div (
       end
       /* verilator tracing_on */
     end else begin : g_divide
-      always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          valid_q <= 1'b0;
-        end else begin
-          valid_q <= g_st[s-1].valid_q;
-        end
-      end
-
       // ---- stages 1..NumStages: BitsPerStage quotient bits each ----
       /* verilator tracing_off */
       always_ff @(posedge clk_i) begin
@@ -119,11 +127,19 @@ module rt_fp_div (
   end
 
   // ---- final stage: round, with the remainder as the sticky bit ----
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      valid_o <= 1'b0;
-    end else begin
-      valid_o <= g_st[NumStages].valid_q;
+  if (ExtValid) begin : g_ext_valid_o
+    assign valid_o = valid_i[rt_pkg::FpDivLatency];
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_rst;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_rst = rst_ni;
+  end else begin : g_own_valid_o
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        valid_o <= 1'b0;
+      end else begin
+        valid_o <= g_st[NumStages].valid_q;
+      end
     end
   end
 

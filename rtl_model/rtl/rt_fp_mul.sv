@@ -4,14 +4,16 @@
 // (enable flops; the result holds otherwise), or with Gate = 0 in every
 // cycle (as rt_fp_addcore's Gate). SyncReset = 1 resets the valid flops at
 // a clock edge instead of asynchronously (for a traversal slot, whose whole
-// clock domain then needs no reset trigger of its own).
+// clock domain then needs no reset trigger of its own). ExtValid: the
+// stages' valid bits in valid_i (rt_fp_addcore).
 module rt_fp_mul #(
-  parameter bit Gate = 1'b1,
-  parameter bit SyncReset = 1'b0
+  parameter bit Gate      = 1'b1,
+  parameter bit SyncReset = 1'b0,
+  parameter bit ExtValid  = 1'b0
 ) (
   input  logic        clk_i,
   input  logic        rst_ni,
-  input  logic        valid_i,
+  input  logic [(ExtValid ? rt_pkg::FpMulLatency : 0):0] valid_i,
   input  logic [31:0] a_i,
   input  logic [31:0] b_i,
   output logic        valid_o,
@@ -23,12 +25,18 @@ module rt_fp_mul #(
   logic [47:0] prod_q1;
 
   // the valid pipeline: {valid_q1, valid_o} shifts in valid_i
-  if (SyncReset) begin : g_sync
-    always_ff @(posedge clk_i) {valid_q1, valid_o} <= rst_ni ? {valid_i, valid_q1} : 2'b00;
+  if (ExtValid) begin : g_ext_valid
+    assign {valid_o, valid_q1} = valid_i[2:1];
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_rst;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_rst = rst_ni;
+  end else if (SyncReset) begin : g_sync
+    always_ff @(posedge clk_i) {valid_q1, valid_o} <= rst_ni ? {valid_i[0], valid_q1} : 2'b00;
   end else begin : g_async
     always_ff @(posedge clk_i or negedge rst_ni) begin
       if (!rst_ni) {valid_q1, valid_o} <= 2'b00;
-      else         {valid_q1, valid_o} <= {valid_i, valid_q1};
+      else         {valid_q1, valid_o} <= {valid_i[0], valid_q1};
     end
   end
 
@@ -37,7 +45,7 @@ module rt_fp_mul #(
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i || !Gate) begin
+    if (valid_i[0] || !Gate) begin
       logic sign;
       rt_pkg::fp_class_e cls;
       sign = a_i[31] ^ b_i[31];

@@ -29,6 +29,16 @@ module rt_ray_setup #(
 );
   localparam int unsigned LDiv = rt_pkg::FpDivLatency;
 
+  // The valid tracker: vt[i] marks the ray that entered i cycles ago
+  // (vt[0] = valid_i); the dividers and the delay line take their stages'
+  // valid bits from it (ExtValid). Its reset is synchronous: rt_pipe_gate
+  // runs the unit's clock through reset.
+  logic [LDiv-1:0] vt_q;
+  logic [LDiv:0]   vt;
+  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[LDiv-1:0] : '0;
+  assign vt = {vt_q, valid_i};
+  assign valid_o = vt[LDiv];
+
   // |a| < |b| after DAZ, NaN unordered: rt_fp_lt on magnitudes (the signs
   // are not read)
   /* verilator lint_off UNUSEDSIGNAL */
@@ -60,7 +70,6 @@ module rt_ray_setup #(
   logic [31:0] num [5];
   logic [31:0] den [5];
   logic [31:0] quo [5];
-  logic [4:0]  div_valid;
   // tracing_off/on around a process: its block-local temporaries stay out
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
@@ -76,33 +85,26 @@ module rt_ray_setup #(
   end
   /* verilator tracing_on */
   for (genvar i = 0; i < 5; i++) begin : g_div
-    rt_fp_div u_div (
+    rt_fp_div #(.ExtValid (1'b1)) u_div (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
-      .valid_i  (valid_i),
+      .valid_i  (vt),
       .a_i      (num[i]),
       .b_i      (den[i]),
-      .valid_o  (div_valid[i]),
+      .valid_o  (),
       .result_o (quo[i])
     );
   end
 
   // the rest of the ray travels beside the dividers
   logic [5:0]  k_d;
-  rt_delay #(.Width (TagW + 96 + 64 + 6), .Depth (LDiv)) u_dly (
+  rt_delay #(.Width (TagW + 96 + 64 + 6), .Depth (LDiv), .ExtValid (1'b1)) u_dly (
     .clk_i   (clk_i),
-    .valid_i (valid_i),
+    .valid_i (vt[LDiv-1:0]),
     .d_i     ({tag_i, org_i, tmin_i, tmax_i, kz, ky, kx}),
     .q_o     ({tag_o, org_o, tmin_o, tmax_o, k_d})
   );
 
-  // The other dividers run in step with divider 0.
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic unused_valid;
-  /* verilator lint_on UNUSEDSIGNAL */
-  assign unused_valid = ^div_valid[4:1];
-
-  assign valid_o   = div_valid[0];
   assign k_o       = k_d;
   assign inv_dir_o = {quo[2], quo[1], quo[0]};
   assign shear_o   = {quo[{1'b0, k_d[5:4]}], quo[4], quo[3]};

@@ -45,6 +45,15 @@ module rt_tri_unit (
   localparam int unsigned TScale = TRcp + LDiv;
   localparam int unsigned TRange = TScale + LMul;
 
+  // The valid tracker: vt[i] marks the operation that entered i cycles ago
+  // (vt[0] = valid_i). Every operator and delay line takes its stages' valid
+  // bits from it (ExtValid) instead of keeping copies of its own. Its reset
+  // is synchronous: rt_pipe_gate runs the unit's clock through reset.
+  logic [rt_pkg::TriLatency-1:0] vt_q;
+  logic [rt_pkg::TriLatency:0]   vt;
+  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[rt_pkg::TriLatency-1:0] : '0;
+  assign vt = {vt_q, valid_i};
+
   // Component of a {z, y, x} vector selected by a 2-bit axis index (3 reads z).
   function automatic logic [1:0] comp(logic [1:0] axis);
     comp = (axis == 2'd3) ? 2'd2 : axis;
@@ -52,24 +61,24 @@ module rt_tri_unit (
 
   // ---- translate: 3 vertices x 3 axes (x = kx, y = ky, z = kz) ----
   logic [31:0] rel [9];      // rel[3*vertex + 0..2] = a, b, c
-  logic [8:0]  rel_valid;
 
   for (genvar j = 0; j < 3; j++) begin : g_vert
     for (genvar c = 0; c < 3; c++) begin : g_axis
       logic [1:0] axis;
       assign axis = (c == 0) ? kx_i : ((c == 1) ? ky_i : kz_i);
-      rt_fp_add u_sub (
-        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
+      rt_fp_add #(.ExtValid (1'b1)) u_sub (
+        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[0 +: LAdd+1]),
+        .sub_i (1'b1),
         .a_i (vert_i[96*j + 32*comp(axis) +: 32]), .b_i (org_i[32*comp(axis) +: 32]),
-        .valid_o (rel_valid[3*j+c]), .result_o (rel[3*j+c])
+        .valid_o (), .result_o (rel[3*j+c])
       );
     end
   end
 
   // ---- shear ----
   logic [31:0] sx_d, sy_d, sz_d;
-  rt_delay #(.Width (96), .Depth (TShear)) u_dly_shear (
-    .clk_i (clk_i), .valid_i (valid_i), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
+  rt_delay #(.Width (96), .Depth (TShear), .ExtValid (1'b1)) u_dly_shear (
+    .clk_i (clk_i), .valid_i (vt[0 +: TShear]), .d_i ({sx_i, sy_i, sz_i}), .q_o ({sx_d, sy_d, sz_d})
   );
 
   logic [31:0] px [3];
@@ -79,133 +88,125 @@ module rt_tri_unit (
   logic [31:0] syc [3];
   logic [31:0] ab_x [3];
   logic [31:0] ab_y [3];
-  logic [2:0]       shear_valid, proj_valid;
 
   for (genvar j = 0; j < 3; j++) begin : g_shear
-    rt_fp_mul u_mul_x (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
-      .a_i (sx_d), .b_i (rel[3*j+2]), .valid_o (shear_valid[j]), .result_o (sxc[j])
+    rt_fp_mul #(.ExtValid (1'b1)) u_mul_x (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TShear +: LMul+1]),
+      .a_i (sx_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (sxc[j])
     );
-    rt_fp_mul u_mul_y (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
+    rt_fp_mul #(.ExtValid (1'b1)) u_mul_y (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TShear +: LMul+1]),
       .a_i (sy_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (syc[j])
     );
-    rt_fp_mul u_mul_z (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rel_valid[3*j+2]),
+    rt_fp_mul #(.ExtValid (1'b1)) u_mul_z (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TShear +: LMul+1]),
       .a_i (sz_d), .b_i (rel[3*j+2]), .valid_o (), .result_o (pz[j])
     );
     rt_delay #(.Width (64), .Depth (LMul)) u_dly_ab (
-      .clk_i (clk_i), .valid_i (rel_valid[3*j]), .d_i ({rel[3*j+0], rel[3*j+1]}), .q_o ({ab_x[j], ab_y[j]})
+      .clk_i (clk_i), .valid_i (vt[LAdd]), .d_i ({rel[3*j+0], rel[3*j+1]}), .q_o ({ab_x[j], ab_y[j]})
     );
-    rt_fp_add u_proj_x (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
-      .a_i (ab_x[j]), .b_i (sxc[j]), .valid_o (proj_valid[j]), .result_o (px[j])
+    rt_fp_add #(.ExtValid (1'b1)) u_proj_x (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TProj +: LAdd+1]),
+      .sub_i (1'b1),
+      .a_i (ab_x[j]), .b_i (sxc[j]), .valid_o (), .result_o (px[j])
     );
-    rt_fp_add u_proj_y (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (shear_valid[j]), .sub_i (1'b1),
+    rt_fp_add #(.ExtValid (1'b1)) u_proj_y (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TProj +: LAdd+1]),
+      .sub_i (1'b1),
       .a_i (ab_y[j]), .b_i (syc[j]), .valid_o (), .result_o (py[j])
     );
   end
 
-  // All three vertex lanes run in step.
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic unused_proj_valid;
-  /* verilator lint_on UNUSEDSIGNAL */
-  assign unused_proj_valid = ^{proj_valid[2:1], rel_valid[7:6], rel_valid[4:3], rel_valid[1:0]};
-
   // ---- edge functions ----
   logic [31:0] edge_u, edge_v, edge_w;
-  logic        edge_valid;
 
-  rt_fp_det2 u_det_u (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+  rt_fp_det2 #(.ExtValid (1'b1)) u_det_u (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TEdge +: LDet2+1]),
     .a_i (px[2]), .b_i (py[1]), .c_i (py[2]), .d_i (px[1]),
-    .valid_o (edge_valid), .result_o (edge_u)
+    .valid_o (), .result_o (edge_u)
   );
-  rt_fp_det2 u_det_v (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+  rt_fp_det2 #(.ExtValid (1'b1)) u_det_v (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TEdge +: LDet2+1]),
     .a_i (px[0]), .b_i (py[2]), .c_i (py[0]), .d_i (px[2]),
     .valid_o (), .result_o (edge_v)
   );
-  rt_fp_det2 u_det_w (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (proj_valid[0]),
+  rt_fp_det2 #(.ExtValid (1'b1)) u_det_w (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TEdge +: LDet2+1]),
     .a_i (px[1]), .b_i (py[0]), .c_i (py[1]), .d_i (px[0]),
     .valid_o (), .result_o (edge_w)
   );
 
   // ---- determinant and scaled distance ----
   logic [95:0] pz_d;
-  rt_delay #(.Width (96), .Depth (TEdge - TProj + LDet2)) u_dly_pz (
-    .clk_i (clk_i), .valid_i (shear_valid[0]), .d_i ({pz[2], pz[1], pz[0]}), .q_o (pz_d)
+  rt_delay #(.Width (96), .Depth (TEdge - TProj + LDet2), .ExtValid (1'b1)) u_dly_pz (
+    .clk_i (clk_i), .valid_i (vt[TProj +: TEdge - TProj + LDet2]), .d_i ({pz[2], pz[1], pz[0]}), .q_o (pz_d)
   );
 
   logic [31:0] sum_uv, w_d, det, uz, vz, wz, t_uv, wz_d, tscaled;
-  logic        sum_uv_valid, det_valid, uz_valid;
 
-  rt_fp_add u_sum_uv (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid), .sub_i (1'b0),
-    .a_i (edge_u), .b_i (edge_v), .valid_o (sum_uv_valid), .result_o (sum_uv)
+  rt_fp_add #(.ExtValid (1'b1)) u_sum_uv (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum +: LAdd+1]),
+    .sub_i (1'b0),
+    .a_i (edge_u), .b_i (edge_v), .valid_o (), .result_o (sum_uv)
   );
   rt_delay #(.Width (32), .Depth (LAdd)) u_dly_w (
-    .clk_i (clk_i), .valid_i (edge_valid), .d_i (edge_w), .q_o (w_d)
+    .clk_i (clk_i), .valid_i (vt[TSum]), .d_i (edge_w), .q_o (w_d)
   );
-  rt_fp_add u_det (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (sum_uv_valid), .sub_i (1'b0),
-    .a_i (sum_uv), .b_i (w_d), .valid_o (det_valid), .result_o (det)
+  rt_fp_add #(.ExtValid (1'b1)) u_det (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum+LAdd +: LAdd+1]), .sub_i (1'b0),
+    .a_i (sum_uv), .b_i (w_d), .valid_o (), .result_o (det)
   );
 
-  rt_fp_mul u_uz (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
-    .a_i (edge_u), .b_i (pz_d[31:0]), .valid_o (uz_valid), .result_o (uz)
+  rt_fp_mul #(.ExtValid (1'b1)) u_uz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum +: LMul+1]),
+    .a_i (edge_u), .b_i (pz_d[31:0]), .valid_o (), .result_o (uz)
   );
-  rt_fp_mul u_vz (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
+  rt_fp_mul #(.ExtValid (1'b1)) u_vz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum +: LMul+1]),
     .a_i (edge_v), .b_i (pz_d[63:32]), .valid_o (), .result_o (vz)
   );
-  rt_fp_mul u_wz (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid),
+  rt_fp_mul #(.ExtValid (1'b1)) u_wz (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum +: LMul+1]),
     .a_i (edge_w), .b_i (pz_d[95:64]), .valid_o (), .result_o (wz)
   );
-  logic t_uv_valid, t_valid;
-  rt_fp_add u_t_uv (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (uz_valid), .sub_i (1'b0),
-    .a_i (uz), .b_i (vz), .valid_o (t_uv_valid), .result_o (t_uv)
+  rt_fp_add #(.ExtValid (1'b1)) u_t_uv (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum+LMul +: LAdd+1]), .sub_i (1'b0),
+    .a_i (uz), .b_i (vz), .valid_o (), .result_o (t_uv)
   );
   rt_delay #(.Width (32), .Depth (LAdd)) u_dly_wz (
-    .clk_i (clk_i), .valid_i (uz_valid), .d_i (wz), .q_o (wz_d)
+    .clk_i (clk_i), .valid_i (vt[TSum+LMul]), .d_i (wz), .q_o (wz_d)
   );
-  rt_fp_add u_t (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (t_uv_valid), .sub_i (1'b0),
-    .a_i (t_uv), .b_i (wz_d), .valid_o (t_valid), .result_o (tscaled)
+  rt_fp_add #(.ExtValid (1'b1)) u_t (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TSum+LMul+LAdd +: LAdd+1]), .sub_i (1'b0),
+    .a_i (t_uv), .b_i (wz_d), .valid_o (), .result_o (tscaled)
   );
 
   // ---- reciprocal of the determinant and the final scaling ----
   logic [31:0] rcp, tscaled_d, v_edge_d, w_edge_d;
-  logic        rcp_valid, scale_valid;
 
-  rt_fp_div u_rcp (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (det_valid),
-    .a_i (rt_pkg::F32One), .b_i (det), .valid_o (rcp_valid), .result_o (rcp)
+  rt_fp_div #(.ExtValid (1'b1)) u_rcp (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRcp +: LDiv+1]),
+    .a_i (rt_pkg::F32One), .b_i (det), .valid_o (), .result_o (rcp)
   );
   // T is ready one adder latency after the determinant (TSum + LMul + 2 LAdd).
-  rt_delay #(.Width (32), .Depth (TScale - (TSum + LMul + 2 * LAdd))) u_dly_t (
-    .clk_i (clk_i), .valid_i (t_valid), .d_i (tscaled), .q_o (tscaled_d)
+  rt_delay #(.Width (32), .Depth (TScale - (TSum + LMul + 2 * LAdd)), .ExtValid (1'b1)) u_dly_t (
+    .clk_i (clk_i), .valid_i (vt[TSum+LMul+2*LAdd +: TScale - (TSum + LMul + 2 * LAdd)]), .d_i (tscaled), .q_o (tscaled_d)
   );
-  rt_delay #(.Width (64), .Depth (TScale - TSum)) u_dly_vw (
-    .clk_i (clk_i), .valid_i (edge_valid), .d_i ({edge_v, edge_w}), .q_o ({v_edge_d, w_edge_d})
+  rt_delay #(.Width (64), .Depth (TScale - TSum), .ExtValid (1'b1)) u_dly_vw (
+    .clk_i (clk_i), .valid_i (vt[TSum +: TScale - TSum]), .d_i ({edge_v, edge_w}), .q_o ({v_edge_d, w_edge_d})
   );
 
   logic [31:0] t_hit, u_bary, v_bary;
-  rt_fp_mul u_t_hit (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
-    .a_i (tscaled_d), .b_i (rcp), .valid_o (scale_valid), .result_o (t_hit)
+  rt_fp_mul #(.ExtValid (1'b1)) u_t_hit (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TScale +: LMul+1]),
+    .a_i (tscaled_d), .b_i (rcp), .valid_o (), .result_o (t_hit)
   );
-  rt_fp_mul u_u_bary (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
+  rt_fp_mul #(.ExtValid (1'b1)) u_u_bary (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TScale +: LMul+1]),
     .a_i (v_edge_d), .b_i (rcp), .valid_o (), .result_o (u_bary)
   );
-  rt_fp_mul u_v_bary (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (rcp_valid),
+  rt_fp_mul #(.ExtValid (1'b1)) u_v_bary (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TScale +: LMul+1]),
     .a_i (w_edge_d), .b_i (rcp), .valid_o (), .result_o (v_bary)
   );
 
@@ -216,40 +217,33 @@ module rt_tri_unit (
   logic [31:0]           cross_a [3];
   logic [31:0]           cross_b [3];
   logic [31:0]           normal [3];
-  logic [5:0]            edge_valid_e;
-  logic [2:0]            cross_valid;
 
   for (genvar e = 0; e < 2; e++) begin : g_edge
     for (genvar k = 0; k < 3; k++) begin : g_comp
-      rt_fp_add u_edge (
-        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .sub_i (1'b1),
+      rt_fp_add #(.ExtValid (1'b1)) u_edge (
+        .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[0 +: LAdd+1]),
+        .sub_i (1'b1),
         .a_i (vert_i[32*(3*(e+1)+k) +: 32]), .b_i (vert_i[32*k +: 32]),
-        .valid_o (edge_valid_e[3*e+k]), .result_o (edges[3*e+k])
+        .valid_o (), .result_o (edges[3*e+k])
       );
     end
   end
   for (genvar k = 0; k < 3; k++) begin : g_cross
     localparam int unsigned K1 = (k + 1) % 3;
     localparam int unsigned K2 = (k + 2) % 3;
-    rt_fp_mul u_cross_a (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[k]),
-      .a_i (edges[K1]), .b_i (edges[3+K2]), .valid_o (cross_valid[k]), .result_o (cross_a[k])
+    rt_fp_mul #(.ExtValid (1'b1)) u_cross_a (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[LAdd +: LMul+1]),
+      .a_i (edges[K1]), .b_i (edges[3+K2]), .valid_o (), .result_o (cross_a[k])
     );
-    rt_fp_mul u_cross_b (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (edge_valid_e[k]),
+    rt_fp_mul #(.ExtValid (1'b1)) u_cross_b (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[LAdd +: LMul+1]),
       .a_i (edges[K2]), .b_i (edges[3+K1]), .valid_o (), .result_o (cross_b[k])
     );
-    rt_fp_add u_cross (
-      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (cross_valid[k]), .sub_i (1'b1),
+    rt_fp_add #(.ExtValid (1'b1)) u_cross (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[LAdd+LMul +: LAdd+1]), .sub_i (1'b1),
       .a_i (cross_a[k]), .b_i (cross_b[k]), .valid_o (), .result_o (normal[k])
     );
   end
-
-  // The edge and cross-product lanes run in step with the main path.
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic unused_edge_valid;
-  assign unused_edge_valid = ^{edge_valid_e[5:1], cross_valid};
-  /* verilator lint_on UNUSEDSIGNAL */
 
   logic degenerate, degenerate_d;
   // n == 0 as rt_fp_eq computes it, per component
@@ -288,21 +282,22 @@ module rt_tri_unit (
   );
 
   logic above_tmin, below_tmax;
-  rt_fp_cmp #(.MinMax (1'b0)) u_cmp_tmin (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
+  rt_fp_cmp #(.MinMax (1'b0), .ExtValid (1'b1)) u_cmp_tmin (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRange +: LCmp+1]),
     .a_i (tmin_d), .b_i (t_hit),
-    .valid_o (valid_o), .lt_o (), .le_o (above_tmin), .eq_o (), .unordered_o (),
+    .valid_o (), .lt_o (), .le_o (above_tmin), .eq_o (), .unordered_o (),
     .min_o (), .max_o ()
   );
-  rt_fp_cmp #(.MinMax (1'b0)) u_cmp_tmax (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (scale_valid),
+  rt_fp_cmp #(.MinMax (1'b0), .ExtValid (1'b1)) u_cmp_tmax (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRange +: LCmp+1]),
     .a_i (t_hit), .b_i (tmax_d),
     .valid_o (), .lt_o (), .le_o (below_tmax), .eq_o (), .unordered_o (),
     .min_o (), .max_o ()
   );
   rt_delay #(.Width (96), .Depth (LCmp)) u_dly_out (
-    .clk_i (clk_i), .valid_i (scale_valid), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
+    .clk_i (clk_i), .valid_i (vt[TRange]), .d_i ({t_hit, u_bary, v_bary}), .q_o ({t_o, u_o, v_o})
   );
 
+  assign valid_o = vt[rt_pkg::TriLatency];
   assign hit_o = in_tri_d && !degenerate_d && det_nonzero_d && above_tmin && below_tmax;
 endmodule
