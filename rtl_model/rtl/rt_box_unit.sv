@@ -14,10 +14,9 @@
 // The growth g keeps the entry distance below the t the triangle unit returns
 // for any triangle inside the box, whose error scales with the vertices'
 // offsets from the origin rather than with t (docs/datapath.md).
-// The unit is busy in most cycles (util.box_unit about 0.7 on the Cornell
-// box), so its operators run without enable flops (Gate = 0) and its long
-// delay lines are shift registers (Shift = 1): every stage moves in every
-// cycle and valid_o marks the cycles that carry a test.
+// Each stage computes only for a valid test (enable flops): the operators
+// and delay lines take their stages' valid bits from the unit's valid
+// tracker (ExtValid), one shift register for the whole unit.
 // LateRay = 1 takes inv_dir_i, tmin_i and tmax_i not with the test but in
 // the cycles its stages read them, rt_pkg::BoxInvDelay, BoxTminDelay and
 // BoxTmaxDelay cycles after valid_i, so that a parent whose ray state holds
@@ -77,20 +76,20 @@ module rt_box_unit #(
     assign tmin_d    = tmin_i;
     assign tmax_d    = tmax_i;
   end else begin : g_ray_lines
-    rt_delay #(.Width (96), .Depth (rt_pkg::BoxInvDelay), .Shift (1'b1)) u_dly_inv (
-      .clk_i (clk_i), .valid_i (valid_i), .d_i (inv_dir_i), .q_o (inv_dir_d)
+    rt_delay #(.Width (96), .Depth (rt_pkg::BoxInvDelay), .ExtValid (1'b1)) u_dly_inv (
+      .clk_i (clk_i), .valid_i (vt[0 +: rt_pkg::BoxInvDelay]), .d_i (inv_dir_i), .q_o (inv_dir_d)
     );
-    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTminDelay), .Shift (1'b1)) u_dly_tmin (
-      .clk_i (clk_i), .valid_i (valid_i), .d_i (tmin_i), .q_o (tmin_d)
+    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTminDelay), .ExtValid (1'b1)) u_dly_tmin (
+      .clk_i (clk_i), .valid_i (vt[0 +: rt_pkg::BoxTminDelay]), .d_i (tmin_i), .q_o (tmin_d)
     );
-    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTmaxDelay), .Shift (1'b1)) u_dly_tmax (
-      .clk_i (clk_i), .valid_i (valid_i), .d_i (tmax_i), .q_o (tmax_d)
+    rt_delay #(.Width (32), .Depth (rt_pkg::BoxTmaxDelay), .ExtValid (1'b1)) u_dly_tmax (
+      .clk_i (clk_i), .valid_i (vt[0 +: rt_pkg::BoxTmaxDelay]), .d_i (tmax_i), .q_o (tmax_d)
     );
   end
 
   for (genvar k = 0; k < 6; k++) begin : g_diff
     // k = 0..2: lo planes of axes 0..2; k = 3..5: hi planes
-    rt_fp_add #(.Gate (1'b0), .ExtValid (1'b1)) u_sub (
+    rt_fp_add #(.ExtValid (1'b1)) u_sub (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (vt[0 +: LAdd+1]),
@@ -100,8 +99,8 @@ module rt_box_unit #(
       .valid_o  (),
       .result_o (diff[k])
     );
-    rt_delay #(.Width (32), .Depth (TGrow - LAdd), .Shift (1'b1)) u_dly_diff (
-      .clk_i (clk_i), .valid_i (vt[TExt]), .d_i (diff[k]), .q_o (diff_d[k])
+    rt_delay #(.Width (32), .Depth (TGrow - LAdd), .ExtValid (1'b1)) u_dly_diff (
+      .clk_i (clk_i), .valid_i (vt[TExt +: TGrow - LAdd]), .d_i (diff[k]), .q_o (diff_d[k])
     );
   end
 
@@ -109,14 +108,14 @@ module rt_box_unit #(
   logic [31:0] ext [3];
   logic [31:0] ext01, ext2_d, ext_max, grow;
   for (genvar a = 0; a < 3; a++) begin : g_ext
-    rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext (
+    rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_ext (
       .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt +: LCmp+1]),
       .a_i ({1'b0, diff[a][30:0]}), .b_i ({1'b0, diff[a+3][30:0]}),
       .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
       .min_o (), .max_o (ext[a])
     );
   end
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext01 (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_ext01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt+LCmp +: LCmp+1]),
     .a_i (ext[0]), .b_i (ext[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
@@ -125,13 +124,13 @@ module rt_box_unit #(
   rt_delay #(.Width (32), .Depth (LCmp)) u_dly_ext2 (
     .clk_i (clk_i), .valid_i (vt[TExt+LCmp]), .d_i (ext[2]), .q_o (ext2_d)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_ext_max (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_ext_max (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TExt+2*LCmp +: LCmp+1]),
     .a_i (ext01), .b_i (ext2_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (ext_max)
   );
-  rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_grow (
+  rt_fp_mul #(.ExtValid (1'b1)) u_grow (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TScale +: LMul+1]),
     .a_i (ext_max), .b_i (rt_pkg::BoxGrow),
     .valid_o (), .result_o (grow)
@@ -139,7 +138,7 @@ module rt_box_unit #(
 
   // ---- slab distances of the grown box ----
   for (genvar k = 0; k < 6; k++) begin : g_slab
-    rt_fp_add #(.Gate (1'b0), .ExtValid (1'b1)) u_grow_add (
+    rt_fp_add #(.ExtValid (1'b1)) u_grow_add (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (vt[TSlab +: LAdd+1]),
@@ -149,7 +148,7 @@ module rt_box_unit #(
       .valid_o  (),
       .result_o (grown[k])
     );
-    rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_mul (
+    rt_fp_mul #(.ExtValid (1'b1)) u_mul (
       .clk_i    (clk_i),
       .rst_ni   (rst_ni),
       .valid_i  (vt[TMul +: LMul+1]),
@@ -168,7 +167,7 @@ module rt_box_unit #(
   logic [31:0]      axis_far [3];
 
   for (genvar a = 0; a < 3; a++) begin : g_axis
-    rt_fp_cmp #(.Gate (1'b0), .ExtValid (1'b1)) u_cmp (
+    rt_fp_cmp #(.ExtValid (1'b1)) u_cmp (
       .clk_i       (clk_i),
       .rst_ni      (rst_ni),
       .valid_i     (vt[TAxis +: LCmp+1]),
@@ -195,44 +194,44 @@ module rt_box_unit #(
     .clk_i (clk_i), .valid_i (vt[TRed]), .d_i (axis_far[2]), .q_o (far2_d)
   );
 
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_near01 (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_near01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_near[0]), .b_i (axis_near[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near01)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_near2m (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_near2m (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_near[2]), .b_i (tmin_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (near2m)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far01 (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_far01 (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed +: LCmp+1]),
     .a_i (axis_far[0]), .b_i (axis_far[1]),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far01), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_tnear (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_tnear (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+LCmp +: LCmp+1]),
     .a_i (near01), .b_i (near2m),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (), .max_o (tnear)
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far_box (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_far_box (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+LCmp +: LCmp+1]),
     .a_i (far01), .b_i (far2_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_box), .max_o ()
   );
-  rt_fp_cmp #(.Gate (1'b0), .Order (1'b0), .ExtValid (1'b1)) u_far_clip (
+  rt_fp_cmp #(.Order (1'b0), .ExtValid (1'b1)) u_far_clip (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRed+2*LCmp +: LCmp+1]),
     .a_i (far_box), .b_i (tmax_d),
     .valid_o (), .lt_o (), .le_o (), .eq_o (), .unordered_o (),
     .min_o (far_clip), .max_o ()
   );
   // Widen the exit distance so rounding cannot lose a box the ray touches.
-  rt_fp_mul #(.Gate (1'b0), .ExtValid (1'b1)) u_robust (
+  rt_fp_mul #(.ExtValid (1'b1)) u_robust (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[TRobust +: LMul+1]),
     .a_i (far_clip), .b_i (rt_pkg::BoxRobustScale),
     .valid_o (), .result_o (tfar)
@@ -240,7 +239,7 @@ module rt_box_unit #(
   rt_delay #(.Width (32), .Depth (LCmp + LMul)) u_dly_tnear (
     .clk_i (clk_i), .valid_i (vt[TRed+LCmp]), .d_i (tnear), .q_o (tnear_d)
   );
-  rt_fp_cmp #(.Gate (1'b0), .MinMax (1'b0), .ExtValid (1'b1)) u_hit (
+  rt_fp_cmp #(.MinMax (1'b0), .ExtValid (1'b1)) u_hit (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (vt[THit +: LCmp+1]),
     .a_i (tnear_d), .b_i (tfar),
     .valid_o (), .lt_o (), .le_o (hit_o), .eq_o (), .unordered_o (),

@@ -13,9 +13,6 @@
 // valid operation, rewritten in the same cycle. A cycle then costs one read
 // and at most one write at any depth, and no stage needs a clock of its own
 // (a latency-matching register file; its read multiplexer costs area).
-// Shift = 1 makes any line one shift register that moves every cycle, for a
-// pipeline that holds an operation in most cycles: a simulator then copies
-// the line's words instead of testing each stage's valid bit.
 // ExtValid = 1 takes the stages' valid bits from the unit's valid tracker
 // (as rt_fp_addcore's ExtValid): valid_i[k] marks the operation that entered
 // k cycles ago, for k < Depth, and a long line keeps no valid bits of its own.
@@ -23,7 +20,6 @@ module rt_delay #(
   parameter int unsigned Width    = 32,
   parameter int unsigned Depth    = 1,
   parameter bit          Ring     = 1'b0,
-  parameter bit          Shift    = 1'b0,
   parameter bit          ExtValid = 1'b0
 ) (
   input  logic             clk_i,
@@ -54,8 +50,8 @@ module rt_delay #(
       /* verilator lint_on UNUSEDSIGNAL */
       assign unused_valid = ^valid_i;
     end
-  end else if (Shift || Width * Depth <= 128) begin : g_packed
-    // a short line (or Shift): one shift register, a single operation per cycle
+  end else if (Width * Depth <= 128) begin : g_packed
+    // a short line: one shift register, a single operation per cycle
     /* verilator lint_off UNUSEDSIGNAL */
     logic unused_valid;
     /* verilator lint_on UNUSEDSIGNAL */

@@ -1,8 +1,8 @@
 // rt_fp_add: binary32 a + b (sub_i = 0) or a - b (sub_i = 1).
-// Latency rt_pkg::FpAddLatency (3) cycles, one operation per cycle. Gate:
-// enable flops; ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
+// Latency rt_pkg::FpAddLatency (3) cycles, one operation per cycle, each
+// stage computing only for a valid one; ExtValid: the stages' valid bits in
+// valid_i (rt_fp_addcore).
 module rt_fp_add #(
-  parameter bit Gate     = 1'b1,
   parameter bit ExtValid = 1'b0
 ) (
   input  logic        clk_i,
@@ -18,7 +18,6 @@ module rt_fp_add #(
   // exponent, significand with the hidden one.
   rt_fp_addcore #(
     .SigW     (24),
-    .Gate     (Gate),
     .ExtValid (ExtValid)
   ) u_core (
     .clk_i    (clk_i),

@@ -2,18 +2,14 @@
 // stages (align, add + normalise, round). A term is a class, a sign and, when
 // normal, a significand with its leading one at bit SigW-1 and the biased
 // exponent of that bit. rt_fp_add feeds it operands (SigW = 24) and
-// rt_fp_det2 exact products (SigW = 48). With Gate = 1 each stage computes
-// only for a valid operation (enable flops; the result holds otherwise); with
-// Gate = 0 every stage computes in every cycle (plain flops, for a unit that
-// is busy most cycles, where the enables cost a simulator more than they
-// save; the result is then defined only in the cycles valid_o marks).
+// rt_fp_det2 exact products (SigW = 48). Each stage computes only for a
+// valid operation (enable flops; the result holds otherwise).
 // ExtValid = 1 takes the valid bits of the stages from the unit's valid
 // tracker instead of flip-flops of its own: valid_i then carries one bit per
 // stage, valid_i[k] for the operation that entered k cycles ago (valid_i[0]
 // the one entering, valid_i[Latency] = valid_o), and rst_ni is unused.
 module rt_fp_addcore #(
   parameter int unsigned SigW     = 24,
-  parameter bit          Gate     = 1'b1,   // enable flops, see above
   parameter bit          ExtValid = 1'b0    // stage valid bits in valid_i
 ) (
   input  logic                            clk_i,
@@ -69,7 +65,7 @@ module rt_fp_addcore #(
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i[0] || !Gate) begin
+    if (valid_i[0]) begin
       logic              special, a_is_big, small_zero;
       logic [31:0]       special_val;
       logic signed [rt_pkg::ExpW-1:0] exp_diff;
@@ -123,7 +119,7 @@ module rt_fp_addcore #(
   // ---- stage 2: add or subtract, normalise ----
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_q1 || !Gate) begin
+    if (valid_q1) begin
       logic [ExtW-1:0] sum;
       logic [CntW-1:0] lead_zeros;
 
@@ -144,7 +140,7 @@ module rt_fp_addcore #(
 
   // ---- stage 3: round ----
   always_ff @(posedge clk_i) begin
-    if (valid_q2 || !Gate) begin
+    if (valid_q2) begin
       result_o <= special_q2 ? special_val_q2
                              : rt_pkg::fp_round(sign_q2, exp_q2, {sig_q2, {(64-ExtW){1'b0}}}, 1'b0);
     end

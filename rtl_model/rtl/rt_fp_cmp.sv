@@ -6,7 +6,6 @@
 // result is the DAZ-flushed operand.
 // ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
 module rt_fp_cmp #(
-  parameter bit Gate     = 1'b1,
   parameter bit Order    = 1'b1,   // lt_o, le_o, eq_o, unordered_o
   parameter bit MinMax   = 1'b1,   // min_o, max_o
   parameter bit ExtValid = 1'b0
@@ -40,16 +39,15 @@ module rt_fp_cmp #(
     end
   end
 
-  // Computed only for a valid operation (enable flops), or with Gate = 0 in
-  // every cycle (as rt_fp_addcore's Gate). Order = 0 leaves lt, le, eq and
-  // unordered out, MinMax = 0 min and max (their outputs read zero): a unit
-  // builds only the results it reads.
+  // Computed only for a valid operation (enable flops). Order = 0 leaves
+  // lt, le, eq and unordered out, MinMax = 0 min and max (their outputs read
+  // zero): a unit builds only the results it reads.
   if (Order) begin : g_order
     // tracing_off/on around a process: its block-local temporaries stay out
     // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i[0] || !Gate) begin
+      if (valid_i[0]) begin
         logic lt, eq;
         // the comparisons of the slots and the ray set-up (rt_pkg)
         eq = rt_pkg::fp_eq(a_i, b_i);
@@ -68,7 +66,7 @@ module rt_fp_cmp #(
   if (MinMax) begin : g_minmax
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i[0] || !Gate) begin
+      if (valid_i[0]) begin
         logic        a_nan, b_nan;
         logic [31:0] a_flush, b_flush;
         logic        a_below;   // total order on flushed values, -0 below +0

@@ -1,13 +1,11 @@
 // rt_fp_mul: binary32 a * b. Latency rt_pkg::FpMulLatency (2) cycles, one
 // operation per cycle: stage 1 multiplies the significands exactly, stage 2
 // normalises and rounds. Each stage computes only for a valid operation
-// (enable flops; the result holds otherwise), or with Gate = 0 in every
-// cycle (as rt_fp_addcore's Gate). SyncReset = 1 resets the valid flops at
-// a clock edge instead of asynchronously (for a traversal slot, whose whole
-// clock domain then needs no reset trigger of its own). ExtValid: the
-// stages' valid bits in valid_i (rt_fp_addcore).
+// (enable flops; the result holds otherwise). SyncReset = 1 resets the valid
+// flops at a clock edge instead of asynchronously (for a traversal slot,
+// whose whole clock domain then needs no reset trigger of its own).
+// ExtValid: the stages' valid bits in valid_i (rt_fp_addcore).
 module rt_fp_mul #(
-  parameter bit Gate      = 1'b1,
   parameter bit SyncReset = 1'b0,
   parameter bit ExtValid  = 1'b0
 ) (
@@ -45,7 +43,7 @@ module rt_fp_mul #(
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i[0] || !Gate) begin
+    if (valid_i[0]) begin
       logic sign;
       rt_pkg::fp_class_e cls;
       sign = a_i[31] ^ b_i[31];
@@ -69,7 +67,7 @@ module rt_fp_mul #(
   // ---- stage 2 ----
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_q1 || !Gate) begin
+    if (valid_q1) begin
       logic [47:0] prod_norm;
       logic signed [rt_pkg::ExpW-1:0] exp_norm;
       prod_norm = prod_q1[47] ? prod_q1 : {prod_q1[46:0], 1'b0};
