@@ -131,6 +131,11 @@ void add_attributes(OIIO::ImageSpec &spec, const ImageOptions &opt)
 {
     if (opt.attributes.find("Software") == opt.attributes.end())
         spec.attribute("Software", "rtsim");
+    // OpenImageIO stamps an EXR with the current time (capDate) unless
+    // DateTime is set: an empty one keeps the file's bytes a function of the
+    // image and its metadata alone.
+    if (opt.attributes.find("DateTime") == opt.attributes.end())
+        spec.attribute("DateTime", "");
     for (const auto &kv : opt.attributes)
         spec.attribute(kv.first, kv.second);
 }

@@ -34,7 +34,9 @@ struct ImageOptions {
     bool png = true;         // write BASE.png
     // Extra string metadata written into both files (EXR header attributes,
     // PNG tEXt chunks), e.g. {"rtsim:spp", "64"}, {"rtsim:scene", "cornell"}.
-    // "Software" = "rtsim" is always added unless given here.
+    // "Software" = "rtsim" is always added unless given here, and an empty
+    // "DateTime" (no creation time in the files, so the same image gives the
+    // same bytes).
     std::map<std::string, std::string> attributes;
 };
 

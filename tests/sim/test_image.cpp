@@ -269,6 +269,8 @@ int main()
             CHECK_STR(spec.get_string_attribute("rtsim:scene"), "gradient");
             CHECK_STR(spec.get_string_attribute("Software"), "rtsim");
             CHECK_STR(spec.get_string_attribute("compression"), "zip");
+            // no creation time (OpenImageIO's default would be the clock's)
+            CHECK_STR(spec.get_string_attribute("DateTime"), "");
             in->close();
         }
     }
@@ -383,7 +385,7 @@ int main()
         CHECK(!is_file(dir + "/exr_only.png"));
 
         // Writing the same image again over an existing file works and gives
-        // the same bytes (no timestamps in the files).
+        // the same bytes (no timestamps in the files: checked above).
         std::string a_exr = slurp(dir + "/image.exr"), a_png = slurp(dir + "/image.png");
         CHECK_STR(rtsim::write_images(dir + "/", "image", W, H, img, opt), "");
         CHECK(!a_exr.empty() && slurp(dir + "/image.exr") == a_exr);
