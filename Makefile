@@ -242,7 +242,7 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
-RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
 	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \

@@ -57,10 +57,10 @@ module rt_box_unit #(
   // The valid tracker: vt[i] marks the test that entered i cycles ago
   // (vt[0] = valid_i); the operators take their valid bits from it
   // (ExtValid) instead of keeping copies of their own.
-  logic [rt_pkg::BoxLatency-1:0] vt_q;
-  logic [rt_pkg::BoxLatency:0]   vt;
-  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[rt_pkg::BoxLatency-1:0] : '0;
-  assign vt = {vt_q, valid_i};
+  logic [rt_pkg::BoxLatency:0] vt;
+  rt_valid_pipe #(.Latency (rt_pkg::BoxLatency), .SyncReset (1'b1)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (vt)
+  );
   assign valid_o = vt[rt_pkg::BoxLatency];
 
   // ---- offsets of the slab planes from the origin: 2 x 3 subtractions ----

@@ -3,6 +3,7 @@
 rtl_model/rtl/rt_pkg.sv
 rtl_model/rtl/rt_regs_pkg.sv
 rtl_model/rtl/rt_delay.sv
+rtl_model/rtl/rt_valid_pipe.sv
 rtl_model/rtl/rt_fp_addcore.sv
 rtl_model/rtl/rt_fp_add.sv
 rtl_model/rtl/rt_fp_mul.sv

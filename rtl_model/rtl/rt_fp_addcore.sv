@@ -7,7 +7,7 @@
 // ExtValid = 1 takes the valid bits of the stages from the unit's valid
 // tracker instead of flip-flops of its own: valid_i then carries one bit per
 // stage, valid_i[k] for the operation that entered k cycles ago (valid_i[0]
-// the one entering, valid_i[Latency] = valid_o), and rst_ni is unused.
+// the one entering, valid_i[Latency] = valid_o; rt_valid_pipe).
 module rt_fp_addcore #(
   parameter int unsigned SigW     = 24,
   parameter bit          ExtValid = 1'b0    // stage valid bits in valid_i
@@ -40,32 +40,19 @@ module rt_fp_addcore #(
   logic signed [rt_pkg::ExpW-1:0] exp_q2;
   logic [ExtW-1:0] sig_q2;
 
-  if (ExtValid) begin : g_ext_valid
-    assign {valid_o, valid_q2, valid_q1} = valid_i[3:1];
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused_rst;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_rst = rst_ni;
-  end else begin : g_own_valid
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        valid_q1 <= 1'b0;
-        valid_q2 <= 1'b0;
-        valid_o  <= 1'b0;
-      end else begin
-        valid_q1 <= valid_i[0];
-        valid_q2 <= valid_q1;
-        valid_o  <= valid_q2;
-      end
-    end
-  end
+  // v[k]: the operation that entered k cycles ago (rt_valid_pipe)
+  logic [rt_pkg::FpAddLatency:0] v;
+  rt_valid_pipe #(.Latency (rt_pkg::FpAddLatency), .ExtValid (ExtValid)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (v)
+  );
+  assign {valid_o, valid_q2, valid_q1} = v[3:1];
 
   // ---- stage 1: special cases, order by magnitude, align ----
   // tracing_off/on around a process: its block-local temporaries stay out
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i[0]) begin
+    if (v[0]) begin
       logic              special, a_is_big, small_zero;
       logic [31:0]       special_val;
       logic signed [rt_pkg::ExpW-1:0] exp_diff;

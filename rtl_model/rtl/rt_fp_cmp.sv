@@ -23,21 +23,12 @@ module rt_fp_cmp #(
   output logic [31:0] min_o,
   output logic [31:0] max_o
 );
-  if (ExtValid) begin : g_ext_valid
-    assign valid_o = valid_i[1];
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused_rst;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_rst = rst_ni;
-  end else begin : g_own_valid
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        valid_o <= 1'b0;
-      end else begin
-        valid_o <= valid_i[0];
-      end
-    end
-  end
+  // v[k]: the operation that entered k cycles ago (rt_valid_pipe)
+  logic [rt_pkg::FpCmpLatency:0] v;
+  rt_valid_pipe #(.Latency (rt_pkg::FpCmpLatency), .ExtValid (ExtValid)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (v)
+  );
+  assign valid_o = v[rt_pkg::FpCmpLatency];
 
   // Computed only for a valid operation (enable flops). Order = 0 leaves
   // lt, le, eq and unordered out, MinMax = 0 min and max (their outputs read
@@ -47,7 +38,7 @@ module rt_fp_cmp #(
     // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i[0]) begin
+      if (v[0]) begin
         logic lt, eq;
         // the comparisons of the slots and the ray set-up (rt_pkg)
         eq = rt_pkg::fp_eq(a_i, b_i);
@@ -66,7 +57,7 @@ module rt_fp_cmp #(
   if (MinMax) begin : g_minmax
     /* verilator tracing_off */
     always_ff @(posedge clk_i) begin
-      if (valid_i[0]) begin
+      if (v[0]) begin
         logic        a_nan, b_nan;
         logic [31:0] a_flush, b_flush;
         logic        a_below;   // total order on flushed values, -0 below +0

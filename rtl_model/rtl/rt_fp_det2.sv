@@ -22,25 +22,15 @@ module rt_fp_det2 #(
   logic signed [rt_pkg::ExpW-1:0] p_exp_q1, q_exp_q1;
   logic [47:0] p_q1, q_q1;
 
-  // the adder's valid bits: from stage 1 on
-  logic [(ExtValid ? rt_pkg::FpAddLatency : 0):0] core_valid;
-  if (ExtValid) begin : g_ext_valid
-    assign core_valid = valid_i[rt_pkg::FpDet2Latency:1];
-  end else begin : g_own_valid
-    logic valid_q1;
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        valid_q1 <= 1'b0;
-      end else begin
-        valid_q1 <= valid_i[0];
-      end
-    end
-    assign core_valid = valid_q1;
-  end
+  // v[k]: the operation that entered k cycles ago (rt_valid_pipe)
+  logic [rt_pkg::FpDet2Latency:0] v;
+  rt_valid_pipe #(.Latency (rt_pkg::FpDet2Latency), .ExtValid (ExtValid)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (v)
+  );
 
   // Class of each exact product: NaN for a NaN operand or 0 * inf.
   always_ff @(posedge clk_i) begin
-    if (valid_i[0]) begin
+    if (v[0]) begin
       p_cls_q1  <= rt_pkg::prod_class(rt_pkg::fp_class(a_i[30:0]), rt_pkg::fp_class(b_i[30:0]));
       q_cls_q1  <= rt_pkg::prod_class(rt_pkg::fp_class(c_i[30:0]), rt_pkg::fp_class(d_i[30:0]));
       p_sign_q1 <= a_i[31] ^ b_i[31];
@@ -63,11 +53,11 @@ module rt_fp_det2 #(
 
   rt_fp_addcore #(
     .SigW     (48),
-    .ExtValid (ExtValid)
+    .ExtValid (1'b1)            // its stages' valid bits: v from stage 1 on
   ) u_core (
     .clk_i    (clk_i),
     .rst_ni   (rst_ni),
-    .valid_i  (core_valid),
+    .valid_i  (v[rt_pkg::FpDet2Latency:1]),
     .a_cls_i  (p_cls_q1),
     .a_sign_i (p_sign_q1),
     .a_exp_i  (p_exp),

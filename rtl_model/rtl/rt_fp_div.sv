@@ -18,6 +18,12 @@ module rt_fp_div #(
   localparam int unsigned BitsPerStage = rt_pkg::FpDivBitsPerStage;
   localparam int unsigned NumStages = QuotBits / BitsPerStage;
 
+  // v[k]: the operation that entered k cycles ago (rt_valid_pipe)
+  logic [rt_pkg::FpDivLatency:0] v;
+  rt_valid_pipe #(.Latency (rt_pkg::FpDivLatency), .ExtValid (ExtValid)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (v)
+  );
+
   // Pipeline registers: g_st[s] holds the state after s division stages
   // (g_st[0]: the operands aligned). Separate registers per stage, not
   // unpacked arrays, so that a simulator updates them directly.
@@ -31,25 +37,7 @@ module rt_fp_div #(
     logic [25:0] rem_q;
     logic [QuotBits-1:0] quot_q;
 
-    if (ExtValid) begin : g_ext_valid
-      assign valid_q = valid_i[s+1];
-    end else if (s == 0) begin : g_own_valid
-      always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          valid_q <= 1'b0;
-        end else begin
-          valid_q <= valid_i[0];
-        end
-      end
-    end else begin : g_own_valid
-      always_ff @(posedge clk_i or negedge rst_ni) begin
-        if (!rst_ni) begin
-          valid_q <= 1'b0;
-        end else begin
-          valid_q <= g_st[s-1].valid_q;
-        end
-      end
-    end
+    assign valid_q = v[s+1];
 
     if (s == 0) begin : g_align
 
@@ -58,7 +46,7 @@ module rt_fp_div #(
       // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
       /* verilator tracing_off */
       always_ff @(posedge clk_i) begin
-        if (valid_i[0]) begin
+        if (v[0]) begin
           rt_pkg::fp_class_e a_cls, b_cls;
           logic        sign, a_below_b, special;
           logic [31:0] special_val;
@@ -127,21 +115,7 @@ module rt_fp_div #(
   end
 
   // ---- final stage: round, with the remainder as the sticky bit ----
-  if (ExtValid) begin : g_ext_valid_o
-    assign valid_o = valid_i[rt_pkg::FpDivLatency];
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused_rst;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_rst = rst_ni;
-  end else begin : g_own_valid_o
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) begin
-        valid_o <= 1'b0;
-      end else begin
-        valid_o <= g_st[NumStages].valid_q;
-      end
-    end
-  end
+  assign valid_o = v[rt_pkg::FpDivLatency];
 
   always_ff @(posedge clk_i) begin
     if (g_st[NumStages].valid_q) begin

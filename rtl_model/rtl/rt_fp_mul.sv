@@ -22,28 +22,19 @@ module rt_fp_mul #(
   logic signed [rt_pkg::ExpW-1:0] exp_q1;
   logic [47:0] prod_q1;
 
-  // the valid pipeline: {valid_q1, valid_o} shifts in valid_i
-  if (ExtValid) begin : g_ext_valid
-    assign {valid_o, valid_q1} = valid_i[2:1];
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused_rst;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign unused_rst = rst_ni;
-  end else if (SyncReset) begin : g_sync
-    always_ff @(posedge clk_i) {valid_q1, valid_o} <= rst_ni ? {valid_i[0], valid_q1} : 2'b00;
-  end else begin : g_async
-    always_ff @(posedge clk_i or negedge rst_ni) begin
-      if (!rst_ni) {valid_q1, valid_o} <= 2'b00;
-      else         {valid_q1, valid_o} <= {valid_i[0], valid_q1};
-    end
-  end
+  // v[k]: the operation that entered k cycles ago (rt_valid_pipe)
+  logic [rt_pkg::FpMulLatency:0] v;
+  rt_valid_pipe #(.Latency (rt_pkg::FpMulLatency), .ExtValid (ExtValid), .SyncReset (SyncReset)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (v)
+  );
+  assign {valid_o, valid_q1} = v[2:1];
 
   // ---- stage 1 ----
   // tracing_off/on around a process: its block-local temporaries stay out
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_ff @(posedge clk_i) begin
-    if (valid_i[0]) begin
+    if (v[0]) begin
       logic sign;
       rt_pkg::fp_class_e cls;
       sign = a_i[31] ^ b_i[31];

@@ -33,10 +33,10 @@ module rt_ray_setup #(
   // (vt[0] = valid_i); the dividers and the delay line take their stages'
   // valid bits from it (ExtValid). Its reset is synchronous: rt_pipe_gate
   // runs the unit's clock through reset.
-  logic [LDiv-1:0] vt_q;
-  logic [LDiv:0]   vt;
-  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[LDiv-1:0] : '0;
-  assign vt = {vt_q, valid_i};
+  logic [LDiv:0] vt;
+  rt_valid_pipe #(.Latency (LDiv), .SyncReset (1'b1)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (vt)
+  );
   assign valid_o = vt[LDiv];
 
   // |a| < |b| after DAZ, NaN unordered: rt_fp_lt on magnitudes (the signs

@@ -49,10 +49,10 @@ module rt_tri_unit (
   // (vt[0] = valid_i). Every operator and delay line takes its stages' valid
   // bits from it (ExtValid) instead of keeping copies of its own. Its reset
   // is synchronous: rt_pipe_gate runs the unit's clock through reset.
-  logic [rt_pkg::TriLatency-1:0] vt_q;
-  logic [rt_pkg::TriLatency:0]   vt;
-  always_ff @(posedge clk_i) vt_q <= rst_ni ? vt[rt_pkg::TriLatency-1:0] : '0;
-  assign vt = {vt_q, valid_i};
+  logic [rt_pkg::TriLatency:0] vt;
+  rt_valid_pipe #(.Latency (rt_pkg::TriLatency), .SyncReset (1'b1)) u_valid (
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (valid_i), .v_o (vt)
+  );
 
   // Component of a {z, y, x} vector selected by a 2-bit axis index (3 reads z).
   function automatic logic [1:0] comp(logic [1:0] axis);
