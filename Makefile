@@ -45,6 +45,17 @@ VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKE
 VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
              -O2 -Wall -Wextra -Werror -ffp-contract=off
+
+# The flags of every Verilated build, one line in a file that changes only
+# when a flag does (make ACCEL_OPT=-O3, ACCEL_VFLAGS=...): the Verilated
+# builds depend on it and start from an empty directory, so a new flag
+# rebuilds them (make itself tracks files, not flags).
+VL_FLAGS_STAMP := $(BUILD)/vl/flags
+$(VL_FLAGS_STAMP): FORCE
+	@mkdir -p $(@D)
+	@printf '%s\n' '$(VFLAGS) $(VCFLAGS) | $(ACCEL_VFLAGS) | $(ACCEL_LIB_OPT)' > $@.new; \
+	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
+FORCE:
 RTL_SRC   := $(wildcard rtl_model/rtl/*.sv) rtl_model/rtl/rt_files.f rtl_model/rtl/lint_waivers.vlt
 
 # The path tracer's sampling, light and material library (firmware/render).
@@ -64,7 +75,7 @@ BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
 SIM_TESTS  := $(BUILD)/test_mem_model $(BUILD)/test_platform $(BUILD)/test_cli $(BUILD)/test_image \
               $(BUILD)/test_scene $(BUILD)/test_spd $(BUILD)/test_render
 
-.PHONY: all deps build run test bench area clean lint
+.PHONY: all deps build run test bench area clean lint FORCE
 all: build
 
 deps:
@@ -97,8 +108,8 @@ ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
 ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg -fno-table \
                 --x-assign fast --x-initial fast --trace-fst
-$(ACCEL_LIB): $(RTL_SRC)
-	@mkdir -p $(BUILD)/vl
+$(ACCEL_LIB): $(RTL_SRC) $(VL_FLAGS_STAMP)
+	@rm -rf $(ACCEL_DIR)
 	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) \
 	  rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f --top-module rt_accel \
 	  -Mdir $(ACCEL_DIR) > $(BUILD)/vl_accel_lib.log 2>&1 || \
@@ -217,8 +228,8 @@ $(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard f
 	$(CC) $(CFLAGS) -Ifirmware/render $< $(PT_MATH_SRC) $(LDLIBS) -o $@
 
 # One Verilator build per unit; the testbench links the C model.
-$(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB)
-	@mkdir -p $(BUILD)/vl
+$(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_fp_$*
 	$(VERILATOR) $(VFLAGS) --top-module rt_fp_$* -Mdir $(BUILD)/vl/rt_fp_$* \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS) -DTB_UNIT_$(shell echo $* | tr a-z A-Z)" \
 	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_fp_$*.log 2>&1 || \
@@ -226,16 +237,16 @@ $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMO
 	cp $(BUILD)/vl/rt_fp_$*/tb $@
 
 # Testbench tests/rtl/tb_X.cpp drives the unit rt_X.
-$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB)
-	@mkdir -p $(BUILD)/vl
+$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_$*
 	$(VERILATOR) $(VFLAGS) --top-module rt_$* -Mdir $(BUILD)/vl/rt_$* \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
 	  > $(BUILD)/vl_rt_$*.log 2>&1 || { cat $(BUILD)/vl_rt_$*.log; exit 1; }
 	cp $(BUILD)/vl/rt_$*/tb $@
 
 # The traversal core without clock gating, for tests/check_clock_gate.sh.
-$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB)
-	@mkdir -p $(BUILD)/vl
+$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_trav_core_ungated
 	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GClockGate=0 -Mdir $(BUILD)/vl/rt_trav_core_ungated \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
 	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
