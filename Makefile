@@ -194,9 +194,10 @@ $(BUILD)/test_image: tests/sim/test_image.cpp tests/sim/sim_check.h sim/image/rt
 	  sim/image/rt_image.cpp $(OIIO_LIBS) -o $@
 
 # Physically based tests of the path tracer, through rtsim (OpenImageIO reads the images).
-$(BUILD)/test_render: tests/sim/test_render.cpp tests/sim/sim_check.h
+$(BUILD)/test_render: tests/sim/test_render.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Itests/sim $(OIIO_CFLAGS) $< $(OIIO_LIBS) -pthread -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Itests/sim $(OIIO_CFLAGS) $< \
+	  sim/image/rt_image.cpp $(OIIO_LIBS) -pthread -o $@
 
 # Platform pieces without SystemC: the cache and DRAM timing model.
 $(BUILD)/test_mem_model: tests/sim/test_mem_model.cpp tests/sim/sim_check.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h

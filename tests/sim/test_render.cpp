@@ -17,7 +17,6 @@
 //   technique switched (NEE off, MIS off, uniform light selection, uniform
 //   hemisphere, learned occlusion, Russian roulette off and each policy)
 //   gives the same image mean and quadrant means as the default estimator.
-#include <OpenImageIO/imageio.h>
 
 #include <array>
 #include <cmath>
@@ -30,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "rt_image.h"
 #include "sim_check.h"
 
 namespace {
@@ -58,19 +58,11 @@ struct Image {
     double mean() const { return mean(0, 0, w, h); }
 };
 
+// the EXR reader of sim/image (tested by sim-image)
 Image read_exr(const std::string &path)
 {
     Image im;
-    auto in = OIIO::ImageInput::open(path);
-    if (!in)
-        return im;
-    const OIIO::ImageSpec &spec = in->spec();
-    im.w = spec.width;
-    im.h = spec.height;
-    im.px.resize((size_t)im.w * im.h * 3);
-    im.ok = spec.nchannels == 3 &&
-            in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, im.px.data());
-    in->close();
+    im.ok = rtsim::read_exr(path, im.w, im.h, im.px).empty();
     return im;
 }
 
