@@ -40,7 +40,6 @@ module rt_fp_div #(
     assign valid_q = v[s+1];
 
     if (s == 0) begin : g_align
-
       // ---- stage 0: special cases, exponent, operand alignment ----
       // tracing_off/on around a process: its block-local temporaries stay out
       // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
