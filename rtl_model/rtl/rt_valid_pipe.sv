@@ -6,22 +6,24 @@
 // trigger in a simulator). ExtValid = 1 is for an operator inside a unit
 // that keeps one such register for all its operators (the unit's valid
 // tracker): valid_i then carries all Latency + 1 bits and passes through.
+// Left out of waveforms (tracing_off): its bits are there as the v_o it
+// drives, an operator's v or a unit's vt.
+/* verilator tracing_off */
 module rt_valid_pipe #(
   parameter int unsigned Latency   = 1,
   parameter bit          ExtValid  = 1'b0,
   parameter bit          SyncReset = 1'b0
 ) (
+  // unread with ExtValid = 1 (a simulator must not see the clock as data)
+  /* verilator lint_off UNUSEDSIGNAL */
   input  logic                            clk_i,
   input  logic                            rst_ni,
+  /* verilator lint_on UNUSEDSIGNAL */
   input  logic [(ExtValid ? Latency : 0):0] valid_i,
   output logic [Latency:0]                v_o
 );
   if (ExtValid) begin : g_ext
     assign v_o = valid_i;
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign unused = ^{clk_i, rst_ni};
   end else begin : g_own
     logic [Latency-1:0] v_q;
     if (SyncReset) begin : g_sync
