@@ -44,12 +44,6 @@ module rt_delay #(
       if (valid_i[0]) ring_q[ptr_q] <= d_i;
     end
     assign q_o = ring_q[ptr_q];
-    if (ExtValid) begin : g_ext_unused
-      /* verilator lint_off UNUSEDSIGNAL */
-      logic unused_valid;
-      /* verilator lint_on UNUSEDSIGNAL */
-      assign unused_valid = ^valid_i;
-    end
   end else if (Width * Depth <= 128) begin : g_packed
     // a short line: one shift register, a single operation per cycle
     /* verilator lint_off UNUSEDSIGNAL */
