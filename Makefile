@@ -60,7 +60,8 @@ RTL_SRC   := $(wildcard rtl_model/rtl/*.sv) rtl_model/rtl/rt_files.f rtl_model/r
 
 # The path tracer's sampling, light and material library (firmware/render).
 PT_MATH_SRC := firmware/render/rt_sample.c firmware/render/rt_light.c firmware/render/rt_bsdf.c
-CMODEL_SRC := rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c rtl_model/cmodel/rt_trav.c
+CMODEL_SRC := rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c rtl_model/cmodel/rt_trav.c \
+              rtl_model/cmodel/rt_exec.c
 FIRMWARE_SRC := firmware/bvh/rt_bvh_build.c
 TESTLIB_SRC := tests/common/rt_testgen.c tests/common/rt_scenes.c
 CMODEL_LIB := $(BUILD)/librtcm.a
@@ -69,7 +70,7 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
               $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_accel
-C_TESTS    := $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
+C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
               $(BUILD)/test_trav $(BUILD)/test_pt_math
 BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
 SIM_TESTS  := $(BUILD)/test_mem_model $(BUILD)/test_platform $(BUILD)/test_cli $(BUILD)/test_image \
@@ -268,6 +269,7 @@ TEST_SUITES := \
   "cmodel-isect-fast|$(BUILD)/test_isect_fast" \
   "cmodel-bvh-build|$(BUILD)/test_bvh_build" \
   "cmodel-trav|$(BUILD)/test_trav" \
+  "cmodel-exec|$(BUILD)/test_exec" \
   "firmware-rv32imf|tests/check_rv32.sh" \
   "firmware-pt-math|$(BUILD)/test_pt_math" \
   $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 2000000") \
@@ -315,6 +317,7 @@ bench: deps
 	@$(BUILD)/bench_bvh
 	@$(BUILD)/bench_trav
 	@tests/bench_platform.sh
+	@tests/bench_exec.sh
 
 area: deps
 	@tests/area.sh

@@ -15,9 +15,11 @@
 #include <unistd.h>
 
 #include "rt_cli.h"
+#include "rt_exec.h"
 #include "rt_image.h"
 #include "rt_params.h"
 #include "rt_platform.h"
+#include "rt_regs.h"
 #include "rt_render.h"
 #include "rt_scene_loader.h"
 #include "rt_stats.h"
@@ -166,6 +168,106 @@ uint32_t enum_index(const rtsim::Params &params, const std::string &name,
     return 0;
 }
 
+double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
+
+// The execution scheme's counters: lane use, node sharing, the stencil's
+// passes, and the throughput bound beside the cycles (docs/execution-schemes.md).
+void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
+                    uint64_t cycles, const rtsim::MemStats *ms)
+{
+    const double bl = pc.box_lanes, tl = pc.tri_lanes;
+    uint64_t bi = 0, bu = 0, ti = 0, tu = 0, nf = 0, tf = 0, pk = 0;
+    for (int k = 0; k < 2; k++) {
+        bi += rs.k_box_issues[k];
+        bu += rs.k_box_useful[k];
+        ti += rs.k_tri_issues[k];
+        tu += rs.k_tri_useful[k];
+        nf += rs.k_node_fetches[k];
+        tf += rs.k_tri_fetches[k];
+        pk += rs.k_packets[k];
+    }
+    st.add("util.simd_efficiency", ratio((double)(bu + tu), bl * bi + tl * ti),
+           "useful lane slots per issued lane slot, box and triangle units", "fraction");
+    st.add("util.box_simd_efficiency", ratio((double)bu, bl * bi),
+           "ray-box tests per issued box lane slot", "fraction");
+    st.add("util.tri_simd_efficiency", ratio((double)tu, tl * ti),
+           "ray-triangle tests per issued triangle lane slot", "fraction");
+    st.add("exec.box_lanes", pc.box_lanes, "rays a box unit issue carries", "lanes");
+    st.add("exec.tri_lanes", pc.tri_lanes, "rays a triangle unit issue carries", "lanes");
+    st.add("exec.packets", pk, "packets traversed (0 unless --exec packet:W)", "count");
+    st.add("exec.node_fetches", nf, "interior node fetches (a packet's serves its rays)", "count");
+    st.add("exec.node_fetches_per_ray", ratio((double)nf, (double)rs.rays),
+           "interior node fetches per ray", "nodes/ray");
+    st.add("exec.node_fetches_per_packet", ratio((double)nf, (double)pk),
+           "interior node fetches per packet", "nodes/packet");
+    st.add("exec.tri_fetches", tf, "triangle records fetched", "count");
+    st.add("exec.box_issues", bi, "box unit issues", "count");
+    st.add("exec.box_useful", bu, "ray-box tests carried by them (useful lane slots)", "count");
+    st.add("exec.tri_issues", ti, "triangle unit issues", "count");
+    st.add("exec.tri_useful", tu, "ray-triangle tests carried by them", "count");
+    static const char *const kind[2] = {"extend", "shadow"};
+    for (int k = 0; k < 2; k++) {
+        const std::string p = std::string("exec.") + kind[k] + ".";
+        const std::string of = std::string(" of the ") + kind[k] + " launches";
+        st.add(p + "simd_efficiency",
+               ratio((double)(rs.k_box_useful[k] + rs.k_tri_useful[k]),
+                     bl * rs.k_box_issues[k] + tl * rs.k_tri_issues[k]),
+               "useful lane slots per issued lane slot" + of, "fraction");
+        st.add(p + "box_simd_efficiency", ratio((double)rs.k_box_useful[k], bl * rs.k_box_issues[k]),
+               "ray-box tests per issued box lane slot" + of, "fraction");
+        st.add(p + "tri_simd_efficiency", ratio((double)rs.k_tri_useful[k], tl * rs.k_tri_issues[k]),
+               "ray-triangle tests per issued triangle lane slot" + of, "fraction");
+        st.add(p + "node_fetches_per_ray", ratio((double)rs.k_node_fetches[k], (double)rs.k_rays[k]),
+               "interior node fetches per ray" + of, "nodes/ray");
+        st.add(p + "mem_bytes_per_ray", ratio((double)rs.k_mem_bytes[k], (double)rs.k_rays[k]),
+               "accelerator memory bytes (rays, nodes, triangles, stack, hits) per ray" + of,
+               "bytes/ray");
+    }
+    for (uint32_t b = 0; b < RT_RENDER_BOUNCES && b < rs.deepest; b++) {
+        const std::string p = "pt.bounce." + std::to_string(b) + ".";
+        st.add(p + "simd_efficiency",
+               ratio((double)(rs.b_box_useful[b] + rs.b_tri_useful[b]),
+                     bl * rs.b_box_issues[b] + tl * rs.b_tri_issues[b]),
+               "useful lane slots per issued lane slot in the extend launches", "fraction");
+        st.add(p + "node_fetches_per_ray", ratio((double)rs.b_node_fetches[b], (double)rs.b_rays[b]),
+               "interior node fetches per ray in the extend launches", "nodes/ray");
+        st.add(p + "mem_bytes_per_ray", ratio((double)rs.b_mem_bytes[b], (double)rs.b_rays[b]),
+               "accelerator memory bytes per ray in the extend launches", "bytes/ray");
+    }
+    uint64_t passes = 0, enabled = 0;
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        passes += rs.stencil[k];
+        enabled += rs.stencil[RT_STEP_KINDS + k];
+    }
+    if (passes > 0) {
+        st.add("stencil.passes", passes, "passes of the slot array, all kinds", "count");
+        st.add("stencil.enabled_fraction", ratio((double)enabled, (double)passes * pc.slots),
+               "slots enabled per slot and pass", "fraction");
+        for (int k = 0; k < RT_STEP_KINDS; k++) {
+            const std::string p = std::string("stencil.") + rt_step_kind_name((rt_step_kind)k) + ".";
+            const double slot_passes = (double)rs.stencil[k] * pc.slots;
+            st.add(p + "passes", rs.stencil[k], "passes of this kind", "count");
+            st.add(p + "enabled_fraction", ratio((double)rs.stencil[RT_STEP_KINDS + k], slot_passes),
+                   "slots enabled (tag matches) per slot in passes of this kind", "fraction");
+            st.add(p + "occupied_fraction", ratio((double)rs.stencil[2 * RT_STEP_KINDS + k], slot_passes),
+                   "slots holding a ray per slot in passes of this kind", "fraction");
+        }
+    }
+    // Throughput bound: each unit takes one issue per cycle, DRAM moves
+    // dram.bytes_per_cycle per bank and cycle.
+    const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
+    const double dram_c = dram / ((double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks);
+    double bound = (double)bi;
+    bound = (double)ti > bound ? (double)ti : bound;
+    bound = dram_c > bound ? dram_c : bound;
+    st.add("bound.box_cycles", bi, "box unit issues at one per cycle", "cycles");
+    st.add("bound.tri_cycles", ti, "triangle unit issues at one per cycle", "cycles");
+    st.add("bound.dram_cycles", dram_c, "DRAM bytes at the banks' peak bandwidth", "cycles");
+    st.add("bound.cycles", bound, "the largest of the three: no schedule is faster", "cycles");
+    st.add("bound.achieved_over_bound", ratio((double)cycles, bound),
+           "simulated cycles per bound cycle (0 for the untimed golden engine)", "ratio");
+}
+
 }  // namespace
 
 int sc_main(int argc, char **argv)
@@ -205,6 +307,10 @@ int sc_main(int argc, char **argv)
                      (long long)params.get_int("accel.stack_onchip"), kVerilatedStackDepth);
         return 2;
     }
+    if (std::string xe = rtsim::exec_conflict(params, opt.engine); !xe.empty()) {
+        std::fprintf(stderr, "%s\n", xe.c_str());
+        return 2;
+    }
     if (!opt.trace.empty() && opt.engine != "rtl") {
         std::fprintf(stderr, "rtsim: --trace: a waveform of the RTL, needs --engine rtl\n");
         return 2;
@@ -240,6 +346,9 @@ int sc_main(int argc, char **argv)
         pc.trace_begin = opt.trace_begin;
         pc.trace_end = opt.trace_end;
     }
+    pc.slots = (uint32_t)params.get_int("accel.slots");
+    pc.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
+    pc.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
     pc.mem.cache.enabled = params.get_bool("cache.enabled");
     pc.mem.cache.capacity_bytes = (uint32_t)params.get_int("cache.capacity_bytes");
     pc.mem.cache.line_bytes = (uint32_t)params.get_int("cache.line_bytes");
@@ -308,6 +417,10 @@ int sc_main(int argc, char **argv)
     sc.stack_onchip = (uint32_t)params.get_int("accel.stack_onchip");
     sc.stack_capacity = (uint32_t)params.get_int("accel.stack_capacity");
     sc.max_visits = (uint32_t)params.get_int("accel.max_visits");
+    const std::string exec = params.get_string("accel.exec");
+    sc.exec = exec == "stencil" ? RT_MODE_EXEC_STENCIL
+              : exec == "mimd"  ? RT_MODE_EXEC_MIMD : RT_MODE_EXEC_PACKET;
+    sc.packet_w = sc.exec == RT_MODE_EXEC_PACKET ? (uint32_t)std::stoul(exec.substr(7)) : 1;
     sc.max_depth = (uint32_t)params.get_int("render.max_depth");
     sc.rr_policy = enum_index(params, "render.rr", {"off", "half", "avg", "max"});
     sc.rr_of = enum_index(params, "render.rr_of", {"albedo", "throughput"});
@@ -491,8 +604,7 @@ int sc_main(int argc, char **argv)
            "box unit issue slots used (0 for the untimed golden engine)", "fraction");
     st.add("util.tri_unit", cycles ? (double)rs.tri_busy / (double)cycles : 0.0,
            "triangle unit issue slots used (0 for the untimed golden engine)", "fraction");
-    st.add("util.simd_efficiency", 1.0,
-           "active lanes per issue: 1 under mimd, where every issue carries one ray", "fraction");
+    add_exec_stats(st, rs, pc, cycles, p.accel.mem_stats());
     if (opt.check) {
         const auto &rtl = dynamic_cast<const rtsim::Accelerator &>(p.accel);
         st.add("check.hits_compared", rtl.checked(),

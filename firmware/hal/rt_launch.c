@@ -11,7 +11,8 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
     const struct {
         uint32_t reg, value;
     } writes[] = {
-        {RT_REG_MODE, RT_MODE(d->scheme, d->short_k, d->arity == 4, d->any_hit)},
+        {RT_REG_MODE, RT_MODE(d->scheme, d->short_k, d->arity == 4, d->any_hit) |
+                          RT_MODE_EXEC(d->exec, d->packet_w >= 16 ? 2u : d->packet_w >= 8 ? 1u : 0u)},
         {RT_REG_NODE_BASE, d->node_base},
         {RT_REG_NODE_COUNT, d->node_count},
         {RT_REG_TRI_BASE, d->tri_base},
@@ -49,12 +50,23 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
         {RT_REG_MEM_REQS, &r->mem_reqs},
         {RT_REG_MEM_READ_BYTES, &r->mem_read_bytes},
         {RT_REG_MEM_WRITE_BYTES, &r->mem_write_bytes},
+        {RT_REG_EXEC_NODE_FETCHES, &r->node_fetches},
+        {RT_REG_EXEC_LEAF_VISITS, &r->leaf_visits},
+        {RT_REG_EXEC_TRI_FETCHES, &r->tri_fetches},
+        {RT_REG_EXEC_BOX_ISSUES, &r->box_issues},
+        {RT_REG_EXEC_BOX_USEFUL, &r->box_useful},
+        {RT_REG_EXEC_TRI_ISSUES, &r->tri_issues},
+        {RT_REG_EXEC_TRI_USEFUL, &r->tri_useful},
+        {RT_REG_EXEC_PACKETS, &r->packets},
     };
     for (unsigned i = 0; i < sizeof reads / sizeof reads[0]; i++)
         if (rt_hal_csr_read(reads[i].reg, reads[i].dst) != 0)
             return -1;
     for (uint32_t k = 0; k < RT_REG_CTR_COUNT; k++)
         if (rt_hal_csr_read(RT_REG_CTR_BASE + 4 * k, &r->ctr[k]) != 0)
+            return -1;
+    for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
+        if (rt_hal_csr_read(RT_REG_STENCIL_BASE + 4 * k, &r->stencil[k]) != 0)
             return -1;
     return rt_hal_csr_write(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
 }

@@ -18,6 +18,7 @@ typedef struct {
     uint32_t ray_base, ray_count, hit_base;
     uint32_t spill_base, spill_stride;
     uint32_t stack_onchip, stack_capacity, max_visits;
+    uint32_t exec, packet_w;   /* RT_MODE_EXEC_*; packet width 4, 8 or 16 */
 } rt_launch_desc;
 
 typedef struct {
@@ -26,6 +27,12 @@ typedef struct {
     uint32_t cycles, rays, errors, box_busy, tri_busy;
     uint32_t mem_reqs, mem_read_bytes, mem_write_bytes;
     uint32_t ctr[10];       /* per-ray counter sums, rt_trav_counters order */
+    /* execution-scheme counters: node fetches, leaf visits, triangle record
+     * fetches, box issues and useful lane slots, triangle issues and useful
+     * lane slots, packets */
+    uint32_t node_fetches, leaf_visits, tri_fetches;
+    uint32_t box_issues, box_useful, tri_issues, tri_useful, packets;
+    uint32_t stencil[12];   /* passes, enabled slots, occupied slots per pass kind */
 } rt_launch_result;
 
 /* 0 when the launch completed (its rays may still carry error statuses:

@@ -41,6 +41,17 @@
 #define RT_REG_MEM_WRITE_BYTES  0x07cu
 #define RT_REG_CTR_BASE         0x080u  /* RO 10 per-ray counter sums */
 #define RT_REG_CTR_COUNT        0x00au  /* (a count, not an offset) */
+#define RT_REG_EXEC_NODE_FETCHES 0x0c0u /* RO execution-scheme counters of the last launch */
+#define RT_REG_EXEC_LEAF_VISITS 0x0c4u
+#define RT_REG_EXEC_TRI_FETCHES 0x0c8u
+#define RT_REG_EXEC_BOX_ISSUES  0x0ccu
+#define RT_REG_EXEC_BOX_USEFUL  0x0d0u
+#define RT_REG_EXEC_TRI_ISSUES  0x0d4u
+#define RT_REG_EXEC_TRI_USEFUL  0x0d8u
+#define RT_REG_EXEC_PACKETS     0x0dcu
+#define RT_REG_LANES            0x0e0u  /* RO box lanes, triangle lanes, slots */
+#define RT_REG_STENCIL_BASE     0x100u  /* RO passes, enabled, occupied slots per pass kind */
+#define RT_REG_STENCIL_COUNT    0x00cu  /* (a count, not an offset) */
 
 #define RT_ID_VALUE             0x52544143u
 #define RT_VERSION_VALUE        0x00000001u
@@ -53,9 +64,19 @@
 #define RT_STATUS_BUSY          0
 #define RT_STATUS_DONE          1
 #define RT_STATUS_ERROR         2
-/* RT_REG_MODE fields */
+/* RT_REG_MODE fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9],
+ * exec [11:10] (RT_MODE_EXEC_*), packet width code [13:12] (W = 4 << code) */
 #define RT_MODE(scheme, k, arity4, any_hit) \
     ((uint32_t)(scheme) | (uint32_t)(k) << 4 | (uint32_t)(arity4) << 8 | (uint32_t)(any_hit) << 9)
+#define RT_MODE_EXEC(exec, wcode) ((uint32_t)(exec) << 10 | (uint32_t)(wcode) << 12)
+#define RT_MODE_MASK            0x3ff3u
+#define RT_MODE_EXEC_MIMD       0u
+#define RT_MODE_EXEC_PACKET     1u
+#define RT_MODE_EXEC_STENCIL    2u
+/* RT_REG_LANES fields: box lanes [7:0], triangle lanes [15:8], slots [23:16] */
+#define RT_LANES_BOX_SHIFT      0
+#define RT_LANES_TRI_SHIFT      8
+#define RT_LANES_SLOTS_SHIFT    16
 /* RT_REG_ERR_UNIT values */
 #define RT_UNIT_TRAVERSAL       1u      /* a slot's node, triangle or stack access */
 #define RT_UNIT_RAY_FETCH       2u

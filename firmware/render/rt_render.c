@@ -129,7 +129,8 @@ static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi 
 
 static int is_black(const float c[3]) { return !(c[0] > 0.0f || c[1] > 0.0f || c[2] > 0.0f); }
 
-static int launch(pt_ctx *c, uint32_t any_hit, uint32_t count, rt_launch_result *r)
+/* A launch of count rays of kind 0 (extend) or 1 (shadow). */
+static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt_launch_result *r)
 {
     rt_render_stats *st = c->st;
     c->d.any_hit = any_hit;
@@ -148,6 +149,17 @@ static int launch(pt_ctx *c, uint32_t any_hit, uint32_t count, rt_launch_result 
     st->mem_write_bytes += r->mem_write_bytes;
     for (int k = 0; k < 10; k++)
         st->ctr[k] += r->ctr[k];
+    st->k_rays[kind] += r->rays;
+    st->k_node_fetches[kind] += r->node_fetches;
+    st->k_tri_fetches[kind] += r->tri_fetches;
+    st->k_packets[kind] += r->packets;
+    st->k_box_issues[kind] += r->box_issues;
+    st->k_box_useful[kind] += r->box_useful;
+    st->k_tri_issues[kind] += r->tri_issues;
+    st->k_tri_useful[kind] += r->tri_useful;
+    st->k_mem_bytes[kind] += (uint64_t)r->mem_read_bytes + r->mem_write_bytes;
+    for (int k = 0; k < 12; k++)
+        st->stencil[k] += r->stencil[k];
     if (r->status & (1u << RT_STATUS_ERROR)) {
         st->status = RT_RENDER_ERR_ACCEL;
         st->err_status = r->err_status;
@@ -446,7 +458,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         }
         c->d.ray_base = rays_addr;
         c->d.hit_base = hits_addr;
-        if (launch(c, 0, slots, &r) != 0)
+        if (launch(c, 0, 0, slots, &r) != 0)
             return -1;
         uint32_t b = bounce < RT_RENDER_BOUNCES ? bounce : RT_RENDER_BOUNCES - 1;
         st->extend_rays += nlive;
@@ -456,6 +468,13 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         st->b_cycles[b] += r.cycles;
         st->b_box_busy[b] += r.box_busy;
         st->b_tri_busy[b] += r.tri_busy;
+        st->b_rays[b] += r.rays;
+        st->b_node_fetches[b] += r.node_fetches;
+        st->b_mem_bytes[b] += (uint64_t)r.mem_read_bytes + r.mem_write_bytes;
+        st->b_box_issues[b] += r.box_issues;
+        st->b_box_useful[b] += r.box_useful;
+        st->b_tri_issues[b] += r.tri_issues;
+        st->b_tri_useful[b] += r.tri_useful;
         if (bounce + 1 > st->deepest)
             st->deepest = bounce + 1;
 
@@ -481,7 +500,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                         write_masked_ray(srays + 32ull * p);
             c->d.ray_base = srays_addr;
             c->d.hit_base = shits_addr;
-            if (launch(c, c->shadow_closest ? 0u : 1u, sslots, &r) != 0)
+            if (launch(c, 1, c->shadow_closest ? 0u : 1u, sslots, &r) != 0)
                 return -1;
             st->shadow_rays += nshadow;
             st->masked_rays += sslots - nshadow;
@@ -538,7 +557,9 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     if (sc->magic != RT_SCENE_MAGIC || sc->version != RT_SCENE_VERSION || sc->tri_count == 0 ||
         npix == 0 || npix > 0x10000000u || sc->spp == 0 || sc->material_count == 0 ||
         sc->tile_px == 0 || !(sc->occlusion_floor > 0.0f && sc->occlusion_floor <= 1.0f) ||
-        !(sc->ray_eps >= 0.0f) ||
+        !(sc->ray_eps >= 0.0f) || sc->exec > RT_MODE_EXEC_STENCIL ||
+        (sc->exec == RT_MODE_EXEC_PACKET && sc->packet_w != 4 && sc->packet_w != 8 &&
+         sc->packet_w != 16) ||
         (uint64_t)sc->tris_addr + 36ull * sc->tri_count > mem_size ||
         (uint64_t)sc->mat_ids_addr + 4ull * sc->tri_count > mem_size ||
         (uint64_t)sc->tri_light_addr + 4ull * sc->tri_count > mem_size ||
@@ -637,6 +658,8 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->stack_onchip = sc->stack_onchip;
     d->stack_capacity = sc->stack_capacity;
     d->max_visits = sc->max_visits;
+    d->exec = sc->exec;
+    d->packet_w = sc->packet_w;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);
     for (uint32_t pass = 0; pass < sc->spp; pass++) {

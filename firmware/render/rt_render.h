@@ -32,7 +32,7 @@ extern "C" {
 #endif
 
 #define RT_SCENE_MAGIC   0x43535452u   /* "RTSC" */
-#define RT_SCENE_VERSION 2u
+#define RT_SCENE_VERSION 3u
 #define RT_NO_LIGHT      0xffffffffu   /* tri_light entry of a triangle that is no light's */
 
 /* Russian roulette: the survival probability q before each new direction. */
@@ -62,6 +62,7 @@ typedef struct {
     uint32_t heap_addr, heap_bytes;    /* free device memory for the BVH, paths, rays, hits */
     uint32_t arity, bins, leaf_max;    /* BVH build */
     uint32_t scheme, short_k, stack_onchip, stack_capacity, max_visits;
+    uint32_t exec, packet_w;           /* execution scheme (RT_MODE_EXEC_*), packet width */
     /* path tracer */
     uint32_t max_depth;                /* most segments per path (1 = direct lighting); 0 = no limit */
     uint32_t rr_policy, rr_of;         /* RT_RR_*, RT_RR_OF_* */
@@ -96,6 +97,16 @@ typedef struct {
     uint64_t b_slots[RT_RENDER_BOUNCES], b_live[RT_RENDER_BOUNCES];
     uint64_t b_cycles[RT_RENDER_BOUNCES], b_box_busy[RT_RENDER_BOUNCES];
     uint64_t b_tri_busy[RT_RENDER_BOUNCES];
+    /* execution-scheme counters (rt_launch_result) per ray kind k (0:
+     * extend, 1: shadow) and, for the extend launches, per bounce */
+    uint64_t k_rays[2], k_node_fetches[2], k_tri_fetches[2], k_packets[2];
+    uint64_t k_box_issues[2], k_box_useful[2], k_tri_issues[2], k_tri_useful[2];
+    uint64_t k_mem_bytes[2];           /* accelerator memory bytes read and written */
+    uint64_t b_node_fetches[RT_RENDER_BOUNCES], b_rays[RT_RENDER_BOUNCES];
+    uint64_t b_mem_bytes[RT_RENDER_BOUNCES];
+    uint64_t b_box_issues[RT_RENDER_BOUNCES], b_box_useful[RT_RENDER_BOUNCES];
+    uint64_t b_tri_issues[RT_RENDER_BOUNCES], b_tri_useful[RT_RENDER_BOUNCES];
+    uint64_t stencil[12];              /* passes, enabled, occupied slots per pass kind */
     uint32_t deepest;                  /* most extend launches in one pass */
     uint64_t capped;                   /* paths ended at RT_PATH_SEGMENTS_MAX */
     uint32_t status;                   /* 0, or an RT_RENDER_ERR_* code */

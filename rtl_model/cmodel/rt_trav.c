@@ -7,6 +7,8 @@
  * counters are incremented at the same steps, so they match the RTL's.
  */
 #include "rt_trav.h"
+#include "rt_exec.h"
+#include "rt_trav_node.h"
 
 #define MAX_STACK 512u    /* the C model's own bound on FULL_STACK entries */
 
@@ -36,7 +38,18 @@ typedef struct {
     rt_trav_counters *ctr;
     uint32_t visits;
     int done;             /* any hit found */
+    rt_step_trace *trace; /* the steps, for the stencil schedule; NULL: not kept */
 } trav_t;
+
+static void step(trav_t *t, rt_step_kind k)
+{
+    rt_step_trace *tr = t->trace;
+    if (!tr)
+        return;
+    if (tr->len < tr->cap)
+        tr->kind[tr->len] = (uint8_t)k;
+    tr->len++;
+}
 
 static int mem_ok(const trav_t *t, uint32_t addr, uint32_t bytes)
 {
@@ -81,29 +94,6 @@ static void sort_by_distance(node_t *n)
     }
 }
 
-/* Sign order; 0 when the node's order byte is not a permutation. */
-static int sort_by_sign(const trav_t *t, node_t *n, uint32_t addr)
-{
-    uint32_t oct = (t->ray.inv_dir[0] >> 31) | (t->ray.inv_dir[1] >> 31) << 1 |
-                   (t->ray.inv_dir[2] >> 31) << 2;
-    if (t->cfg->arity == 2) {
-        uint32_t axis = RT_BVH_META_AXIS(n->meta);
-        if (axis == 3)
-            return 0;
-        uint32_t first = n->count == 2 ? t->ray.inv_dir[axis] >> 31 : 0;
-        n->order[0] = (uint8_t)first;
-        n->order[1] = (uint8_t)(first ^ 1u);
-        return 1;
-    }
-    uint32_t byte = t->mem->base[addr + RT_BVH4_ORDER_OFF + oct];
-    uint32_t seen = 0;
-    for (uint32_t j = 0; j < n->count; j++) {
-        n->order[j] = (uint8_t)((byte >> (2 * j)) & 3u);
-        seen |= 1u << n->order[j];
-    }
-    return seen == (1u << n->count) - 1u;
-}
-
 /* Fetch node idx (already known to be < node_count), check it and test the
  * boxes of its children against the current tmax. */
 static rt_trav_status fetch_node(trav_t *t, uint32_t idx, node_t *n, int sign_order)
@@ -112,6 +102,7 @@ static rt_trav_status fetch_node(trav_t *t, uint32_t idx, node_t *n, int sign_or
     const uint32_t arity = c->arity;
     uint32_t nb = RT_BVH_NODE_BYTES(arity);
     uint32_t addr = c->node_base + idx * nb;
+    step(t, RT_STEP_NODE);
     rt_trav_status st = count_visit(t);
     if (st != RT_TRAV_OK)
         return st;
@@ -120,22 +111,11 @@ static rt_trav_status fetch_node(trav_t *t, uint32_t idx, node_t *n, int sign_or
     t->ctr->nodes++;
     const uint8_t *p = t->mem->base + addr;
     n->parent = rt_le32(p + RT_BVH_PARENT_OFF(arity));
-    n->meta = rt_le32(p + RT_BVH_META_OFF(arity));
-    const uint32_t count = RT_BVH_META_COUNT(n->meta);
-    n->count = count;
-    if (count == 0 || count > arity)
+    if ((st = rt_node_decode(c, p, &n->meta, &n->count, n->ref)) != RT_TRAV_OK)
+        return st;
+    if (sign_order && !rt_node_sign_order(arity, t->ray.inv_dir, p, n->meta, n->count, n->order))
         return RT_TRAV_ERR_NODE;
-    for (uint32_t k = 0; k < count; k++) {
-        uint32_t ref = rt_le32(p + RT_BVH_REF_OFF(arity, k));
-        n->ref[k] = ref;
-        if (!rt_bvh_ref_is_leaf(ref) && rt_bvh_ref_node(ref) >= c->node_count)
-            return RT_TRAV_ERR_NODE_INDEX;
-        if (rt_bvh_ref_is_leaf(ref) &&
-            (uint64_t)rt_bvh_ref_first(ref) + rt_bvh_ref_count(ref) > c->tri_count)
-            return RT_TRAV_ERR_TRI_INDEX;
-    }
-    if (sign_order && !sort_by_sign(t, n, addr))
-        return RT_TRAV_ERR_NODE;
+    const uint32_t count = n->count;
     /* the children's boxes are consecutive from byte 0 (RT_BVH_BOX_OFF) */
     rt_box_test_stored(&t->ray, t->box_fast, p + RT_BVH_BOX_OFF(arity, 0), count, n->hit, n->tnear);
     t->ctr->box_tests += count;
@@ -144,16 +124,11 @@ static rt_trav_status fetch_node(trav_t *t, uint32_t idx, node_t *n, int sign_or
     return RT_TRAV_OK;
 }
 
-/* (t, prim) before (bt, bprim): nearer, or as near with a lower index. */
-static int better(rt_f32 t, uint32_t prim, rt_f32 bt, uint32_t bprim)
-{
-    return rt_fp_lt(t, bt) || (rt_fp_eq(t, bt) && prim < bprim);
-}
-
 /* Test every triangle of a leaf against the tmax in force at its start. */
 static rt_trav_status do_leaf(trav_t *t, uint32_t ref)
 {
     const rt_trav_cfg *c = t->cfg;
+    step(t, RT_STEP_LEAF);
     rt_trav_status st = count_visit(t);
     if (st != RT_TRAV_OK)
         return st;
@@ -169,7 +144,7 @@ static rt_trav_status do_leaf(trav_t *t, uint32_t ref)
         rt_tri_result r;
         rt_tri_test_stored(&t->ray, t->tri_fast, t->mem->base + addr, &r);
         t->ctr->tri_tests++;
-        if (r.hit && better(r.t, prim, leaf_best.t, leaf_best.prim)) {
+        if (r.hit && rt_hit_better(r.t, prim, leaf_best.t, leaf_best.prim)) {
             leaf_best.hit = 1;
             leaf_best.prim = prim;
             leaf_best.t = r.t;
@@ -224,6 +199,7 @@ static rt_trav_status full_push(trav_t *t, full_stack_t *s, uint32_t ref, rt_f32
 
 static entry_t full_pop(trav_t *t, full_stack_t *s)
 {
+    step(t, RT_STEP_POP);
     if (s->window == 0) {
         /* Refill the on-chip top from device memory. */
         t->ctr->fill_bytes += RT_TRAV_FULL_ENTRY_BYTES;
@@ -286,19 +262,10 @@ static rt_trav_status trav_full_stack(trav_t *t)
 /* ---- SHORT_STACK(k) and RESTART_TRAIL (k = 0) ---- */
 
 typedef struct {
-    uint8_t pos[RT_BVH_MAX_DEPTH];   /* position taken at each level */
-    uint8_t last[RT_BVH_MAX_DEPTH];  /* no hit child after it at that level */
+    rt_trail tr;                     /* position taken and last bit at each level */
     entry_t ring[RT_TRAV_SHORT_STACK_MAX];
     uint32_t top, used;              /* ring: next free slot, entries held */
 } trail_t;
-
-static void trail_clear_below(trail_t *tr, uint32_t level)
-{
-    for (uint32_t l = level + 1; l < RT_BVH_MAX_DEPTH; l++) {
-        tr->pos[l] = 0;
-        tr->last[l] = 0;
-    }
-}
 
 static rt_trav_status trav_trail(trav_t *t, uint32_t k)
 {
@@ -314,7 +281,7 @@ static rt_trav_status trav_trail(trav_t *t, uint32_t k)
         if ((st = fetch_node(t, idx, &n, 0)) != RT_TRAV_OK)
             return st;
         uint32_t q = n.count;
-        for (uint32_t p = tr.pos[level]; p < n.count; p++)
+        for (uint32_t p = tr.tr.pos[level]; p < n.count; p++)
             if (n.hit[n.order[p]]) {
                 q = p;
                 break;
@@ -323,14 +290,14 @@ static rt_trav_status trav_trail(trav_t *t, uint32_t k)
         if (q == n.count) {
             pop_level = (int)level - 1;
         } else {
-            if (q != tr.pos[level])
-                trail_clear_below(&tr, level);
-            tr.pos[level] = (uint8_t)q;
+            if (q != tr.tr.pos[level])
+                rt_trail_clear_below(&tr.tr, level);
+            tr.tr.pos[level] = (uint8_t)q;
             uint32_t lastp = q;
             for (uint32_t p = q + 1; p < n.count; p++)
                 if (n.hit[n.order[p]])
                     lastp = p;
-            tr.last[level] = (uint8_t)(lastp == q);
+            tr.tr.last[level] = (uint8_t)(lastp == q);
             if (k > 0) {
                 for (uint32_t p = n.count - 1; p > q; p--) {
                     uint32_t s = n.order[p];
@@ -366,14 +333,15 @@ static rt_trav_status trav_trail(trav_t *t, uint32_t k)
         /* Everything below pop_level is done, and so is the child taken at
          * pop_level: find the next child to visit. */
         for (;;) {
+            step(t, RT_STEP_POP);
             if (tr.used > 0) {
                 tr.top = (tr.top == 0 ? k : tr.top) - 1;
                 tr.used--;
                 entry_t e = tr.ring[tr.top];
                 t->ctr->pop_bytes += RT_TRAV_SHORT_ENTRY_BYTES;
-                tr.pos[e.level] = e.pos;
-                tr.last[e.level] = e.last;
-                trail_clear_below(&tr, e.level);
+                tr.tr.pos[e.level] = e.pos;
+                tr.tr.last[e.level] = e.last;
+                rt_trail_clear_below(&tr.tr, e.level);
                 if (!live(t, e.tnear)) {
                     pop_level = e.level;
                     continue;
@@ -392,14 +360,8 @@ static rt_trav_status trav_trail(trav_t *t, uint32_t k)
             }
             /* Stack empty: the deepest level with a child left, from the
              * root again. */
-            int l = pop_level;
-            while (l >= 0 && tr.last[l])
-                l--;
-            if (l < 0)
+            if (!rt_trail_restart(&tr.tr, pop_level))
                 return RT_TRAV_OK;
-            tr.pos[l]++;
-            tr.last[l] = 0;
-            trail_clear_below(&tr, (uint32_t)l);
             t->ctr->restarts++;
             idx = 0;
             level = 0;
@@ -448,6 +410,7 @@ static rt_trav_status trav_parent(trav_t *t)
             return RT_TRAV_ERR_PARENT;
         if (n.parent >= t->cfg->node_count)
             return RT_TRAV_ERR_NODE_INDEX;
+        step(t, RT_STEP_POP);
         uint32_t child = idx;
         idx = n.parent;
         level--;
@@ -467,7 +430,18 @@ rt_trav_status rt_traverse(const rt_mem *mem, const rt_trav_cfg *cfg,
                            const rt_ray_prep *ray, rt_hit *hit,
                            rt_trav_counters *ctr)
 {
+    return rt_traverse_steps(mem, cfg, ray, hit, ctr, NULL);
+}
+
+rt_trav_status rt_traverse_steps(const rt_mem *mem, const rt_trav_cfg *cfg,
+                                 const rt_ray_prep *ray, rt_hit *hit,
+                                 rt_trav_counters *ctr, rt_step_trace *trace)
+{
     trav_t t;
+    t.trace = trace;
+    if (trace)
+        trace->len = 0;
+    step(&t, RT_STEP_SETUP);
     t.mem = mem;
     t.cfg = cfg;
     t.ray = *ray;
@@ -529,7 +503,7 @@ void rt_brute_force(const rt_mem *mem, const rt_trav_cfg *cfg,
                 tri.v[v][a] = rt_le32(p + 12 * v + 4 * a);
         uint32_t prim = rt_le32(p + 36);
         rt_tri_result r = rt_tri_test(ray, &tri);
-        if (r.hit && better(r.t, prim, hit->t, hit->prim)) {
+        if (r.hit && rt_hit_better(r.t, prim, hit->t, hit->prim)) {
             hit->hit = 1;
             hit->prim = prim;
             hit->t = r.t;

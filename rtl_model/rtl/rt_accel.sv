@@ -393,11 +393,33 @@ module rt_accel #(
         rt_regs_pkg::RegMemReqs:       begin csr_rdata_o = mem_reqs_q; read_only = 1'b1; end
         rt_regs_pkg::RegMemReadBytes:  begin csr_rdata_o = rd_bytes_q; read_only = 1'b1; end
         rt_regs_pkg::RegMemWriteBytes: begin csr_rdata_o = wr_bytes_q; read_only = 1'b1; end
+        // The execution-scheme counters of the independent slots: a node
+        // fetch serves one ray, a unit issue carries one test (one lane).
+        rt_regs_pkg::RegExecNodeFetches: begin csr_rdata_o = c_stat_ctr[31:0]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecLeafVisits:  begin csr_rdata_o = c_stat_ctr[63:32]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriFetches:  begin csr_rdata_o = c_stat_ctr[127:96]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecBoxIssues:   begin csr_rdata_o = c_box_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegExecBoxUseful:   begin csr_rdata_o = c_stat_ctr[95:64]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriIssues:   begin csr_rdata_o = c_tri_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriUseful:   begin csr_rdata_o = c_stat_ctr[127:96]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecPackets:     begin csr_rdata_o = '0; read_only = 1'b1; end
+        rt_regs_pkg::RegLanes: begin
+          csr_rdata_o = 32'(NumSlots) << rt_regs_pkg::LanesSlotsShift |
+                        32'd1 << rt_regs_pkg::LanesTriShift | 32'd1 << rt_regs_pkg::LanesBoxShift;
+          read_only   = 1'b1;
+        end
         default: begin
           known = 1'b0;
           if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
               csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
             csr_rdata_o = c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
+            known       = 1'b1;
+            read_only   = 1'b1;
+          end
+          // no stencil passes: the slots issue independently
+          if (csr_addr_i >= rt_regs_pkg::RegStencilBase &&
+              csr_addr_i < rt_regs_pkg::RegStencilBase + 4 * rt_regs_pkg::RegStencilCount) begin
+            csr_rdata_o = '0;
             known       = 1'b1;
             read_only   = 1'b1;
           end

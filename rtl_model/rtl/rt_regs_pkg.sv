@@ -35,6 +35,17 @@ package rt_regs_pkg;
   localparam logic [11:0] RegMemWriteBytes = 12'h07c;
   localparam logic [11:0] RegCtrBase       = 12'h080;  // RO 10 per-ray counter sums
   localparam logic [11:0] RegCtrCount      = 12'h00a;  // (a count, not an offset)
+  localparam logic [11:0] RegExecNodeFetches = 12'h0c0;  // RO execution-scheme counters
+  localparam logic [11:0] RegExecLeafVisits  = 12'h0c4;
+  localparam logic [11:0] RegExecTriFetches  = 12'h0c8;
+  localparam logic [11:0] RegExecBoxIssues   = 12'h0cc;
+  localparam logic [11:0] RegExecBoxUseful   = 12'h0d0;
+  localparam logic [11:0] RegExecTriIssues   = 12'h0d4;
+  localparam logic [11:0] RegExecTriUseful   = 12'h0d8;
+  localparam logic [11:0] RegExecPackets     = 12'h0dc;
+  localparam logic [11:0] RegLanes           = 12'h0e0;  // RO box lanes, triangle lanes, slots
+  localparam logic [11:0] RegStencilBase     = 12'h100;  // RO passes, enabled, occupied per kind
+  localparam logic [11:0] RegStencilCount    = 12'h00c;  // (a count, not an offset)
 
   localparam logic [31:0] IdValue          = 32'h5254_4143;
   localparam logic [31:0] VersionValue     = 32'h0000_0001;
@@ -47,7 +58,16 @@ package rt_regs_pkg;
   localparam int unsigned StatusBusy       = 0;
   localparam int unsigned StatusDone       = 1;
   localparam int unsigned StatusError      = 2;
-  // RegMode fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9]
+  // RegMode fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9],
+  // exec [11:10], packet width code [13:12]
+  localparam logic [31:0] ModeMask         = 32'h0000_3ff3;
+  localparam logic [31:0] ModeExecMimd     = 32'd0;
+  localparam logic [31:0] ModeExecPacket   = 32'd1;
+  localparam logic [31:0] ModeExecStencil  = 32'd2;
+  // RegLanes fields
+  localparam int unsigned LanesBoxShift    = 0;
+  localparam int unsigned LanesTriShift    = 8;
+  localparam int unsigned LanesSlotsShift  = 16;
   // RegErrUnit values
   localparam logic [31:0] UnitTraversal    = 32'd1;  // a slot's node, triangle or stack access
   localparam logic [31:0] UnitRayFetch     = 32'd2;

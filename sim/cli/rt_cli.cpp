@@ -73,8 +73,8 @@ const OptSpec kOpts[] = {
     {"engine", O_ENGINE, "rtl|golden", nullptr, "rtl", "traversal engine: RTL core or golden C model"},
     {"traversal", O_TRAVERSAL, "SCHEME", "accel.traversal", nullptr,
      "full-stack|short-stack[:K]|restart-trail|parent-backtrack, K = 1..8; sets accel.traversal, accel.short_stack_k"},
-    {"exec", O_EXEC, "mimd", "accel.exec", nullptr,
-     "execution scheme; sets accel.exec (packet:W, simd:W, stencil: not yet)"},
+    {"exec", O_EXEC, "mimd|packet:W|stencil", "accel.exec", nullptr,
+     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
     {"trace", O_TRACE, "FILE.fst", nullptr, "none", "write an FST waveform trace"},
@@ -303,12 +303,15 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         }
         case O_EXEC: {
             std::string head = val.substr(0, val.find(':'));
-            if (head == "packet" || head == "simd" || head == "stencil")
-                e = "rtsim: " + fv + ": not implemented yet (only mimd is)";
-            else if (val != "mimd")
-                e = "rtsim: " + fv + ": expected mimd (packet:W, simd:W and stencil are not implemented yet)";
-            else
+            if (val == "mimd" || val == "stencil" || val == "packet:4" || val == "packet:8" ||
+                val == "packet:16")
                 e = param_op("accel.exec", val);
+            else if (head == "packet")
+                e = "rtsim: " + fv + ": expected packet:4, packet:8 or packet:16";
+            else if (head == "simd")
+                e = "rtsim: " + fv + ": not implemented yet (mimd, packet:W and stencil are)";
+            else
+                e = "rtsim: " + fv + ": expected mimd, packet:4, packet:8, packet:16 or stencil";
             break;
         }
         case O_TRACE:
@@ -398,6 +401,29 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
     out = o;
     params = work;
     return 0;
+}
+
+std::string exec_conflict(const Params &params, const std::string &engine)
+{
+    const std::string exec = params.get_string("accel.exec");
+    const int64_t w = starts_with(exec, "packet:") ? std::stoll(exec.substr(7)) : 1;
+    for (const char *key : {"accel.box_lanes", "accel.tri_lanes"}) {
+        const int64_t l = params.get_int(key);
+        const std::string set = "rtsim: --set " + std::string(key) + "=" + std::to_string(l);
+        if (l & (l - 1))
+            return set + ": not a power of two";
+        if (w > 1 && w % l != 0)
+            return set + ": does not divide the packet width of --exec " + exec;
+        if (engine == "rtl" && l != 1)
+            return set + ": the Verilated core is built with one lane per unit (use --engine golden)";
+    }
+    if (engine == "rtl" && exec != "mimd")
+        return "rtsim: --exec " + exec +
+               ": the Verilated core runs mimd only so far (use --engine golden)";
+    if (w > 1 && params.get_string("accel.traversal") == "parent-backtrack")
+        return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
+               "no masks for the climb; use full-stack, short-stack or restart-trail)";
+    return "";
 }
 
 std::string cli_help(const Params &params_in)

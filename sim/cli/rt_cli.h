@@ -16,8 +16,8 @@
 //   --traversal SCHEME        full-stack | short-stack[:K] | restart-trail |
 //                             parent-backtrack; sets accel.traversal (and
 //                             accel.short_stack_k when :K is given, K = 1..8)
-//   --exec mimd               execution scheme; sets accel.exec (packet:W,
-//                             simd:W and stencil are not implemented yet)
+//   --exec mimd|packet:W|stencil  execution scheme, W = 4, 8, 16; sets
+//                             accel.exec (simd:W is not implemented yet)
 //   --bvh 2|4                 BVH arity; sets accel.bvh
 //   --max-cycles N            sets sim.max_cycles (0 = no limit)
 //   --trace FILE.fst          waveform trace (name must end in .fst, its
@@ -48,7 +48,7 @@
 //   rtsim: --spp 0: out of range (1..65536)
 //   rtsim: --set cache.ways=abc: not an integer
 //   rtsim: --set cache.wayz=4: unknown parameter (did you mean cache.ways?)
-//   rtsim: --exec simd:8: not implemented yet (only mimd is)
+//   rtsim: --exec simd:8: not implemented yet (mimd, packet:W and stencil are)
 //   rtsim: --out /proc/x: cannot create directory: No such file or directory
 //   rtsim: --scene x.obj: cannot open: No such file or directory
 //   rtsim: --trace-window 10:20: needs --trace FILE.fst
@@ -99,6 +99,10 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
 // --help text: usage, every option with its default, every parameter with
 // its default, unit, range and description (from `params`).
 std::string cli_help(const Params &params);
+
+// "" when the execution scheme, its lanes and the traversal scheme go
+// together on this engine, else the one-line error (rtsim: ...).
+std::string exec_conflict(const Params &params, const std::string &engine);
 
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or

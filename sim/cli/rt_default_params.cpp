@@ -32,8 +32,13 @@ void register_default_params(Params &p)
               "short-stack ring entries per slot (short-stack only)");
     p.add_enum("accel.bvh", "2", {"2", "4"}, "children",
                "BVH arity: BVH2 or BVH4 nodes");
-    p.add_enum("accel.exec", "mimd", {"mimd"}, "",
-               "execution scheme: mimd = every slot issues independently");
+    p.add_enum("accel.exec", "mimd", {"mimd", "packet:4", "packet:8", "packet:16", "stencil"}, "",
+               "execution scheme (docs/execution-schemes.md): mimd = every slot issues "
+               "independently, packet:W = W rays traverse as one, stencil = one step kind at a time");
+    p.add_int("accel.box_lanes", 1, 1, 16, "rays",
+              "rays a box unit issue carries (a power of two dividing the packet width)");
+    p.add_int("accel.tri_lanes", 1, 1, 16, "rays",
+              "rays a triangle unit issue carries (a power of two dividing the packet width)");
     p.add_double("accel.clock_mhz", 1000, 1, 100000, "MHz",
                  "core clock; converts cycles to time");
 

@@ -41,9 +41,10 @@ bool onchip_exceeds_core(const rt_trav_cfg &cfg)
     return cfg.scheme == RT_TRAV_FULL_STACK && cfg.stack_onchip > kStackDepth;
 }
 
-rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip_too_deep,
-                          uint32_t ray_addr, rt_hit *h, rt_trav_counters *c)
+bool golden_ray_prep(const rt_mem &mem, uint32_t ray_addr, rt_ray_prep *prep)
 {
+    if ((uint64_t)ray_addr + RT_RAY_BYTES > mem.size)
+        return false;
     rt_ray ray;
     uint32_t w[8];
     for (int k = 0; k < 8; k++)
@@ -54,7 +55,15 @@ rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip
     }
     ray.tmin = w[6];
     ray.tmax = w[7];
-    rt_ray_prep prep = rt_ray_setup(&ray);
+    *prep = rt_ray_setup(&ray);
+    return true;
+}
+
+rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip_too_deep,
+                          uint32_t ray_addr, rt_hit *h, rt_trav_counters *c)
+{
+    rt_ray_prep prep;
+    golden_ray_prep(mem, ray_addr, &prep);
     if (!onchip_too_deep)
         return rt_traverse(&mem, &cfg, &prep, h, c);
     std::memset(c, 0, sizeof *c);
@@ -90,7 +99,11 @@ bool GoldenAccelerator::known(uint32_t off, bool *read_only)
     static const uint32_t ro[] = {RT_REG_ID, RT_REG_VERSION, RT_REG_STATUS, RT_REG_ERR_STATUS,
                                   RT_REG_ERR_RAY, RT_REG_ERR_ADDR, RT_REG_ERR_UNIT, RT_REG_CYCLES,
                                   RT_REG_RAYS, RT_REG_ERRORS, RT_REG_BOX_BUSY, RT_REG_TRI_BUSY,
-                                  RT_REG_MEM_REQS, RT_REG_MEM_READ_BYTES, RT_REG_MEM_WRITE_BYTES};
+                                  RT_REG_MEM_REQS, RT_REG_MEM_READ_BYTES, RT_REG_MEM_WRITE_BYTES,
+                                  RT_REG_EXEC_NODE_FETCHES, RT_REG_EXEC_LEAF_VISITS,
+                                  RT_REG_EXEC_TRI_FETCHES, RT_REG_EXEC_BOX_ISSUES,
+                                  RT_REG_EXEC_BOX_USEFUL, RT_REG_EXEC_TRI_ISSUES,
+                                  RT_REG_EXEC_TRI_USEFUL, RT_REG_EXEC_PACKETS, RT_REG_LANES};
     *read_only = false;
     for (uint32_t r : rw)
         if (off == r)
@@ -99,7 +112,9 @@ bool GoldenAccelerator::known(uint32_t off, bool *read_only)
     for (uint32_t r : ro)
         if (off == r)
             return true;
-    return off >= RT_REG_CTR_BASE && off < RT_REG_CTR_BASE + 4 * RT_REG_CTR_COUNT && off % 4 == 0;
+    return off % 4 == 0 &&
+           ((off >= RT_REG_CTR_BASE && off < RT_REG_CTR_BASE + 4 * RT_REG_CTR_COUNT) ||
+            (off >= RT_REG_STENCIL_BASE && off < RT_REG_STENCIL_BASE + 4 * RT_REG_STENCIL_COUNT));
 }
 
 void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay)
@@ -131,16 +146,13 @@ void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_ti
                     irq_event_.notify(delay);
                 }
             } else if (v & (1u << RT_CTRL_CLEAR_STATS)) {
-                for (uint32_t o = RT_REG_ERR_STATUS; o < RT_REG_CTR_BASE; o += 4)
-                    reg(reg_, o) = 0;
-                std::memset(ctr_, 0, sizeof ctr_);
-                err_ = false;
+                clear_counters();
             }
         } else if (off == RT_REG_IRQ_ENABLE) {
             irq_en_ = v & 1u;
             reg(reg_, (uint32_t)off) = v & 1u;
         } else if (off == RT_REG_MODE) {
-            reg(reg_, (uint32_t)off) = v & 0x3f3u;
+            reg(reg_, (uint32_t)off) = v & RT_MODE_MASK;
         } else {
             reg(reg_, (uint32_t)off) = v;
         }
@@ -153,7 +165,12 @@ void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_ti
             v = 0;
         else if (off == RT_REG_STATUS)
             v = (uint32_t)done_ << RT_STATUS_DONE | (uint32_t)err_ << RT_STATUS_ERROR;
-        else if (off >= RT_REG_CTR_BASE)
+        else if (off == RT_REG_LANES)
+            v = cfg_.box_lanes << RT_LANES_BOX_SHIFT | cfg_.tri_lanes << RT_LANES_TRI_SHIFT |
+                cfg_.slots << RT_LANES_SLOTS_SHIFT;
+        else if (off >= RT_REG_STENCIL_BASE)
+            v = stencil_[(off - RT_REG_STENCIL_BASE) / 4];
+        else if (off >= RT_REG_CTR_BASE && off < RT_REG_CTR_BASE + 4 * RT_REG_CTR_COUNT)
             v = ctr_[(off - RT_REG_CTR_BASE) / 4];
         else
             v = reg(reg_, (uint32_t)off);
@@ -171,70 +188,170 @@ void GoldenAccelerator::mem_error(uint32_t addr, uint32_t unit)
     err_ = true;
 }
 
+void GoldenAccelerator::clear_counters()
+{
+    for (uint32_t o = RT_REG_ERR_STATUS; o < 0x100; o += 4)
+        if (o != RT_REG_LANES)
+            reg(reg_, o) = 0;
+    std::memset(ctr_, 0, sizeof ctr_);
+    std::memset(stencil_, 0, sizeof stencil_);
+    err_ = false;
+}
+
+void GoldenAccelerator::retire(uint32_t i, const rt_hit &h, const rt_trav_counters &c,
+                               rt_trav_status st, uint32_t hit_base, uint64_t &errors,
+                               uint64_t &reqs, uint64_t &wr)
+{
+    DeviceBytes &m = mem_.bytes;
+    const uint32_t *cc = &c.nodes;
+    for (int k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
+        ctr_[k] += cc[k];
+    if (st != RT_TRAV_OK) {
+        errors++;
+        if (reg(reg_, RT_REG_ERR_STATUS) == 0) {
+            reg(reg_, RT_REG_ERR_STATUS) = st;
+            reg(reg_, RT_REG_ERR_RAY) = i;
+        }
+        err_ = true;
+        if (st == RT_TRAV_ERR_MEM)
+            mem_error(c.fault_addr, RT_UNIT_TRAVERSAL);
+    }
+    const uint32_t ha = hit_base + 32u * i;
+    reqs++;
+    wr += RT_HIT_BYTES;
+    if ((uint64_t)ha + RT_HIT_BYTES > m.size()) {
+        mem_error(ha, RT_UNIT_HIT_WRITE);
+        return;
+    }
+    uint32_t rec[8];
+    golden_hit_record(h, c, st, rec);
+    for (int k = 0; k < 8; k++)
+        rt_put_le32(m.data() + ha + 4 * k, rec[k]);
+}
+
 void GoldenAccelerator::launch()
 {
-    for (uint32_t o = RT_REG_ERR_STATUS; o < RT_REG_CTR_BASE; o += 4)
-        reg(reg_, o) = 0;
-    std::memset(ctr_, 0, sizeof ctr_);
-    err_ = false;
+    clear_counters();
     done_ = false;
 
+    const uint32_t mode = reg(reg_, RT_REG_MODE);
+    const uint32_t exec = mode >> 10 & 3u, w = 4u << (mode >> 12 & 3u);
     const rt_trav_cfg cfg = launch_cfg(reg_);
     const bool onchip_too_deep = onchip_exceeds_core(cfg);
     DeviceBytes &m = mem_.bytes;
     const rt_mem mem = {m.data(), m.size()};
     const uint32_t n = reg(reg_, RT_REG_RAY_COUNT), ray_base = reg(reg_, RT_REG_RAY_BASE);
     const uint32_t hit_base = reg(reg_, RT_REG_HIT_BASE);
-    uint64_t rays = 0, errors = 0, reqs = 0, rd = 0, wr = 0;
     const uint32_t node_bytes = RT_BVH_NODE_BYTES(cfg.arity);
-    for (uint32_t i = 0; i < n; i++) {
-        uint32_t ra = ray_base + 32u * i;
-        reqs++;
-        rd += RT_RAY_BYTES;
-        if ((uint64_t)ra + RT_RAY_BYTES > m.size()) {
-            mem_error(ra, RT_UNIT_RAY_FETCH);
-            continue;
-        }
-        rt_hit h;
-        rt_trav_counters c;
-        rt_trav_status st = golden_ray(mem, cfg, onchip_too_deep, ra, &h, &c);
-        rays++;
-        const uint32_t *cc = &c.nodes;
-        for (int k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
-            ctr_[k] += cc[k];
-        // the memory traffic the RTL makes for this ray
-        reqs += c.nodes + c.tri_tests + c.spill_bytes / 8 + c.fill_bytes / 8;
-        rd += (uint64_t)c.nodes * node_bytes + (uint64_t)c.tri_tests * RT_BVH_TRI_BYTES + c.fill_bytes;
-        wr += c.spill_bytes;
-        if (st != RT_TRAV_OK) {
-            errors++;
-            if (reg(reg_, RT_REG_ERR_STATUS) == 0) {
-                reg(reg_, RT_REG_ERR_STATUS) = st;
-                reg(reg_, RT_REG_ERR_RAY) = i;
+    uint64_t rays = 0, errors = 0, reqs = 0, rd = 0, wr = 0;
+    rt_exec_counters ec = {};
+    // (a packet with a scheme it cannot use reports an error on every ray)
+    const bool packets = exec == RT_MODE_EXEC_PACKET && !onchip_too_deep;
+    const bool stencil = exec == RT_MODE_EXEC_STENCIL;
+    if (stencil) {
+        steps_.clear();
+        step_off_.assign(1, 0);
+    }
+    // The rays in groups: a packet's W consecutive rays, or one at a time.
+    const uint32_t group = packets ? w : 1;
+    for (uint32_t i0 = 0; i0 < n; i0 += group) {
+        const uint32_t g = n - i0 < group ? n - i0 : group;
+        rt_ray_prep prep[RT_EXEC_PACKET_MAX];
+        uint32_t id[RT_EXEC_PACKET_MAX], k = 0;
+        for (uint32_t j = 0; j < g; j++) {
+            const uint32_t ra = ray_base + 32u * (i0 + j);
+            reqs++;
+            rd += RT_RAY_BYTES;
+            if (!golden_ray_prep(mem, ra, &prep[k])) {
+                mem_error(ra, RT_UNIT_RAY_FETCH);
+                continue;
             }
-            err_ = true;
-            if (st == RT_TRAV_ERR_MEM)
-                mem_error(c.fault_addr, RT_UNIT_TRAVERSAL);
+            id[k++] = i0 + j;
         }
-        uint32_t ha = hit_base + 32u * i;
-        reqs++;
-        wr += RT_HIT_BYTES;
-        if ((uint64_t)ha + RT_HIT_BYTES > m.size()) {
-            mem_error(ha, RT_UNIT_HIT_WRITE);
-            continue;
+        rays += k;
+        rt_hit h[RT_EXEC_PACKET_MAX];
+        rt_trav_counters c[RT_EXEC_PACKET_MAX];
+        rt_trav_status st[RT_EXEC_PACKET_MAX];
+        if (packets && k > 0) {
+            rt_traverse_packet(&mem, &cfg, w, cfg_.box_lanes, cfg_.tri_lanes, prep, k, h, c, st, &ec);
+        } else if (k > 0) {
+            if (onchip_too_deep) {
+                std::memset(&c[0], 0, sizeof c[0]);
+                h[0] = {0, 0xffffffffu, prep[0].tmax, 0, 0};
+                st[0] = RT_TRAV_ERR_STACK;
+            } else if (stencil) {
+                uint8_t buf[4096];
+                rt_step_trace tr = {buf, sizeof buf, sizeof buf};
+                st[0] = rt_traverse_steps(&mem, &cfg, &prep[0], &h[0], &c[0], &tr);
+                const size_t at = steps_.size();
+                steps_.resize(at + tr.len);
+                if (tr.len <= tr.cap) {
+                    std::memcpy(steps_.data() + at, buf, tr.len);
+                } else {   // a long ray: again, into the whole of its trace
+                    rt_step_trace all = {steps_.data() + at, tr.len, tr.len};
+                    st[0] = rt_traverse_steps(&mem, &cfg, &prep[0], &h[0], &c[0], &all);
+                }
+                step_off_.push_back((uint32_t)steps_.size());
+            } else {
+                st[0] = rt_traverse(&mem, &cfg, &prep[0], &h[0], &c[0]);
+            }
+            // the work of one ray on its own: one lane per issue
+            ec.node_fetches += c[0].nodes;
+            ec.leaf_visits += c[0].leaves;
+            ec.tri_fetches += c[0].tri_tests;
+            ec.box_issues += c[0].box_tests;
+            ec.box_useful += c[0].box_tests;
+            ec.tri_issues += c[0].tri_tests;
+            ec.tri_useful += c[0].tri_tests;
+            ec.spill_entries += c[0].spill_bytes / RT_TRAV_FULL_ENTRY_BYTES;
+            ec.fill_entries += c[0].fill_bytes / RT_TRAV_FULL_ENTRY_BYTES;
         }
-        uint32_t rec[8];
-        golden_hit_record(h, c, st, rec);
-        for (int k = 0; k < 8; k++)
-            rt_put_le32(m.data() + ha + 4 * k, rec[k]);
+        for (uint32_t j = 0; j < k; j++)
+            retire(id[j], h[j], c[j], st[j], hit_base, errors, reqs, wr);
+    }
+    if (packets) {
+        // the packets' stacks (masks included) are the launch's stack traffic
+        ctr_[4] = (uint32_t)ec.restarts;
+        ctr_[5] = (uint32_t)ec.max_depth;
+        ctr_[6] = (uint32_t)ec.push_bytes;
+        ctr_[7] = (uint32_t)ec.pop_bytes;
+        ctr_[8] = (uint32_t)ec.spill_bytes;
+        ctr_[9] = (uint32_t)ec.fill_bytes;
+    }
+    // the memory traffic the hardware makes: one request per node fetch,
+    // triangle record and stack entry moved
+    reqs += ec.node_fetches + ec.tri_fetches + ec.spill_entries + ec.fill_entries;
+    rd += ec.node_fetches * node_bytes + ec.tri_fetches * RT_BVH_TRI_BYTES + ctr_[9];
+    wr += ctr_[8];
+    if (stencil && rays > 0) {
+        std::vector<rt_step_trace> tr(rays);
+        for (uint64_t r = 0; r < rays; r++) {
+            const uint32_t len = step_off_[r + 1] - step_off_[r];
+            tr[r] = {steps_.data() + step_off_[r], len, len};
+        }
+        rt_stencil_counters sc = {};
+        rt_stencil_run(tr.data(), (uint32_t)rays, cfg_.slots, &sc);
+        for (int k = 0; k < RT_STEP_KINDS; k++) {
+            stencil_[k] = (uint32_t)sc.passes[k];
+            stencil_[RT_STEP_KINDS + k] = (uint32_t)sc.enabled[k];
+            stencil_[2 * RT_STEP_KINDS + k] = (uint32_t)sc.occupied[k];
+        }
     }
     reg(reg_, RT_REG_RAYS) = (uint32_t)rays;
     reg(reg_, RT_REG_ERRORS) = (uint32_t)errors;
-    reg(reg_, RT_REG_BOX_BUSY) = ctr_[2];
-    reg(reg_, RT_REG_TRI_BUSY) = ctr_[3];
+    reg(reg_, RT_REG_BOX_BUSY) = (uint32_t)ec.box_issues;
+    reg(reg_, RT_REG_TRI_BUSY) = (uint32_t)ec.tri_issues;
     reg(reg_, RT_REG_MEM_REQS) = (uint32_t)reqs;
     reg(reg_, RT_REG_MEM_READ_BYTES) = (uint32_t)rd;
     reg(reg_, RT_REG_MEM_WRITE_BYTES) = (uint32_t)wr;
+    reg(reg_, RT_REG_EXEC_NODE_FETCHES) = (uint32_t)ec.node_fetches;
+    reg(reg_, RT_REG_EXEC_LEAF_VISITS) = (uint32_t)ec.leaf_visits;
+    reg(reg_, RT_REG_EXEC_TRI_FETCHES) = (uint32_t)ec.tri_fetches;
+    reg(reg_, RT_REG_EXEC_BOX_ISSUES) = (uint32_t)ec.box_issues;
+    reg(reg_, RT_REG_EXEC_BOX_USEFUL) = (uint32_t)ec.box_useful;
+    reg(reg_, RT_REG_EXEC_TRI_ISSUES) = (uint32_t)ec.tri_issues;
+    reg(reg_, RT_REG_EXEC_TRI_USEFUL) = (uint32_t)ec.tri_useful;
+    reg(reg_, RT_REG_EXEC_PACKETS) = (uint32_t)ec.packets;
     reg(reg_, RT_REG_CYCLES) = 0;
     done_ = true;
 }

@@ -2,11 +2,17 @@
 // of the bit-exact C model (rt_traverse), untimed. The firmware cannot tell
 // it from the Verilated engine: same registers, same hit records, same
 // counters, same errors, same interrupt. A launch runs to completion inside
-// the CSR write that starts it; CYCLES reads 0.
+// the CSR write that starts it; CYCLES reads 0. It also runs the execution
+// schemes (MODE exec: packets of W rays, the stencil schedule of the slot
+// array, rt_exec.h) with the lanes and slots of PlatformConfig.
 #ifndef RT_GOLDEN_H
 #define RT_GOLDEN_H
 
+#include <vector>
+
+#include "rt_exec.h"
 #include "rt_platform.h"
+#include "rt_regs.h"
 #include "rt_trav.h"
 
 namespace rtsim {
@@ -18,6 +24,8 @@ rt_trav_cfg launch_cfg(const uint32_t *regs);
 bool onchip_exceeds_core(const rt_trav_cfg &cfg);
 rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip_too_deep,
                           uint32_t ray_addr, rt_hit *h, rt_trav_counters *c);
+// A ray record's set-up, 0 when it lies outside device memory.
+bool golden_ray_prep(const rt_mem &mem, uint32_t ray_addr, rt_ray_prep *prep);
 // The hit record (registers.md) of a result.
 void golden_hit_record(const rt_hit &h, const rt_trav_counters &c, rt_trav_status st,
                        uint32_t rec[8]);
@@ -44,11 +52,19 @@ class GoldenAccelerator : public sc_core::sc_module, public AccelEngine {
     bool irq_ = false, done_ = false, err_ = false, irq_en_ = false;
     uint32_t reg_[0x100 / 4] = {};   // the register file, by word offset
     uint32_t ctr_[10] = {};
+    uint32_t stencil_[RT_REG_STENCIL_COUNT] = {};   // passes, enabled, occupied per kind
+    // launch scratch: the rays of a packet, the step traces of a stencil launch
+    std::vector<uint8_t> steps_;
+    std::vector<uint32_t> step_off_;
 
     void b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay);
     // Whether offset is a register, and whether it is read-only.
     static bool known(uint32_t offset, bool *read_only);
     void launch();
+    void clear_counters();
+    // One ray's result: counters, error registers, hit record.
+    void retire(uint32_t i, const rt_hit &h, const rt_trav_counters &c, rt_trav_status st,
+                uint32_t hit_base, uint64_t &errors, uint64_t &reqs, uint64_t &wr);
     void mem_error(uint32_t addr, uint32_t unit);
 };
 

@@ -50,6 +50,10 @@ struct PlatformConfig {
     std::string trace_path;                     // rtl: FST waveform file, "" = none
     uint64_t trace_begin = 0, trace_end = 0;    // trace cycles [begin, end); end 0 = no end
     MemConfig mem;                              // cache and DRAM timing
+    // The accelerator's build parameters as the golden engine models them
+    // (the Verilated core is built with 16 slots and one lane per unit).
+    uint32_t slots = 16;                        // ray slots (stencil schedule)
+    uint32_t box_lanes = 1, tri_lanes = 1;      // rays per box / triangle unit issue
 };
 
 // Storage that comes zero-filled as fresh anonymous pages from the OS (zero

@@ -3,7 +3,8 @@
 # (stats image.digest: a hash of the float pixels) from both engines, every
 # traversal scheme, BVH2 and BVH4, quantum sizes of 1, 100 and 10,000 cycles
 # and under --check (every hit record compared with the C model) and
-# --trace (an FST waveform that grows with its window); the same cycle count
+# --trace (an FST waveform that grows with its window), the execution
+# schemes on the golden engine; the same cycle count
 # across quantum sizes; --set and presets in
 # config.json; the documented errors and exit codes, with stats still
 # written when a run is stopped.
@@ -39,7 +40,11 @@ for v in "golden|--engine golden --traversal short-stack:8" \
          "q1|--set platform.quantum_cycles=1" "q100|--set platform.quantum_cycles=100" \
          "q10k|--set platform.quantum_cycles=10000" \
          "stencil|--set render.wavefront=stencil" \
-         "gstencil|--engine golden --set render.wavefront=stencil --traversal restart-trail"; do
+         "gstencil|--engine golden --set render.wavefront=stencil --traversal restart-trail" \
+         "gpacket8|--engine golden --exec packet:8 --set accel.box_lanes=8 --set accel.tri_lanes=8" \
+         "gpacket4|--engine golden --exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4" \
+         "gpacket16|--engine golden --exec packet:16 --traversal restart-trail" \
+         "gxstencil|--engine golden --exec stencil --traversal parent-backtrack"; do
   name=${v%%|*}; args=${v#*|}
   run "$name" $args
   ok '[ "$(cat $tmp/$name.rc)" = 0 ] && [ "$(stat $tmp/$name image.digest)" = "$ref" ]' \
@@ -65,6 +70,21 @@ ok '[ "$(stat $tmp/stencil rays.masked)" -gt 0 ] && [ "$(stat $tmp/ref rays.mask
     [ "$(stat $tmp/ref pt.bounce.1.live_fraction)" = 1 ] &&
     awk "BEGIN { exit !($(stat $tmp/stencil pt.bounce.1.live_fraction) < 1) }"' \
    "stencil: want masked lanes and a live fraction below 1 at bounce 1, compaction none"
+# execution schemes (docs/execution-schemes.md): packets share node fetches
+# and leave lanes idle, the stencil leaves slots disabled; mimd uses every lane
+lt() { awk "BEGIN { exit !($1 < $2) }"; }
+ok '[ "$(stat $tmp/ref util.simd_efficiency)" = 1 ] && [ "$(stat $tmp/golden exec.packets)" = 0 ] &&
+    [ "$(stat $tmp/golden exec.node_fetches)" = "$(stat $tmp/golden trav.nodes)" ]' \
+   "mimd: want simd efficiency 1, no packets and a node fetch per node visit"
+ok 'lt 0 "$(stat $tmp/gpacket8 util.simd_efficiency)" && lt "$(stat $tmp/gpacket8 util.simd_efficiency)" 1 &&
+    lt 0 "$(stat $tmp/gpacket8 exec.packets)" &&
+    lt "$(stat $tmp/gpacket8 exec.node_fetches_per_ray)" "$(stat $tmp/golden exec.node_fetches_per_ray)"' \
+   "packet:8 with 8 lanes: want a simd efficiency in (0, 1) and fewer node fetches per ray than mimd"
+ok '[ "$(stat $tmp/gpacket4 util.simd_efficiency)" = 1 ] && lt 0 "$(stat $tmp/gpacket4 trav.spill_bytes)"' \
+   "packet:4 with one lane and 2 stack entries on chip: want efficiency 1 and stack spills"
+ok 'lt 0 "$(stat $tmp/gxstencil stencil.passes)" && lt "$(stat $tmp/gxstencil stencil.enabled_fraction)" 1 &&
+    [ -z "$(stat $tmp/golden stencil.passes)" ]' \
+   "stencil: want passes with an enabled fraction below 1 (and no stencil stats under mimd)"
 run seed2 --engine rtl --traversal short-stack:8 --seed 2
 ok '[ "$(cat $tmp/seed2.rc)" = 0 ] && [ "$(stat $tmp/seed2 image.digest)" != "$ref" ]' \
    "--seed 2 should give another image than seed 1"
@@ -117,6 +137,11 @@ expect 2 "cannot open" --scene "$tmp/no-such-scene.json"
 expect 2 "cannot create directory" --scene "$scene" --out "$tmp/ref/image.png/x"
 expect 2 "unknown preset" --scene "$scene" --config sim/configs/presets.json:nope
 expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
+expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
+  --traversal parent-backtrack
+expect 2 "runs mimd only so far" --scene "$scene" --exec stencil
+expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
+  --set accel.tri_lanes=8
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden
 printf '{ "camera": { "eye": [0, 0, 0] ' > "$tmp/bad.json"
 expect 1 "bad.json" --scene "$tmp/bad.json" --out "$tmp/bad"

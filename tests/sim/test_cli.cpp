@@ -238,6 +238,8 @@ static void test_registry()
         {"accel.short_stack_k", "8", "entries"},
         {"accel.bvh", "2", "children"},
         {"accel.exec", "mimd", ""},
+        {"accel.box_lanes", "1", "rays"},
+        {"accel.tri_lanes", "1", "rays"},
         {"accel.clock_mhz", "1000", "MHz"},
         {"cache.enabled", "true", ""},
         {"cache.capacity_bytes", "32768", "bytes"},
@@ -520,6 +522,37 @@ static void test_cli_good()
     CHECK_EQ(r.params.source("accel.exec"), "--exec");
     r = RUN_OK("--exec=mimd");
     CHECK_EQ(r.params.get_string("accel.exec"), "mimd");
+    for (const char *x : {"packet:4", "packet:8", "packet:16", "stencil"}) {
+        r = RUN_OK("--exec", x);
+        CHECK_EQ(r.params.get_string("accel.exec"), x);
+        CHECK_EQ(r.params.source("accel.exec"), "--exec");
+    }
+
+    // The execution scheme against its lanes, the traversal and the engine.
+    struct Conflict { std::vector<std::string> args; const char *engine, *want; };
+    const Conflict conflicts[] = {
+        {{"--exec", "packet:8"}, "golden", ""},
+        {{"--exec", "packet:8", "--set", "accel.box_lanes=8", "--set", "accel.tri_lanes=4"}, "golden", ""},
+        {{"--exec", "stencil", "--set", "accel.box_lanes=4"}, "golden", ""},
+        {{"--exec", "mimd"}, "rtl", ""},
+        {{"--exec", "packet:4", "--set", "accel.box_lanes=8"}, "golden",
+         "rtsim: --set accel.box_lanes=8: does not divide the packet width of --exec packet:4"},
+        {{"--set", "accel.tri_lanes=6"}, "golden", "rtsim: --set accel.tri_lanes=6: not a power of two"},
+        {{"--exec", "packet:16", "--traversal", "parent-backtrack"}, "golden",
+         "rtsim: --exec packet:16 cannot use --traversal parent-backtrack (a packet keeps no masks for "
+         "the climb; use full-stack, short-stack or restart-trail)"},
+        {{"--exec", "packet:8", "--traversal", "restart-trail"}, "golden", ""},
+        {{"--exec", "stencil", "--traversal", "parent-backtrack"}, "golden", ""},
+        {{"--exec", "stencil"}, "rtl",
+         "rtsim: --exec stencil: the Verilated core runs mimd only so far (use --engine golden)"},
+        {{"--set", "accel.box_lanes=2"}, "rtl",
+         "rtsim: --set accel.box_lanes=2: the Verilated core is built with one lane per unit (use --engine golden)"},
+    };
+    for (const Conflict &c : conflicts) {
+        Run rc = run(c.args);
+        check(rc.rc == 0, c.want, __LINE__);
+        CHECK_EQ(rtsim::exec_conflict(rc.params, c.engine), c.want);
+    }
 
     // --trace, --trace-window.
     r = RUN_OK("--trace", g_tmp + "/wave.fst", "--trace-window", "10:20");
@@ -648,15 +681,16 @@ static void test_cli_errors()
     EXPECT_ERR("rtsim: --traversal full-stack:4: only short-stack takes :K", "--traversal", "full-stack:4");
     EXPECT_ERR("rtsim: --traversal bfs: expected full-stack, short-stack:K, restart-trail or parent-backtrack",
                "--traversal", "bfs");
-    EXPECT_ERR("rtsim: --exec packet:4: not implemented yet (only mimd is)", "--exec", "packet:4");
-    EXPECT_ERR("rtsim: --exec simd:8: not implemented yet (only mimd is)", "--exec=simd:8");
-    EXPECT_ERR("rtsim: --exec stencil: not implemented yet (only mimd is)", "--exec", "stencil");
-    EXPECT_ERR("rtsim: --exec packet: not implemented yet (only mimd is)", "--exec", "packet");
-    EXPECT_ERR("rtsim: --exec simt: expected mimd (packet:W, simd:W and stencil are not implemented yet)",
+    EXPECT_ERR("rtsim: --exec packet:32: expected packet:4, packet:8 or packet:16", "--exec", "packet:32");
+    EXPECT_ERR("rtsim: --exec simd:8: not implemented yet (mimd, packet:W and stencil are)", "--exec=simd:8");
+    EXPECT_ERR("rtsim: --exec packet: expected packet:4, packet:8 or packet:16", "--exec", "packet");
+    EXPECT_ERR("rtsim: --exec simt: expected mimd, packet:4, packet:8, packet:16 or stencil",
                "--exec", "simt");
     EXPECT_ERR("rtsim: --set accel.slots=65: out of range (1..64)", "--set", "accel.slots=65");
     EXPECT_ERR("rtsim: --set cache.enabled=2: not a boolean (true|false)", "--set", "cache.enabled=2");
-    EXPECT_ERR("rtsim: --set accel.exec=simd: not one of mimd", "--set", "accel.exec=simd");
+    EXPECT_ERR("rtsim: --set accel.exec=simd: not one of mimd|packet:4|packet:8|packet:16|stencil",
+               "--set", "accel.exec=simd");
+    EXPECT_ERR("rtsim: --set accel.box_lanes=32: out of range (1..16)", "--set", "accel.box_lanes=32");
     EXPECT_ERR("rtsim: --set cache.ways: expected NAME=VALUE", "--set", "cache.ways");
     EXPECT_ERR("rtsim: --trace wave.vcd: expected a file name ending in .fst", "--trace", "wave.vcd");
     EXPECT_ERR("rtsim: --trace .fst: expected a file name ending in .fst", "--trace", ".fst");
@@ -1149,7 +1183,7 @@ static void test_help()
     }
     const char *opts[] = {"--scene FILE", "--res WxH", "--spp N", "--seed N", "--out DIR",
                           "--config FILE[:PRESET]", "--set NAME=VALUE", "--engine rtl|golden",
-                          "--traversal SCHEME", "--exec mimd", "--bvh 2|4", "--max-cycles N",
+                          "--traversal SCHEME", "--exec mimd|packet:W|stencil", "--bvh 2|4", "--max-cycles N",
                           "--trace FILE.fst", "--trace-window A:B", "--check", "--quiet", "--help",
                           "--version"};
     for (const char *o : opts) check(h.find(o) != std::string::npos, o, __LINE__);

@@ -1,0 +1,133 @@
+/*
+ * rt_exec.h - the accelerator's execution schemes as bit-exact C: ray
+ * packets (rt_traverse_packet) and the stencil multipass schedule of the slot
+ * array (rt_stencil_*). docs/execution-schemes.md describes both.
+ *
+ * mimd (rt_traverse, rt_trav.h): every slot runs its own ray.
+ *
+ * packet:W (Wald et al. 2001): up to W consecutive rays of a launch traverse
+ * as one. One node fetch serves the packet; each child box is tested for
+ * every active ray; a child is entered when any active ray hits it, with the
+ * mask of the rays that hit it. Children are taken in the sign order of the
+ * packet's leader (its first ray): for BVH2, slot 0 first when the leader's
+ * direction sign on the node's split axis is clear; for BVH4, the node's
+ * order byte for the leader's octant. That order depends on nothing that
+ * changes during the traversal, so the restart trail works for packets too.
+ * A deferred child is kept as (child, entry distance min over its rays,
+ * mask); when it is popped, each ray whose tmax * (1 + 2^-21) is below that
+ * minimum (so its own box test would now miss) leaves the mask, as do
+ * rays that have their any hit. Leaves test only the active rays; each ray
+ * keeps its own closest hit and tmax. Closest hits are those of mimd, bit for
+ * bit (the leaf rule of rt_trav.h makes them independent of the order).
+ * An any-hit ray reports a hit exactly when mimd does; which occluder it
+ * reports may differ, as between mimd's schemes.
+ *
+ * Lanes: a box or triangle unit issue carries up to L rays of one packet, the
+ * rays of one aligned group of L (rays g L .. g L + L - 1); a group with no
+ * active ray is not issued. Issued lane slots = L x issues; useful = the
+ * active rays carried. Under mimd each issue carries one ray.
+ *
+ * stencil (Purcell et al. 2002): the slots run their rays as under mimd, but
+ * the slot array executes one step kind at a time. rt_traverse_steps()
+ * records a ray's steps (ray set-up, node fetch with its box tests, leaf with
+ * its triangle tests, pop / restart / climb); rt_stencil_run() replays the
+ * launch's rays on R slots, pass by pass, in the order the hardware's rule
+ * picks (docs/execution-schemes.md), which does not depend on memory
+ * timing, and counts passes and enabled slots per kind.
+ */
+#ifndef RT_EXEC_H
+#define RT_EXEC_H
+
+#include <stdint.h>
+#include "rt_trav.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RT_EXEC_PACKET_MAX 16u
+#define RT_EXEC_LANES_MAX  16u
+
+/* A packet stack entry: child reference, entry distance (min over the
+ * entry's rays), the mask (one bit per packet ray, whole bytes); the short
+ * stack's adds level, position and last flag (one byte), as under mimd. */
+#define RT_EXEC_MASK_BYTES(w)        (((w) + 7u) / 8u)
+#define RT_EXEC_FULL_ENTRY_BYTES(w)  (8u + RT_EXEC_MASK_BYTES(w))
+#define RT_EXEC_SHORT_ENTRY_BYTES(w) (9u + RT_EXEC_MASK_BYTES(w))
+
+/* Counters of a launch (or a packet) beside the per-ray rt_trav_counters. */
+typedef struct {
+    uint64_t packets;            /* packets traversed (0 under mimd) */
+    uint64_t node_fetches;       /* interior node fetches (one per packet visit) */
+    uint64_t leaf_visits;
+    uint64_t tri_fetches;        /* triangle records fetched (one serves a packet) */
+    uint64_t box_issues;         /* box unit issues, each up to box_lanes rays */
+    uint64_t box_useful;         /* ray-box tests carried: useful lane slots */
+    uint64_t tri_issues;
+    uint64_t tri_useful;
+    uint64_t restarts;           /* the packets' returns to the root */
+    uint64_t push_bytes, pop_bytes, spill_bytes, fill_bytes;   /* packet stacks, masks included */
+    uint64_t spill_entries, fill_entries;
+    uint64_t max_depth;          /* most entries on one packet's stack (the largest) */
+} rt_exec_counters;
+
+/* Trace one packet of n (1..W) rays. W and the lanes set the issue counts and
+ * the entry sizes; cfg->scheme must be FULL_STACK, SHORT_STACK or
+ * RESTART_TRAIL. hit[i], ctr[i] and the returned status st[i] are ray i's;
+ * per-ray counters hold the ray's share (nodes and leaves it was active in,
+ * its own box and triangle tests, restarts it took part in); stack bytes are
+ * the packet's, in ec. An error (a corrupt BVH) ends the packet and every
+ * ray of it reports it. ec is added to, not cleared. */
+void rt_traverse_packet(const rt_mem *mem, const rt_trav_cfg *cfg, uint32_t w,
+                        uint32_t box_lanes, uint32_t tri_lanes,
+                        const rt_ray_prep *rays, uint32_t n, rt_hit *hit,
+                        rt_trav_counters *ctr, rt_trav_status *st, rt_exec_counters *ec);
+
+/* 1 when packets can run with this traversal scheme (not PARENT_BACKTRACK,
+ * whose climb would need the masks of the way down). */
+int rt_exec_packet_scheme_ok(uint32_t scheme);
+
+/* ---- stencil ---- */
+
+typedef enum {
+    RT_STEP_SETUP = 0,   /* ray set-up and its first tmax product */
+    RT_STEP_NODE = 1,    /* node fetch, box tests, order, pushes */
+    RT_STEP_LEAF = 2,    /* a leaf's triangle tests */
+    RT_STEP_POP = 3,     /* pop (fill), restart or climb */
+    RT_STEP_KINDS = 4
+} rt_step_kind;
+
+typedef struct {
+    uint8_t *kind;       /* kind[0 .. len) */
+    uint32_t len, cap;   /* steps past cap are counted in len but not stored */
+} rt_step_trace;
+
+/* rt_traverse() that also records the ray's steps (a set-up step first). */
+rt_trav_status rt_traverse_steps(const rt_mem *mem, const rt_trav_cfg *cfg,
+                                 const rt_ray_prep *ray, rt_hit *hit,
+                                 rt_trav_counters *ctr, rt_step_trace *trace);
+
+typedef struct {
+    uint64_t passes[RT_STEP_KINDS];     /* passes of each kind */
+    uint64_t enabled[RT_STEP_KINDS];    /* slot steps executed (enabled slots) */
+    uint64_t occupied[RT_STEP_KINDS];   /* slots holding a ray in those passes */
+    uint64_t slots;                     /* R */
+} rt_stencil_counters;
+
+/* The pass rule: the kind most occupied slots wait for, equal counts by the
+ * lower kind. Each pass enables exactly the slots whose tag (the kind of
+ * their next step) matches; each runs that step; a slot whose ray ended
+ * takes the next ray of the launch at the end of the pass. Rays take the
+ * free slots in launch order, lowest slot first. */
+const char *rt_step_kind_name(rt_step_kind k);
+
+/* Run the whole schedule of a launch of `rays` rays on `slots` (1..64)
+ * slots; trace[i] is ray i's. Adds to sc. */
+void rt_stencil_run(const rt_step_trace *trace, uint32_t rays, uint32_t slots,
+                    rt_stencil_counters *sc);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
