@@ -4,6 +4,7 @@
 // configuration and the statistics into --out.
 #include <systemc.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -247,6 +248,8 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
             const std::string p = std::string("stencil.") + rt_step_kind_name((rt_step_kind)k) + ".";
             const double slot_passes = (double)rs.stencil[k] * pc.slots;
             st.add(p + "passes", rs.stencil[k], "passes of this kind", "count");
+            st.add(p + "steps", rs.stencil[RT_STEP_KINDS + k],
+                   "steps of this kind run (slots enabled in its passes)", "count");
             st.add(p + "enabled_fraction", ratio((double)rs.stencil[RT_STEP_KINDS + k], slot_passes),
                    "slots enabled (tag matches) per slot in passes of this kind", "fraction");
             st.add(p + "occupied_fraction", ratio((double)rs.stencil[2 * RT_STEP_KINDS + k], slot_passes),
@@ -256,15 +259,13 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
     // Throughput bound: each unit takes one issue per cycle, DRAM moves
     // dram.bytes_per_cycle per bank and cycle.
     const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
-    const double dram_c = dram / ((double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks);
-    double bound = (double)bi;
-    bound = (double)ti > bound ? (double)ti : bound;
-    bound = dram_c > bound ? dram_c : bound;
+    const uint64_t dram_c = (uint64_t)std::ceil(dram / ((double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks));
+    const uint64_t bound = std::max(std::max(bi, ti), dram_c);
     st.add("bound.box_cycles", bi, "box unit issues at one per cycle", "cycles");
     st.add("bound.tri_cycles", ti, "triangle unit issues at one per cycle", "cycles");
     st.add("bound.dram_cycles", dram_c, "DRAM bytes at the banks' peak bandwidth", "cycles");
     st.add("bound.cycles", bound, "the largest of the three: no schedule is faster", "cycles");
-    st.add("bound.achieved_over_bound", ratio((double)cycles, bound),
+    st.add("bound.achieved_over_bound", ratio((double)cycles, (double)bound),
            "simulated cycles per bound cycle (0 for the untimed golden engine)", "ratio");
 }
 
@@ -421,6 +422,7 @@ int sc_main(int argc, char **argv)
     sc.exec = exec == "stencil" ? RT_MODE_EXEC_STENCIL
               : exec == "mimd"  ? RT_MODE_EXEC_MIMD : RT_MODE_EXEC_PACKET;
     sc.packet_w = sc.exec == RT_MODE_EXEC_PACKET ? (uint32_t)std::stoul(exec.substr(7)) : 1;
+    sc.pass_switch = (uint32_t)params.get_int("accel.pass_switch_cycles");
     sc.max_depth = (uint32_t)params.get_int("render.max_depth");
     sc.rr_policy = enum_index(params, "render.rr", {"off", "half", "avg", "max"});
     sc.rr_of = enum_index(params, "render.rr_of", {"albedo", "throughput"});

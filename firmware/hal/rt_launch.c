@@ -28,6 +28,10 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
         {RT_REG_IRQ_ENABLE, 1},
         {RT_REG_CTRL, 1u << RT_CTRL_START},
     };
+    /* the stencil's pass switch only when the launch runs passes (a CSR
+     * write takes an accelerator cycle: mimd launches keep their cycles) */
+    if (d->exec == RT_MODE_EXEC_STENCIL && rt_hal_csr_write(RT_REG_PASS_SWITCH, d->pass_switch) != 0)
+        return -1;
     for (unsigned i = 0; i < sizeof writes / sizeof writes[0]; i++)
         if (rt_hal_csr_write(writes[i].reg, writes[i].value) != 0)
             return -1;

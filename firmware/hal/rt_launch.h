@@ -19,6 +19,7 @@ typedef struct {
     uint32_t spill_base, spill_stride;
     uint32_t stack_onchip, stack_capacity, max_visits;
     uint32_t exec, packet_w;   /* RT_MODE_EXEC_*; packet width 4, 8 or 16 */
+    uint32_t pass_switch;      /* stencil: cycles between passes */
 } rt_launch_desc;
 
 typedef struct {

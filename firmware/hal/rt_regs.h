@@ -50,6 +50,7 @@
 #define RT_REG_EXEC_TRI_USEFUL  0x0d8u
 #define RT_REG_EXEC_PACKETS     0x0dcu
 #define RT_REG_LANES            0x0e0u  /* RO box lanes, triangle lanes, slots */
+#define RT_REG_PASS_SWITCH      0x0e4u  /* RW cycles between stencil passes */
 #define RT_REG_STENCIL_BASE     0x100u  /* RO passes, enabled, occupied slots per pass kind */
 #define RT_REG_STENCIL_COUNT    0x00cu  /* (a count, not an offset) */
 

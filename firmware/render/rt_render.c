@@ -660,6 +660,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->max_visits = sc->max_visits;
     d->exec = sc->exec;
     d->packet_w = sc->packet_w;
+    d->pass_switch = sc->pass_switch;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);
     for (uint32_t pass = 0; pass < sc->spp; pass++) {

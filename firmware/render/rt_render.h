@@ -63,6 +63,7 @@ typedef struct {
     uint32_t arity, bins, leaf_max;    /* BVH build */
     uint32_t scheme, short_k, stack_onchip, stack_capacity, max_visits;
     uint32_t exec, packet_w;           /* execution scheme (RT_MODE_EXEC_*), packet width */
+    uint32_t pass_switch;              /* stencil: cycles between passes */
     /* path tracer */
     uint32_t max_depth;                /* most segments per path (1 = direct lighting); 0 = no limit */
     uint32_t rr_policy, rr_of;         /* RT_RR_*, RT_RR_OF_* */

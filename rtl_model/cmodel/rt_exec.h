@@ -31,9 +31,10 @@
  * the slot array executes one step kind at a time. rt_traverse_steps()
  * records a ray's steps (ray set-up, node fetch with its box tests, leaf with
  * its triangle tests, pop / restart / climb); rt_stencil_run() replays the
- * launch's rays on R slots, pass by pass, in the order the hardware's rule
- * picks (docs/execution-schemes.md), which does not depend on memory
- * timing, and counts passes and enabled slots per kind.
+ * launch's rays on R slots, pass by pass, with the rule of the RTL core
+ * (rt_trav_core.sv, cfg_stencil_i; docs/execution-schemes.md) but without
+ * memory timing, and counts passes and enabled slots per kind. The steps of
+ * each kind are the RTL's exactly; its passes depend on timing.
  */
 #ifndef RT_EXEC_H
 #define RT_EXEC_H
@@ -93,7 +94,8 @@ typedef enum {
     RT_STEP_SETUP = 0,   /* ray set-up and its first tmax product */
     RT_STEP_NODE = 1,    /* node fetch, box tests, order, pushes */
     RT_STEP_LEAF = 2,    /* a leaf's triangle tests */
-    RT_STEP_POP = 3,     /* pop (fill), restart or climb */
+    RT_STEP_POP = 3,     /* a pop (with its fill; also the pop that finds the
+                            stack empty), a restart or a climb */
     RT_STEP_KINDS = 4
 } rt_step_kind;
 

@@ -199,7 +199,6 @@ static rt_trav_status full_push(trav_t *t, full_stack_t *s, uint32_t ref, rt_f32
 
 static entry_t full_pop(trav_t *t, full_stack_t *s)
 {
-    step(t, RT_STEP_POP);
     if (s->window == 0) {
         /* Refill the on-chip top from device memory. */
         t->ctr->fill_bytes += RT_TRAV_FULL_ENTRY_BYTES;
@@ -237,6 +236,7 @@ static rt_trav_status trav_full_stack(trav_t *t)
         }
         for (;;) {
             if (!have) {
+                step(t, RT_STEP_POP);   /* the pop step finds the stack empty, too */
                 if (s.depth == 0)
                     return RT_TRAV_OK;
                 entry_t e = full_pop(t, &s);
@@ -404,13 +404,13 @@ static rt_trav_status trav_parent(trav_t *t)
             continue;
         }
         /* fromChild: back to the parent, then on to the next sibling. */
+        step(t, RT_STEP_POP);
         if (n.parent == RT_BVH_NO_PARENT)
             return level == 0 && idx == 0 ? RT_TRAV_OK : RT_TRAV_ERR_PARENT;
         if (level == 0)
             return RT_TRAV_ERR_PARENT;
         if (n.parent >= t->cfg->node_count)
             return RT_TRAV_ERR_NODE_INDEX;
-        step(t, RT_STEP_POP);
         uint32_t child = idx;
         idx = n.parent;
         level--;

@@ -58,7 +58,8 @@ module rt_accel #(
   logic        busy_q, done_q, irq_q, irq_en_q, err_q;
   logic [31:0] mode_q, node_base_q, node_count_q, tri_base_q, tri_count_q;
   logic [31:0] ray_base_q, ray_count_q, hit_base_q, spill_base_q, spill_stride_q;
-  logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q;
+  logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q, pass_switch_q;
+  logic [383:0] c_stat_stencil;
   logic [31:0] err_status_q, err_ray_q, err_addr_q, err_unit_q;
   logic        ray_err_seen_q, mem_err_seen_q;
   logic [31:0] cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q;
@@ -103,6 +104,8 @@ module rt_accel #(
     .cfg_spill_stride_i   (spill_stride_q),
     .cfg_any_hit_i        (mode_q[9]),
     .cfg_max_visits_i     (max_visits_q),
+    .cfg_stencil_i        (mode_q[11]),     // exec 2: stencil (1, packets, is not built)
+    .cfg_pass_switch_i    (pass_switch_q[7:0]),
     .ray_valid_i          (c_ray_valid),
     .ray_ready_o          (c_ray_ready),
     .ray_id_i             (c_ray_id),
@@ -139,6 +142,7 @@ module rt_accel #(
     .stat_box_busy_o      (c_box_busy),
     .stat_tri_busy_o      (c_tri_busy),
     .stat_cycles_o        (),
+    .stat_stencil_o       (c_stat_stencil),
     .busy_o               (c_busy),
     .error_o              ()
   );
@@ -234,6 +238,7 @@ module rt_accel #(
       stack_onchip_q   <= 32'd8;
       stack_capacity_q <= 32'd256;
       max_visits_q     <= 32'd1048576;
+      pass_switch_q    <= 32'd2;
       {err_status_q, err_ray_q, err_addr_q, err_unit_q} <= '0;
       {cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q, fetch_idx_q, retired_q} <= '0;
       ent_pend_q  <= '0;
@@ -245,7 +250,8 @@ module rt_accel #(
       if (csr_write && !busy_q) begin
         unique case (csr_addr_i)
           rt_regs_pkg::RegIrqEnable:     irq_en_q         <= csr_wdata_i[0];
-          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & 32'h0000_03f3;
+          // MODE: exec 2 (stencil) is built, exec 1 (packets) not yet: bit 10 reads 0
+          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & 32'h0000_0bf3;
           rt_regs_pkg::RegNodeBase:      node_base_q      <= csr_wdata_i;
           rt_regs_pkg::RegNodeCount:     node_count_q     <= csr_wdata_i;
           rt_regs_pkg::RegTriBase:       tri_base_q       <= csr_wdata_i;
@@ -258,6 +264,7 @@ module rt_accel #(
           rt_regs_pkg::RegStackOnchip:   stack_onchip_q   <= csr_wdata_i;
           rt_regs_pkg::RegStackCapacity: stack_capacity_q <= csr_wdata_i;
           rt_regs_pkg::RegMaxVisits:     max_visits_q     <= csr_wdata_i;
+          rt_regs_pkg::RegPassSwitch:    pass_switch_q    <= {24'b0, csr_wdata_i[7:0]};
           default: ;
         endcase
       end
@@ -381,6 +388,7 @@ module rt_accel #(
         rt_regs_pkg::RegStackOnchip:   csr_rdata_o = stack_onchip_q;
         rt_regs_pkg::RegStackCapacity: csr_rdata_o = stack_capacity_q;
         rt_regs_pkg::RegMaxVisits:     csr_rdata_o = max_visits_q;
+        rt_regs_pkg::RegPassSwitch:    csr_rdata_o = pass_switch_q;
         rt_regs_pkg::RegErrStatus:     begin csr_rdata_o = err_status_q; read_only = 1'b1; end
         rt_regs_pkg::RegErrRay:        begin csr_rdata_o = err_ray_q; read_only = 1'b1; end
         rt_regs_pkg::RegErrAddr:       begin csr_rdata_o = err_addr_q; read_only = 1'b1; end
@@ -416,10 +424,9 @@ module rt_accel #(
             known       = 1'b1;
             read_only   = 1'b1;
           end
-          // no stencil passes: the slots issue independently
           if (csr_addr_i >= rt_regs_pkg::RegStencilBase &&
               csr_addr_i < rt_regs_pkg::RegStencilBase + 4 * rt_regs_pkg::RegStencilCount) begin
-            csr_rdata_o = '0;
+            csr_rdata_o = c_stat_stencil[32 * 32'(csr_addr_i[5:2]) +: 32];
             known       = 1'b1;
             read_only   = 1'b1;
           end
@@ -435,7 +442,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], c_res_ctr[319:128], c_res_ctr[95:64], mode_q[31:10], mode_q[3:2],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], c_res_ctr[319:128], c_res_ctr[95:64], mode_q[31:12], mode_q[10], mode_q[3:2], pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

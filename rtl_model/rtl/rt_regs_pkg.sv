@@ -44,6 +44,7 @@ package rt_regs_pkg;
   localparam logic [11:0] RegExecTriUseful   = 12'h0d8;
   localparam logic [11:0] RegExecPackets     = 12'h0dc;
   localparam logic [11:0] RegLanes           = 12'h0e0;  // RO box lanes, triangle lanes, slots
+  localparam logic [11:0] RegPassSwitch      = 12'h0e4;  // RW cycles between stencil passes
   localparam logic [11:0] RegStencilBase     = 12'h100;  // RO passes, enabled, occupied per kind
   localparam logic [11:0] RegStencilCount    = 12'h00c;  // (a count, not an offset)
 

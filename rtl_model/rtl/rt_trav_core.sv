@@ -50,6 +50,8 @@ module rt_trav_core #(
   input  logic [31:0]     cfg_spill_stride_i,
   input  logic            cfg_any_hit_i,
   input  logic [31:0]     cfg_max_visits_i,
+  input  logic            cfg_stencil_i,      // stencil multipass instead of mimd
+  input  logic [7:0]      cfg_pass_switch_i,  // cycles between two stencil passes
 
   input  logic            ray_valid_i,
   output logic            ray_ready_o,
@@ -90,6 +92,8 @@ module rt_trav_core #(
   output logic [31:0]     stat_box_busy_o,    // cycles the box unit accepted a test
   output logic [31:0]     stat_tri_busy_o,
   output logic [31:0]     stat_cycles_o,      // cycles with a slot busy
+  output logic [383:0]    stat_stencil_o,     // per pass kind k: passes at 32 k, enabled
+                                              // slots at 32 (4 + k), occupied at 32 (8 + k)
   output logic            busy_o,             // a slot holds a ray
   output logic            error_o             // sticky: a result had an error status
 );
@@ -127,6 +131,9 @@ module rt_trav_core #(
   logic [31:0]   box_tnear_o, tri_t_o, tri_u_o, tri_v_o;
   logic [TagW+1:0] box_tag_d;
   logic [TagW+31:0] tri_tag_d;
+
+  logic [R-1:0]  s_hold, s_step_valid, s_step_fresh;
+  logic [1:0]    s_step_kind [R];
 
   // ---- ray port: the lowest idle slot not yet promised takes the ray ----
   logic [R-1:0]    reserved_q, free;
@@ -215,15 +222,15 @@ module rt_trav_core #(
   logic [TagW-1:0] mem_idx, box_idx, tri_idx, res_idx;
 
   rt_rr_arb #(.N (R)) u_mem_arb (
-    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_mem_req),
+    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_mem_req & ~s_hold),
     .advance_i (mem_req_ready_i), .valid_o (mem_valid), .idx_o (mem_idx)
   );
   rt_rr_arb #(.N (R)) u_box_arb (
-    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_box_req & ~bx_issued_q),
+    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_box_req & ~bx_issued_q & ~s_hold),
     .advance_i (1'b1), .valid_o (box_valid), .idx_o (box_idx)
   );
   rt_rr_arb #(.N (R)) u_tri_arb (
-    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_tri_req),
+    .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_tri_req & ~s_hold),
     .advance_i (1'b1), .valid_o (tri_valid), .idx_o (tri_idx)
   );
   rt_rr_arb #(.N (R)) u_res_arb (
@@ -424,10 +431,96 @@ module rt_trav_core #(
     .clk_i (tri_clk), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
   );
 
+  // ---- stencil passes ----
+  // Under cfg_stencil_i the slot array runs one step kind at a time
+  // (Purcell et al. 2002). Between passes every slot that holds a ray is at
+  // the start of a step, and its tag (s_step_kind) is that step's kind.
+  // The core tallies the tags, takes the kind most slots wait for (equal
+  // counts: the lower kind) and enables exactly the slots with that tag
+  // (pass_en_q); the others hold. An enabled slot runs one step: it stops
+  // at the start of its next step (fresh again after it has begun) or when
+  // its ray ends. The pass ends when no enabled slot runs; the next tally
+  // comes cfg_pass_switch_i cycles later. Rays still enter idle slots, and
+  // finished rays still leave, at any time.
+  logic          pass_run_q;
+  logic [7:0]    pass_wait_q;
+  logic [R-1:0]  pass_en_q, begun_q, active, tick;
+  logic [31:0]   st_pass_q [4];
+  logic [31:0]   st_en_q [4];
+  logic [31:0]   st_occ_q [4];
+  logic [$clog2(R+1)-1:0] tally [4];
+  logic [$clog2(R+1)-1:0] occupied;
+  logic [1:0]    pick;
+  assign active = {R{pass_run_q}} & pass_en_q & s_step_valid & ~(begun_q & s_step_fresh);
+  assign s_hold = {R{cfg_stencil_i}} & s_step_valid & ~active;
+  // the cycles a slot's state machine takes an edge
+  assign tick   = ClockGate ? s_clk_en : {R{1'b1}};
+  /* verilator tracing_off */
+  always_comb begin
+    for (int k = 0; k < 4; k++) tally[k] = '0;
+    occupied = '0;
+    for (int i = 0; i < R; i++) begin
+      if (s_step_valid[i]) begin
+        tally[s_step_kind[i]] = tally[s_step_kind[i]] + 1'b1;
+        occupied = occupied + 1'b1;
+      end
+    end
+    pick = 2'd0;
+    for (int k = 1; k < 4; k++) begin
+      if (tally[k] > tally[pick]) pick = 2'(k);
+    end
+  end
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      pass_run_q  <= 1'b0;
+      pass_wait_q <= '0;
+      pass_en_q   <= '0;
+      begun_q     <= '0;
+      for (int k = 0; k < 4; k++) begin
+        st_pass_q[k] <= '0;
+        st_en_q[k]   <= '0;
+        st_occ_q[k]  <= '0;
+      end
+    end else begin
+      if (stat_clear_i) begin
+        for (int k = 0; k < 4; k++) begin
+          st_pass_q[k] <= '0;
+          st_en_q[k]   <= '0;
+          st_occ_q[k]  <= '0;
+        end
+      end
+      if (pass_run_q) begin
+        begun_q <= begun_q | (active & tick);
+        if (active == '0) begin
+          pass_run_q  <= 1'b0;
+          pass_wait_q <= cfg_pass_switch_i;
+        end
+      end else if (pass_wait_q != '0) begin
+        pass_wait_q <= pass_wait_q - 8'd1;
+      end else if (cfg_stencil_i && occupied != '0) begin
+        pass_run_q  <= 1'b1;
+        begun_q     <= '0;
+        for (int i = 0; i < R; i++) pass_en_q[i] <= s_step_valid[i] && s_step_kind[i] == pick;
+        if (!stat_clear_i) begin
+          st_pass_q[pick] <= st_pass_q[pick] + 32'd1;
+          st_en_q[pick]   <= st_en_q[pick] + 32'(tally[pick]);
+          st_occ_q[pick]  <= st_occ_q[pick] + 32'(occupied);
+        end
+      end
+    end
+  end
+  /* verilator tracing_on */
+  for (genvar k = 0; k < 4; k++) begin : g_stencil_stat
+    assign stat_stencil_o[32*k +: 32]       = st_pass_q[k];
+    assign stat_stencil_o[32*(4+k) +: 32]   = st_en_q[k];
+    assign stat_stencil_o[32*(8+k) +: 32]   = st_occ_q[k];
+  end
+
   // ---- slots ----
-  // Every slot is clocked during reset: the slots reset synchronously.
-  assign s_clk_en = ~s_stall | {R{~rst_ni}} | s_start | s_init | s_mem_gnt | s_mem_rsp | bx_done_q |
-                    s_tri_gnt | s_tri_rsp | s_ack;
+  // Every slot is clocked during reset: the slots reset synchronously. A
+  // held slot is not clocked (its events come only while it runs).
+  assign s_clk_en = ((~s_stall | s_start | s_init | s_mem_gnt | s_mem_rsp | bx_done_q |
+                      s_tri_gnt | s_tri_rsp | s_ack) & ~s_hold) | {R{~rst_ni}};
   for (genvar s = 0; s < R; s++) begin : g_slot
     logic slot_clk;
     rt_clk_gate #(.Enabled (ClockGate)) u_clk_gate (
@@ -459,6 +552,10 @@ module rt_trav_core #(
       .init_i               (s_init[s]),
       .init_tmax_s_i        (init_tmax_s),
       .stall_o              (s_stall[s]),
+      .hold_i               (s_hold[s]),
+      .step_valid_o         (s_step_valid[s]),
+      .step_kind_o          (s_step_kind[s]),
+      .step_fresh_o         (s_step_fresh[s]),
       .org_o                (s_org[s]),
       .inv_dir_o            (s_inv[s]),
       .tmin_o               (s_tmin[s]),

@@ -47,6 +47,14 @@ module rt_trav_slot #(
   input  logic [31:0]   init_tmax_s_i,
   output logic          stall_o,      // nothing can change without an event
 
+  // stencil (docs/execution-schemes.md): the slot's tag is the kind of the
+  // step it is at (valid while it holds a ray and is not ending it); fresh
+  // says it is at the start of that step; hold_i keeps its state
+  input  logic          hold_i,
+  output logic          step_valid_o,
+  output logic [1:0]    step_kind_o,    // rt_step_kind: set-up, node, leaf, pop
+  output logic          step_fresh_o,
+
   // the slot's ray as the units need it (tmax: the current closest hit)
   output logic [95:0]   org_o,
   output logic [95:0]   inv_dir_o,
@@ -152,7 +160,7 @@ module rt_trav_slot #(
   endfunction
 
   // ---- state ----
-  state_e       state_q;
+  state_e       state_q, prev_q;      // prev_q: the state before the last edge
   logic [3:0]   status_q;
   logic [31:0]  id_q;
   logic [95:0]  org_q, inv_q, shear_q;
@@ -384,6 +392,24 @@ module rt_trav_slot #(
     endcase
   end
 
+  // The stencil tag. A step starts in SCheck (set-up), SNodeReq (node
+  // fetch), SLeaf (leaf) or SPop / SPbUp (pop, restart or climb); SPop
+  // runs one pop per cycle, so each cycle in it starts a step.
+  always_comb begin
+    step_kind_o = 2'd3;
+    unique case (state_q)
+      SCheck:   step_kind_o = 2'd0;
+      SNodeReq: step_kind_o = 2'd1;
+      SLeaf:    step_kind_o = 2'd2;
+      default:  step_kind_o = 2'd3;
+    endcase
+  end
+  assign step_valid_o = !(state_q == SIdle || state_q == SInit || state_q == SDrain ||
+                          state_q == SDone);
+  assign step_fresh_o = (state_q == SCheck || state_q == SNodeReq || state_q == SLeaf ||
+                         state_q == SPop || state_q == SPbUp) &&
+                        (state_q != prev_q || state_q == SPop);
+
   assign box_req_o  = (state_q == SBox);
   assign box_cnt_o  = cnt_q;
   assign node_wait_o = (state_q == SNodeWait);
@@ -421,6 +447,7 @@ module rt_trav_slot #(
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= SIdle;
+      prev_q  <= SIdle;
       status_q <= StOk;
       tri_inflight_q <= '0;
       lf_rcv_q <= '0;
@@ -438,7 +465,8 @@ module rt_trav_slot #(
       tri_inflight_q <= tri_inflight_q + {4'b0, tri_req_o && tri_gnt_i} - {4'b0, tri_rsp_i};
       lf_rcv_q       <= lf_rcv_q + {4'b0, tri_rsp_i};
 
-      unique case (state_q)
+      if (!hold_i) prev_q <= state_q;
+      if (!hold_i) unique case (state_q)
         SIdle: if (start_i) begin
           id_q        <= ray_id_i;
           org_q       <= ray_org_i;

@@ -87,6 +87,7 @@ GoldenAccelerator::GoldenAccelerator(sc_core::sc_module_name name, const Platfor
     reg(reg_, RT_REG_STACK_ONCHIP) = 8;
     reg(reg_, RT_REG_STACK_CAPACITY) = 256;
     reg(reg_, RT_REG_MAX_VISITS) = 1u << 20;
+    reg(reg_, RT_REG_PASS_SWITCH) = 2;
 }
 
 bool GoldenAccelerator::known(uint32_t off, bool *read_only)
@@ -95,7 +96,7 @@ bool GoldenAccelerator::known(uint32_t off, bool *read_only)
                                   RT_REG_NODE_COUNT, RT_REG_TRI_BASE, RT_REG_TRI_COUNT,
                                   RT_REG_RAY_BASE, RT_REG_RAY_COUNT, RT_REG_HIT_BASE,
                                   RT_REG_SPILL_BASE, RT_REG_SPILL_STRIDE, RT_REG_STACK_ONCHIP,
-                                  RT_REG_STACK_CAPACITY, RT_REG_MAX_VISITS};
+                                  RT_REG_STACK_CAPACITY, RT_REG_MAX_VISITS, RT_REG_PASS_SWITCH};
     static const uint32_t ro[] = {RT_REG_ID, RT_REG_VERSION, RT_REG_STATUS, RT_REG_ERR_STATUS,
                                   RT_REG_ERR_RAY, RT_REG_ERR_ADDR, RT_REG_ERR_UNIT, RT_REG_CYCLES,
                                   RT_REG_RAYS, RT_REG_ERRORS, RT_REG_BOX_BUSY, RT_REG_TRI_BUSY,
@@ -151,6 +152,8 @@ void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_ti
         } else if (off == RT_REG_IRQ_ENABLE) {
             irq_en_ = v & 1u;
             reg(reg_, (uint32_t)off) = v & 1u;
+        } else if (off == RT_REG_PASS_SWITCH) {
+            reg(reg_, (uint32_t)off) = v & 0xffu;
         } else if (off == RT_REG_MODE) {
             reg(reg_, (uint32_t)off) = v & RT_MODE_MASK;
         } else {
@@ -191,7 +194,7 @@ void GoldenAccelerator::mem_error(uint32_t addr, uint32_t unit)
 void GoldenAccelerator::clear_counters()
 {
     for (uint32_t o = RT_REG_ERR_STATUS; o < 0x100; o += 4)
-        if (o != RT_REG_LANES)
+        if (o != RT_REG_LANES && o != RT_REG_PASS_SWITCH)
             reg(reg_, o) = 0;
     std::memset(ctr_, 0, sizeof ctr_);
     std::memset(stencil_, 0, sizeof stencil_);

@@ -206,6 +206,19 @@ void check_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const Layout 
                     acc.rd(RT_REG_CYCLES) > 0 &&
                     (acc.rd(RT_REG_BOX_BUSY) > 0 || errs == rays.size()),
              "%s: memory and busy counters not counted", what);
+    // the execution-scheme counters of independent slots: one ray per fetch and per issue
+    rt_check(s, acc.rd(RT_REG_EXEC_NODE_FETCHES) == acc.rd(RT_REG_CTR_BASE) &&
+                    acc.rd(RT_REG_EXEC_LEAF_VISITS) == acc.rd(RT_REG_CTR_BASE + 4) &&
+                    acc.rd(RT_REG_EXEC_BOX_ISSUES) == acc.rd(RT_REG_BOX_BUSY) &&
+                    acc.rd(RT_REG_EXEC_BOX_USEFUL) == acc.rd(RT_REG_CTR_BASE + 8) &&
+                    acc.rd(RT_REG_EXEC_BOX_ISSUES) == acc.rd(RT_REG_EXEC_BOX_USEFUL) &&
+                    acc.rd(RT_REG_EXEC_TRI_ISSUES) == acc.rd(RT_REG_TRI_BUSY) &&
+                    acc.rd(RT_REG_EXEC_TRI_USEFUL) == acc.rd(RT_REG_CTR_BASE + 12) &&
+                    acc.rd(RT_REG_EXEC_TRI_FETCHES) == acc.rd(RT_REG_EXEC_TRI_USEFUL) &&
+                    acc.rd(RT_REG_EXEC_PACKETS) == 0,
+             "%s: execution-scheme counters: %u node fetches for %u nodes, %u box issues, %u useful, "
+             "busy %u", what, acc.rd(RT_REG_EXEC_NODE_FETCHES), acc.rd(RT_REG_CTR_BASE),
+             acc.rd(RT_REG_EXEC_BOX_ISSUES), acc.rd(RT_REG_EXEC_BOX_USEFUL), acc.rd(RT_REG_BOX_BUSY));
     rt_check(s, acc.m.irq_o, "%s: interrupt dropped before the acknowledge", what);
     acc.wr(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
     rt_check(s, !acc.m.irq_o, "%s: interrupt still raised after CTRL.irq_ack", what);
@@ -214,6 +227,7 @@ void check_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const Layout 
 
 void test_csrs(rt_suite *s, Accel &acc)
 {
+    uint32_t v0;
     rt_check(s, acc.rd(RT_REG_ID) == RT_ID_VALUE, "ID %08x", acc.rd(RT_REG_ID));
     rt_check(s, acc.rd(RT_REG_VERSION) == RT_VERSION_VALUE, "VERSION %08x",
              acc.rd(RT_REG_VERSION));
@@ -227,8 +241,24 @@ void test_csrs(rt_suite *s, Accel &acc)
                  acc.rd(r));
     }
     acc.wr(RT_REG_MODE, 0xffffffffu);
-    rt_check(s, acc.rd(RT_REG_MODE) == 0x3f3u, "MODE keeps only its fields: %08x",
-             acc.rd(RT_REG_MODE));
+    // every field but exec bit 10 (packets, not built in RTL) and the packet width
+    const uint32_t mode_built = RT_MODE_MASK & ~(RT_MODE_EXEC(1u, 3u));
+    rt_check(s, acc.rd(RT_REG_MODE) == mode_built, "MODE keeps only its fields: %08x, want %08x",
+             acc.rd(RT_REG_MODE), mode_built);
+    rt_check(s, acc.rd(RT_REG_PASS_SWITCH) == 2, "PASS_SWITCH resets to %u, want 2",
+             acc.rd(RT_REG_PASS_SWITCH));
+    acc.wr(RT_REG_PASS_SWITCH, 0x1234u);
+    rt_check(s, acc.rd(RT_REG_PASS_SWITCH) == 0x34u, "PASS_SWITCH keeps 8 bits: %08x",
+             acc.rd(RT_REG_PASS_SWITCH));
+    acc.wr(RT_REG_PASS_SWITCH, 2);
+    rt_check(s, acc.rd(RT_REG_LANES) == (16u << RT_LANES_SLOTS_SHIFT | 1u << RT_LANES_TRI_SHIFT |
+                                         1u << RT_LANES_BOX_SHIFT),
+             "LANES %08x: want 16 slots, one lane per unit", acc.rd(RT_REG_LANES));
+    for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
+        rt_check(s, acc.rd(RT_REG_STENCIL_BASE + 4 * k) == 0, "stencil counter %u before any launch", k);
+    rt_check(s, acc.csr(true, RT_REG_EXEC_PACKETS, 1, nullptr), "a write to EXEC_PACKETS is not an error");
+    rt_check(s, acc.csr(false, RT_REG_STENCIL_BASE + 4 * RT_REG_STENCIL_COUNT, 0, &v0),
+             "the word past the stencil counters is not an error");
     uint32_t dummy;
     rt_check(s, acc.csr(true, RT_REG_ID, 1, nullptr), "a write to ID is not an error");
     rt_check(s, acc.csr(true, RT_REG_STATUS, 1, nullptr), "a write to STATUS is not an error");

@@ -6,8 +6,10 @@
 // must agree bit for bit: status, hit, primitive, t, u, v and the ten per-ray
 // counters, and the launch counters must equal the C-model sums. The memory
 // behind the port answers after a random latency and in random order, and
-// refuses requests at random. Corrupt images check that errors are reported
-// with the C model's status and that no slot hangs.
+// refuses requests at random. Each correct-image launch runs again under the
+// stencil (cfg_stencil_i): the same results, and as many slots enabled per
+// step kind as the C model's step trace holds steps. Corrupt images check
+// that errors are reported with the C model's status and that no slot hangs.
 //
 // usage: tb_trav_core [rays per launch]   (default 700)
 #include <cstdio>
@@ -21,6 +23,7 @@
 #include "tb_mem.h"
 #include "verilated.h"
 
+#include "rt_exec.h"
 #include "rt_scenes.h"
 #include "rt_trav.h"
 
@@ -77,9 +80,11 @@ class Bench {
 
     // Run one launch; false on a hang (reported through the suite).
     bool launch(rt_suite *s, const rt_trav_cfg &cfg, uint32_t spill_base,
-                const std::vector<rt_ray> &rays, std::vector<Result> &out)
+                const std::vector<rt_ray> &rays, std::vector<Result> &out, bool stencil)
     {
         Vrt_trav_core &m = *model_;
+        m.cfg_stencil_i = stencil;
+        m.cfg_pass_switch_i = 2;
         m.cfg_node_base_i = cfg.node_base;
         m.cfg_tri_base_i = cfg.tri_base;
         m.cfg_node_count_i = cfg.node_count;
@@ -152,6 +157,8 @@ class Bench {
     }
 
     uint32_t stat(unsigned i) const { return model_->stat_ctr_o[i]; }
+    // stencil: passes (k), enabled slots (4 + k), occupied slots (8 + k) of kind k
+    uint32_t stat_stencil(unsigned i) const { return model_->stat_stencil_o[i]; }
     uint32_t stat_rays() const { return model_->stat_rays_o; }
     uint32_t stat_errors() const { return model_->stat_errors_o; }
     bool busy() const { return model_->busy_o; }
@@ -217,21 +224,28 @@ void make_rays(SceneCase &c, rt_rng *r, uint32_t n, int inside, const float *in_
 }
 
 // One launch on both engines; compare everything.
+// Under the stencil: launch sums of the C model's steps per kind.
+uint64_t g_stencil_steps[RT_STEP_KINDS], g_stencil_passes;
+
 void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spill_base,
                     const std::vector<rt_ray> &rays, const char *what, bool corrupt,
-                    uint64_t *errors_seen)
+                    uint64_t *errors_seen, bool stencil = false)
 {
     std::vector<Result> got;
-    if (!tb.launch(s, cfg, spill_base, rays, got))
+    if (!tb.launch(s, cfg, spill_base, rays, got, stencil))
         std::exit(rt_suite_end(s));
     rt_mem mem = {tb.mem.data(), tb.mem.size()};
-    uint64_t sum[RT_TRAV_COUNTER_FIELDS] = {0};
+    uint64_t sum[RT_TRAV_COUNTER_FIELDS] = {0}, steps[RT_STEP_KINDS] = {0};
     uint32_t errors = 0;
+    std::vector<uint8_t> trace(1u << 16);
     for (size_t i = 0; i < rays.size(); i++) {
         rt_hit h;
         rt_trav_counters c;
         rt_ray_prep p = rt_ray_setup(&rays[i]);
-        rt_trav_status st = rt_traverse(&mem, &cfg, &p, &h, &c);
+        rt_step_trace tr = {trace.data(), 0, (uint32_t)trace.size()};
+        rt_trav_status st = rt_traverse_steps(&mem, &cfg, &p, &h, &c, &tr);
+        for (uint32_t k = 0; k < tr.len && k < tr.cap; k++)
+            steps[trace[k]]++;
         const Result &r = got[i];
         const uint32_t *cc = &c.nodes;
         if (!rt_check(s, r.status == (uint32_t)st, "%s ray %zu: status %u, C model %u (%s)", what,
@@ -255,6 +269,28 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
     rt_check(s, tb.stat_errors() == errors, "%s: launch counted %u errors, C model %u", what,
              tb.stat_errors(), errors);
     rt_check(s, !tb.busy(), "%s: a slot is still busy after the last result", what);
+    if (stencil && !corrupt) {
+        // every step ran in a pass of its kind, once; no pass ran more
+        // slots than hold a ray, nor more than the core has
+        uint64_t passes = 0;
+        for (unsigned k = 0; k < RT_STEP_KINDS; k++) {
+            const uint64_t np = tb.stat_stencil(k), en = tb.stat_stencil(4 + k), occ = tb.stat_stencil(8 + k);
+            rt_check(s, en == steps[k], "%s: stencil enabled %llu slots for %s steps, C model %llu steps",
+                     what, (unsigned long long)en, rt_step_kind_name((rt_step_kind)k),
+                     (unsigned long long)steps[k]);
+            rt_check(s, en >= np && en <= occ && occ <= np * kSlots,
+                     "%s: stencil %s: %llu passes, %llu enabled, %llu occupied", what,
+                     rt_step_kind_name((rt_step_kind)k), (unsigned long long)np,
+                     (unsigned long long)en, (unsigned long long)occ);
+            g_stencil_steps[k] += steps[k];
+            passes += np;
+        }
+        g_stencil_passes += passes;
+    }
+    if (!stencil)
+        for (unsigned k = 0; k < 12; k++)
+            rt_check(s, tb.stat_stencil(k) == 0, "%s: stencil counter %u is %u under mimd", what, k,
+                     tb.stat_stencil(k));
     if (!corrupt) {
         for (unsigned k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
             g_totals[k] += sum[k];
@@ -316,7 +352,7 @@ int main(int argc, char **argv)
 
     Bench tb;
     tb.reset();
-    uint64_t rays_per_scheme[4] = {0}, errors = 0;
+    uint64_t rays_per_scheme[4] = {0}, rays_stencil = 0, errors = 0;
     unsigned launch_no = 0;
     for (SceneCase &c : cases) {
         const std::vector<rt_ray> &rays = c.rays, &shadow = c.shadow;
@@ -343,6 +379,10 @@ int main(int argc, char **argv)
                     const std::vector<rt_ray> &set = any ? shadow : rays;
                     compare_launch(&s, tb, cfg, spill_base, set, what, false, &errors);
                     rays_per_scheme[scheme] += set.size();
+                    // the same launch under the stencil: the same results
+                    std::string sw = std::string(what) + " stencil";
+                    compare_launch(&s, tb, cfg, spill_base, set, sw.c_str(), false, &errors, true);
+                    rays_stencil += set.size();
                 }
             }
             std::free(image);
@@ -358,6 +398,20 @@ int main(int argc, char **argv)
                 (unsigned long long)g_totals[2], (unsigned long long)g_totals[3],
                 (unsigned long long)g_totals[4], (unsigned long long)g_totals[8],
                 (unsigned long long)g_totals[9]);
+    {
+        uint64_t en = 0;
+        for (unsigned k = 0; k < RT_STEP_KINDS; k++)
+            en += g_stencil_steps[k];
+        std::printf("  stencil: %llu rays, RTL == C model; %llu steps (set-up %llu, node %llu, leaf %llu, "
+                    "pop %llu) in %llu passes, %.3f of %u slots enabled per pass\n",
+                    (unsigned long long)rays_stencil, (unsigned long long)en,
+                    (unsigned long long)g_stencil_steps[0], (unsigned long long)g_stencil_steps[1],
+                    (unsigned long long)g_stencil_steps[2], (unsigned long long)g_stencil_steps[3],
+                    (unsigned long long)g_stencil_passes,
+                    g_stencil_passes ? (double)en / (double)g_stencil_passes / kSlots : 0.0, kSlots);
+        rt_check(&s, g_stencil_passes > 0 && en < g_stencil_passes * kSlots,
+                 "stencil: %llu passes, every slot enabled in every pass", (unsigned long long)g_stencil_passes);
+    }
     rt_check(&s, g_totals[4] > 0 && g_totals[8] > 0 && g_totals[9] > 0,
              "restarts, spills or fills were never exercised");
     rt_check(&s, errors == 0, "%llu rays of correct images ended with an error status",

@@ -44,7 +44,8 @@ for v in "golden|--engine golden --traversal short-stack:8" \
          "gpacket8|--engine golden --exec packet:8 --set accel.box_lanes=8 --set accel.tri_lanes=8" \
          "gpacket4|--engine golden --exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4" \
          "gpacket16|--engine golden --exec packet:16 --traversal restart-trail" \
-         "gxstencil|--engine golden --exec stencil --traversal parent-backtrack"; do
+         "gxstencil|--engine golden --exec stencil --traversal parent-backtrack" \
+         "xstencil|--exec stencil --traversal parent-backtrack --check"; do
   name=${v%%|*}; args=${v#*|}
   run "$name" $args
   ok '[ "$(cat $tmp/$name.rc)" = 0 ] && [ "$(stat $tmp/$name image.digest)" = "$ref" ]' \
@@ -85,6 +86,14 @@ ok '[ "$(stat $tmp/gpacket4 util.simd_efficiency)" = 1 ] && lt 0 "$(stat $tmp/gp
 ok 'lt 0 "$(stat $tmp/gxstencil stencil.passes)" && lt "$(stat $tmp/gxstencil stencil.enabled_fraction)" 1 &&
     [ -z "$(stat $tmp/golden stencil.passes)" ]' \
    "stencil: want passes with an enabled fraction below 1 (and no stencil stats under mimd)"
+for k in setup node leaf pop; do
+  ok '[ -n "$(stat $tmp/xstencil stencil.$k.steps)" ] &&
+      [ "$(stat $tmp/xstencil stencil.$k.steps)" = "$(stat $tmp/gxstencil stencil.$k.steps)" ]' \
+     "stencil $k steps: RTL $(stat $tmp/xstencil stencil.$k.steps), C model $(stat $tmp/gxstencil stencil.$k.steps)"
+done
+ok '[ "$(stat $tmp/xstencil check.hits_compared)" = "$(stat $tmp/xstencil rays.total)" ] &&
+    [ "$(stat $tmp/xstencil sim.cycles)" -gt "$ref_cycles" ]' \
+   "RTL stencil: want every hit record checked and more cycles than mimd"
 run seed2 --engine rtl --traversal short-stack:8 --seed 2
 ok '[ "$(cat $tmp/seed2.rc)" = 0 ] && [ "$(stat $tmp/seed2 image.digest)" != "$ref" ]' \
    "--seed 2 should give another image than seed 1"
@@ -139,7 +148,7 @@ expect 2 "unknown preset" --scene "$scene" --config sim/configs/presets.json:nop
 expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
 expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
   --traversal parent-backtrack
-expect 2 "runs mimd only so far" --scene "$scene" --exec stencil
+expect 2 "runs mimd and stencil only so far" --scene "$scene" --exec packet:8
 expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
   --set accel.tri_lanes=8
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden
