@@ -271,10 +271,18 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
 
 }  // namespace
 
+// rtsim's own main: SystemC prints its banner as it starts unless
+// SYSTEMC_DISABLE_COPYRIGHT_MESSAGE is set, so set it (the user's value, if
+// any, stays), then run SystemC, which calls sc_main.
+int main(int argc, char **argv)
+{
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+    return sc_core::sc_elab_and_sim(argc, argv);
+}
+
 int sc_main(int argc, char **argv)
 {
-    // rtsim's own output only: no note that sc_stop() ran. (The SystemC
-    // banner, printed before sc_main, goes with SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1.)
+    // rtsim's own output only: no note that sc_stop() ran.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
                                             sc_core::SC_DO_NOTHING);
     rtsim::Params params;
@@ -486,9 +494,9 @@ int sc_main(int argc, char **argv)
     std::signal(SIGINT, on_sigint);
 
     if (!opt.quiet)
-        std::printf("rtsim: %s, %u triangles, %dx%d, %u spp, engine %s, traversal %s, BVH%u\n",
+        std::printf("rtsim: %s, %u triangles, %dx%d, %u spp, engine %s, traversal %s, BVH%u, exec %s\n",
                     opt.scene.c_str(), n, w, h, sc.spp, opt.engine.c_str(),
-                    params.get_string("accel.traversal").c_str(), sc.arity);
+                    params.get_string("accel.traversal").c_str(), sc.arity, exec.c_str());
     auto t0 = std::chrono::steady_clock::now();
     sc_core::sc_start();
     double host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -121,6 +121,15 @@ ok 'grep -q "\"dram.latency\": *37" $tmp/cfg/config.json' "--set dram.latency=37
 ok 'grep -q "\"cache.capacity_bytes\": *8192" $tmp/cfg/config.json' "preset small-cache not in config.json"
 ok 'grep -q "preset:small-cache" $tmp/cfg/config.json' "the preset is not named as a source"
 
+# no SystemC banner, whatever the environment: a bad flag is exactly one line
+out=$(env -u SYSTEMC_DISABLE_COPYRIGHT_MESSAGE "$bin" --bogus 2>&1)
+ok '[ "$(echo "$out" | wc -l)" = 1 ] && ! echo "$out" | grep -qi copyright' \
+   "without SYSTEMC_DISABLE_COPYRIGHT_MESSAGE: want one line for a bad flag, got: $out"
+out=$(env -u SYSTEMC_DISABLE_COPYRIGHT_MESSAGE "$bin" --scene "$scene" --res 8x8 --spp 1 --engine golden \
+  --exec packet:4 --out "$tmp/banner" 2>&1)
+ok '! echo "$out" | grep -qi copyright && echo "$out" | grep -q "exec packet:4"' \
+   "a run prints the SystemC banner or does not name its execution scheme: $out"
+
 # bad input: one line naming the problem, the documented exit code
 expect() {   # expect CODE PATTERN ARGS...
   local code=$1 pat=$2; shift 2
