@@ -107,8 +107,13 @@ VL_INC    := $(VL_ROOT)/include
 ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
+# ACCEL_SLOT_STATS=1 builds the core's slot-cycle counters into rtsim's
+# accelerator (slots.* in stats.txt); they cost about 8% of the frame's
+# simulation speed, so the default build leaves them out (the testbenches
+# build and test them; docs/execution-schemes.md).
+ACCEL_SLOT_STATS ?= 0
 ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg -fno-table \
-                --x-assign fast --x-initial fast --trace-fst
+                --x-assign fast --x-initial fast --trace-fst -GSlotStats=$(ACCEL_SLOT_STATS)
 $(ACCEL_LIB): $(RTL_SRC) $(VL_FLAGS_STAMP)
 	@rm -rf $(ACCEL_DIR)
 	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) \

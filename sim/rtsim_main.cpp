@@ -256,6 +256,26 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
                    "slots holding a ray per slot in passes of this kind", "fraction");
         }
     }
+    // Slot-cycles by what the slots did (an RTL built with SlotStats)
+    uint64_t slot_cycles = 0;
+    for (int k = 0; k < 7; k++)
+        slot_cycles += rs.slots[k];
+    if (rs.slot_stats) {
+        static const char *const what[7][2] = {
+            {"busy", "stepping its state machine"}, {"memory", "waiting for a memory response"},
+            {"grant", "waiting for the memory port or the triangle unit"},
+            {"unit", "waiting for box or triangle unit results"},
+            {"result", "holding a result for the result port"}, {"held", "held by the stencil"},
+            {"idle", "holding no ray"}};
+        st.add("slots.cycles", slot_cycles, "slot-cycles of the launches (slots x cycles)", "cycles");
+        for (int k = 0; k < 7; k++) {
+            st.add(std::string("slots.") + what[k][0], rs.slots[k],
+                   std::string("slot-cycles ") + what[k][1], "cycles");
+            st.add(std::string("slots.") + what[k][0] + "_fraction",
+                   ratio((double)rs.slots[k], (double)slot_cycles),
+                   std::string("share of slot-cycles ") + what[k][1], "fraction");
+        }
+    }
     // Throughput bound: each unit takes one issue per cycle, DRAM moves
     // dram.bytes_per_cycle per bank and cycle.
     const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
@@ -571,6 +591,7 @@ int sc_main(int argc, char **argv)
     st.add("sim.rays_per_host_second", host_s > 0 ? rays / host_s : 0.0, "simulation speed",
            "rays/s");
     st.add("sim.launches", rs.launches, "accelerator launches", "count");
+    st.add("sim.launch_cycles", rs.cycles, "cycles the accelerator was busy with launches", "cycles");
     st.add("rays.total", rs.rays, "rays traversed", "count");
     st.add("rays.extend", rs.extend_rays, "path segments (closest hit), live lanes only", "count");
     st.add("rays.shadow", rs.shadow_rays, "shadow rays of NEE, live lanes only", "count");

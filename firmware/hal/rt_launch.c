@@ -72,5 +72,10 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
     for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
         if (rt_hal_csr_read(RT_REG_STENCIL_BASE + 4 * k, &r->stencil[k]) != 0)
             return -1;
+    for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
+        if (rt_hal_csr_read(RT_REG_SLOTS_BASE + 4 * k, &r->slots[k]) != 0)
+            return -1;
+    if (rt_hal_csr_read(RT_REG_LANES, &r->lanes) != 0)
+        return -1;
     return rt_hal_csr_write(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
 }

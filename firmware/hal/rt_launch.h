@@ -34,6 +34,8 @@ typedef struct {
     uint32_t node_fetches, leaf_visits, tri_fetches;
     uint32_t box_issues, box_useful, tri_issues, tri_useful, packets;
     uint32_t stencil[12];   /* passes, enabled slots, occupied slots per pass kind */
+    uint32_t slots[7];      /* slot-cycles: busy, memory, grant, unit, result, held, idle */
+    uint32_t lanes;         /* RT_REG_LANES: lanes, slots, whether slot-cycles are counted */
 } rt_launch_result;
 
 /* 0 when the launch completed (its rays may still carry error statuses:

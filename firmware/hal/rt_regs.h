@@ -53,6 +53,8 @@
 #define RT_REG_PASS_SWITCH      0x0e4u  /* RW cycles between stencil passes */
 #define RT_REG_STENCIL_BASE     0x100u  /* RO passes, enabled, occupied slots per pass kind */
 #define RT_REG_STENCIL_COUNT    0x00cu  /* (a count, not an offset) */
+#define RT_REG_SLOTS_BASE       0x140u  /* RO slot-cycles: busy, memory, grant, unit, result, held, idle */
+#define RT_REG_SLOTS_COUNT      0x007u  /* (a count, not an offset) */
 
 #define RT_ID_VALUE             0x52544143u
 #define RT_VERSION_VALUE        0x00000001u
@@ -74,10 +76,12 @@
 #define RT_MODE_EXEC_MIMD       0u
 #define RT_MODE_EXEC_PACKET     1u
 #define RT_MODE_EXEC_STENCIL    2u
-/* RT_REG_LANES fields: box lanes [7:0], triangle lanes [15:8], slots [23:16] */
+/* RT_REG_LANES fields: box lanes [7:0], triangle lanes [15:8], slots [23:16],
+ * bit 24 slot-cycle counters built */
 #define RT_LANES_BOX_SHIFT      0
 #define RT_LANES_TRI_SHIFT      8
 #define RT_LANES_SLOTS_SHIFT    16
+#define RT_LANES_SLOT_STATS     24      /* bit: the slot-cycle counters are built */
 /* RT_REG_ERR_UNIT values */
 #define RT_UNIT_TRAVERSAL       1u      /* a slot's node, triangle or stack access */
 #define RT_UNIT_RAY_FETCH       2u

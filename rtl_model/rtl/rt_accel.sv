@@ -19,6 +19,7 @@
 module rt_accel #(
   parameter int unsigned NumSlots   = 16,
   parameter int unsigned StackDepth = 8,
+  parameter int unsigned SlotStats  = 1,      // 1: the core's slot-cycle counters (LANES bit 24)
   localparam int unsigned FetchDepth = 16,   // ray fetches in flight, <= 16 (rt_pkg::lowest16)
   localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 16
   localparam int unsigned EntW       = $clog2(FetchDepth),
@@ -60,6 +61,7 @@ module rt_accel #(
   logic [31:0] ray_base_q, ray_count_q, hit_base_q, spill_base_q, spill_stride_q;
   logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q, pass_switch_q;
   logic [383:0] c_stat_stencil;
+  logic [223:0] c_stat_slots;
   logic [31:0] err_status_q, err_ray_q, err_addr_q, err_unit_q;
   logic        ray_err_seen_q, mem_err_seen_q;
   logic [31:0] cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q;
@@ -87,7 +89,8 @@ module rt_accel #(
   /* verilator lint_off PINCONNECTEMPTY */
   rt_trav_core #(
     .NumSlots   (NumSlots),
-    .StackDepth (StackDepth)
+    .StackDepth (StackDepth),
+    .SlotStats  (SlotStats)
   ) u_core (
     .clk_i                (clk_i),
     .rst_ni               (rst_ni),
@@ -136,6 +139,8 @@ module rt_accel #(
     .mem_rsp_err_i        (mem_rsp_err_i),
     .mem_rsp_data_i       (mem_rsp_data_i),
     .stat_clear_i         (clear),
+    .stat_count_i         (busy_q),         // the cycles CYCLES counts
+    .stat_slots_o         (c_stat_slots),
     .stat_ctr_o           (c_stat_ctr),
     .stat_rays_o          (c_stat_rays),
     .stat_errors_o        (c_stat_errors),
@@ -412,7 +417,8 @@ module rt_accel #(
         rt_regs_pkg::RegExecTriUseful:   begin csr_rdata_o = c_stat_ctr[127:96]; read_only = 1'b1; end
         rt_regs_pkg::RegExecPackets:     begin csr_rdata_o = '0; read_only = 1'b1; end
         rt_regs_pkg::RegLanes: begin
-          csr_rdata_o = 32'(NumSlots) << rt_regs_pkg::LanesSlotsShift |
+          csr_rdata_o = 32'(SlotStats != 0) << rt_regs_pkg::LanesSlotStats |
+                        32'(NumSlots) << rt_regs_pkg::LanesSlotsShift |
                         32'd1 << rt_regs_pkg::LanesTriShift | 32'd1 << rt_regs_pkg::LanesBoxShift;
           read_only   = 1'b1;
         end
@@ -421,6 +427,12 @@ module rt_accel #(
           if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
               csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
             csr_rdata_o = c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
+            known       = 1'b1;
+            read_only   = 1'b1;
+          end
+          if (csr_addr_i >= rt_regs_pkg::RegSlotsBase &&
+              csr_addr_i < rt_regs_pkg::RegSlotsBase + 4 * rt_regs_pkg::RegSlotsCount) begin
+            csr_rdata_o = c_stat_slots[32 * 32'(csr_addr_i[4:2]) +: 32];
             known       = 1'b1;
             read_only   = 1'b1;
           end

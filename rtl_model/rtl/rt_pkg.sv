@@ -40,6 +40,15 @@ package rt_pkg;
   localparam logic [1:0] MemTri   = 2'd1;
   localparam logic [1:0] MemStack = 2'd2;
 
+  // What a traversal slot does in a cycle (rt_trav_slot's activity_o)
+  localparam logic [2:0] SlotBusy   = 3'd0;  // its state machine steps
+  localparam logic [2:0] SlotMem    = 3'd1;  // waits for a memory response
+  localparam logic [2:0] SlotMemReq = 3'd2;  // a memory request, granted or waiting
+  localparam logic [2:0] SlotTriReq = 3'd3;  // a triangle unit request
+  localparam logic [2:0] SlotUnit   = 3'd4;  // waits for box or triangle unit results
+  localparam logic [2:0] SlotResult = 3'd5;  // a result waits for the result port
+  localparam logic [2:0] SlotIdle   = 3'd6;  // no ray
+
   // Exponent of a term inside the units: the biased exponent of the
   // significand's leading one, wide and signed so that products and
   // cancellations cannot wrap.

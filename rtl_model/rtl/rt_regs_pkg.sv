@@ -47,6 +47,9 @@ package rt_regs_pkg;
   localparam logic [11:0] RegPassSwitch      = 12'h0e4;  // RW cycles between stencil passes
   localparam logic [11:0] RegStencilBase     = 12'h100;  // RO passes, enabled, occupied per kind
   localparam logic [11:0] RegStencilCount    = 12'h00c;  // (a count, not an offset)
+  localparam logic [11:0] RegSlotsBase       = 12'h140;  // RO slot-cycles: busy, memory, grant,
+                                                         // unit, result, held, idle
+  localparam logic [11:0] RegSlotsCount      = 12'h007;  // (a count, not an offset)
 
   localparam logic [31:0] IdValue          = 32'h5254_4143;
   localparam logic [31:0] VersionValue     = 32'h0000_0001;
@@ -69,6 +72,7 @@ package rt_regs_pkg;
   localparam int unsigned LanesBoxShift    = 0;
   localparam int unsigned LanesTriShift    = 8;
   localparam int unsigned LanesSlotsShift  = 16;
+  localparam int unsigned LanesSlotStats   = 24;     // the slot-cycle counters are built
   // RegErrUnit values
   localparam logic [31:0] UnitTraversal    = 32'd1;  // a slot's node, triangle or stack access
   localparam logic [31:0] UnitRayFetch     = 32'd2;

@@ -32,6 +32,7 @@ module rt_trav_core #(
   parameter int unsigned NumSlots   = 4,
   parameter int unsigned StackDepth = 8,
   parameter bit          ClockGate  = 1'b1,
+  parameter int unsigned SlotStats  = 1,     // 1: build the slot-cycle counters
   localparam int unsigned TagW = (NumSlots > 1) ? $clog2(NumSlots) : 1
 ) (
   input  logic            clk_i,
@@ -86,6 +87,7 @@ module rt_trav_core #(
   input  logic [1023:0]   mem_rsp_data_i,
 
   input  logic            stat_clear_i,
+  input  logic            stat_count_i,       // a launch cycle: count the slot-cycles
   output logic [319:0]    stat_ctr_o,         // sums of res_ctr_o
   output logic [31:0]     stat_rays_o,        // results taken
   output logic [31:0]     stat_errors_o,      // results with a status other than ok
@@ -94,6 +96,9 @@ module rt_trav_core #(
   output logic [31:0]     stat_cycles_o,      // cycles with a slot busy
   output logic [383:0]    stat_stencil_o,     // per pass kind k: passes at 32 k, enabled
                                               // slots at 32 (4 + k), occupied at 32 (8 + k)
+  output logic [223:0]    stat_slots_o,       // slot-cycles while stat_count_i: busy, waiting
+                                              // for memory, for a grant, for unit results,
+                                              // for the result port, held by the stencil, idle
   output logic            busy_o,             // a slot holds a ray
   output logic            error_o             // sticky: a result had an error status
 );
@@ -134,6 +139,7 @@ module rt_trav_core #(
 
   logic [R-1:0]  s_hold, s_step_valid, s_step_fresh;
   logic [1:0]    s_step_kind [R];
+  logic [2:0]    s_activity [R];
 
   // ---- ray port: the lowest idle slot not yet promised takes the ray ----
   logic [R-1:0]    reserved_q, free;
@@ -516,6 +522,53 @@ module rt_trav_core #(
     assign stat_stencil_o[32*(8+k) +: 32]   = st_occ_q[k];
   end
 
+  // ---- slot-cycles by what the slots do ----
+  // Every slot in every cycle of a launch (stat_count_i) is in exactly one
+  // of seven classes, so the counters sum to NumSlots x those cycles. The
+  // classes are worked out inside the counters' clocked process: no logic
+  // between the slots' activity and the counters.
+  // SlotStats = 0 leaves them out (they read 0): a simulator evaluates the
+  // classes of all slots in every cycle, about 8% of the Verilated frame.
+  if (SlotStats != 0) begin : g_slot_stats
+    logic [31:0] sc_q [7];
+    /* verilator tracing_off */
+    always_ff @(posedge clk_i or negedge rst_ni) begin
+      if (!rst_ni) begin
+        for (int c = 0; c < 7; c++) sc_q[c] <= '0;
+      end else if (stat_clear_i) begin
+        for (int c = 0; c < 7; c++) sc_q[c] <= '0;
+      end else if (stat_count_i) begin
+        logic [31:0] n [7];
+        for (int c = 0; c < 7; c++) n[c] = '0;
+        for (int i = 0; i < R; i++) begin
+          logic [2:0] c;
+          unique case (s_activity[i])
+            rt_pkg::SlotMem:    c = 3'd1;
+            rt_pkg::SlotMemReq: c = s_mem_gnt[i] ? 3'd0 : 3'd2;
+            rt_pkg::SlotTriReq: c = s_tri_gnt[i] ? 3'd0 : 3'd2;
+            rt_pkg::SlotUnit:   c = 3'd3;
+            rt_pkg::SlotResult: c = 3'd4;
+            rt_pkg::SlotIdle:   c = reserved_q[i] ? 3'd0 : 3'd6;   // reserved: its ray is in set-up
+            default:            c = 3'd0;
+          endcase
+          if (s_hold[i]) c = 3'd5;
+          n[c] = n[c] + 32'd1;
+        end
+        for (int c = 0; c < 7; c++) sc_q[c] <= sc_q[c] + n[c];
+      end
+    end
+    /* verilator tracing_on */
+    for (genvar c = 0; c < 7; c++) begin : g_slot_stat
+      assign stat_slots_o[32*c +: 32] = sc_q[c];
+    end
+  end else begin : g_no_slot_stats
+    assign stat_slots_o = '0;
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused;
+    assign unused = ^{stat_count_i, s_activity[0]};   // the slots' activity is synthesized away
+    /* verilator lint_on UNUSEDSIGNAL */
+  end
+
   // ---- slots ----
   // Every slot is clocked during reset: the slots reset synchronously. A
   // held slot is not clocked (its events come only while it runs).
@@ -556,6 +609,7 @@ module rt_trav_core #(
       .step_valid_o         (s_step_valid[s]),
       .step_kind_o          (s_step_kind[s]),
       .step_fresh_o         (s_step_fresh[s]),
+      .activity_o           (s_activity[s]),
       .org_o                (s_org[s]),
       .inv_dir_o            (s_inv[s]),
       .tmin_o               (s_tmin[s]),

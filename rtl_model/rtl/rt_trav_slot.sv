@@ -54,6 +54,10 @@ module rt_trav_slot #(
   output logic          step_valid_o,
   output logic [1:0]    step_kind_o,    // rt_step_kind: set-up, node, leaf, pop
   output logic          step_fresh_o,
+  // what the slot does in this cycle, for the slot-cycle counters
+  // (rt_pkg::Slot*: busy, waiting for memory, a memory or triangle request,
+  // waiting for unit results, a result waiting for the port, idle)
+  output logic [2:0]    activity_o,
 
   // the slot's ray as the units need it (tmax: the current closest hit)
   output logic [95:0]   org_o,
@@ -409,6 +413,18 @@ module rt_trav_slot #(
   assign step_fresh_o = (state_q == SCheck || state_q == SNodeReq || state_q == SLeaf ||
                          state_q == SPop || state_q == SPbUp) &&
                         (state_q != prev_q || state_q == SPop);
+
+  always_comb begin
+    unique case (state_q)
+      SIdle:                                     activity_o = rt_pkg::SlotIdle;
+      SNodeWait, STriWait, SSpillWait, SFillWait: activity_o = rt_pkg::SlotMem;
+      SNodeReq, STriReq, SSpillReq, SFillReq:    activity_o = rt_pkg::SlotMemReq;
+      STriIssue:                                 activity_o = rt_pkg::SlotTriReq;
+      SBox, STriDrain, SDrain:                   activity_o = rt_pkg::SlotUnit;
+      SDone:                                     activity_o = rt_pkg::SlotResult;
+      default:                                   activity_o = rt_pkg::SlotBusy;
+    endcase
+  end
 
   assign box_req_o  = (state_q == SBox);
   assign box_cnt_o  = cnt_q;

@@ -115,7 +115,8 @@ bool GoldenAccelerator::known(uint32_t off, bool *read_only)
             return true;
     return off % 4 == 0 &&
            ((off >= RT_REG_CTR_BASE && off < RT_REG_CTR_BASE + 4 * RT_REG_CTR_COUNT) ||
-            (off >= RT_REG_STENCIL_BASE && off < RT_REG_STENCIL_BASE + 4 * RT_REG_STENCIL_COUNT));
+            (off >= RT_REG_STENCIL_BASE && off < RT_REG_STENCIL_BASE + 4 * RT_REG_STENCIL_COUNT) ||
+            (off >= RT_REG_SLOTS_BASE && off < RT_REG_SLOTS_BASE + 4 * RT_REG_SLOTS_COUNT));
 }
 
 void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay)
@@ -171,6 +172,8 @@ void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_ti
         else if (off == RT_REG_LANES)
             v = cfg_.box_lanes << RT_LANES_BOX_SHIFT | cfg_.tri_lanes << RT_LANES_TRI_SHIFT |
                 cfg_.slots << RT_LANES_SLOTS_SHIFT;
+        else if (off >= RT_REG_SLOTS_BASE)
+            v = 0;   // slot-cycles: untimed (LANES says they are not built)
         else if (off >= RT_REG_STENCIL_BASE)
             v = stencil_[(off - RT_REG_STENCIL_BASE) / 4];
         else if (off >= RT_REG_CTR_BASE && off < RT_REG_CTR_BASE + 4 * RT_REG_CTR_COUNT)

@@ -219,6 +219,12 @@ void check_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const Layout 
              "%s: execution-scheme counters: %u node fetches for %u nodes, %u box issues, %u useful, "
              "busy %u", what, acc.rd(RT_REG_EXEC_NODE_FETCHES), acc.rd(RT_REG_CTR_BASE),
              acc.rd(RT_REG_EXEC_BOX_ISSUES), acc.rd(RT_REG_EXEC_BOX_USEFUL), acc.rd(RT_REG_BOX_BUSY));
+    uint64_t slot_cycles = 0;
+    for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
+        slot_cycles += acc.rd(RT_REG_SLOTS_BASE + 4 * k);
+    rt_check(s, slot_cycles == 16ull * acc.rd(RT_REG_CYCLES) && acc.rd(RT_REG_SLOTS_BASE + 20) == 0,
+             "%s: slot-cycles %llu for %u cycles of 16 slots (held %u)", what,
+             (unsigned long long)slot_cycles, acc.rd(RT_REG_CYCLES), acc.rd(RT_REG_SLOTS_BASE + 20));
     rt_check(s, acc.m.irq_o, "%s: interrupt dropped before the acknowledge", what);
     acc.wr(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
     rt_check(s, !acc.m.irq_o, "%s: interrupt still raised after CTRL.irq_ack", what);
@@ -251,9 +257,9 @@ void test_csrs(rt_suite *s, Accel &acc)
     rt_check(s, acc.rd(RT_REG_PASS_SWITCH) == 0x34u, "PASS_SWITCH keeps 8 bits: %08x",
              acc.rd(RT_REG_PASS_SWITCH));
     acc.wr(RT_REG_PASS_SWITCH, 2);
-    rt_check(s, acc.rd(RT_REG_LANES) == (16u << RT_LANES_SLOTS_SHIFT | 1u << RT_LANES_TRI_SHIFT |
-                                         1u << RT_LANES_BOX_SHIFT),
-             "LANES %08x: want 16 slots, one lane per unit", acc.rd(RT_REG_LANES));
+    rt_check(s, acc.rd(RT_REG_LANES) == (1u << RT_LANES_SLOT_STATS | 16u << RT_LANES_SLOTS_SHIFT |
+                                         1u << RT_LANES_TRI_SHIFT | 1u << RT_LANES_BOX_SHIFT),
+             "LANES %08x: want slot-cycle counters, 16 slots, one lane per unit", acc.rd(RT_REG_LANES));
     for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
         rt_check(s, acc.rd(RT_REG_STENCIL_BASE + 4 * k) == 0, "stencil counter %u before any launch", k);
     rt_check(s, acc.csr(true, RT_REG_EXEC_PACKETS, 1, nullptr), "a write to EXEC_PACKETS is not an error");

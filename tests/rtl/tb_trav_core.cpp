@@ -101,6 +101,8 @@ class Bench {
         m.stat_clear_i = 1;
         tick();
         m.stat_clear_i = 0;
+        m.stat_count_i = 1;
+        launch_cycles = 0;
 
         out.assign(rays.size(), Result{});
         size_t next = 0, done = 0;
@@ -143,6 +145,7 @@ class Bench {
             m.clk_i = 1;
             m.eval();
             cycles++;
+            launch_cycles++;
             if (cycles - last_progress > kHangCycles) {
                 rt_check(s, 0, "no result for %llu cycles: the core hangs",
                          (unsigned long long)kHangCycles);
@@ -151,12 +154,15 @@ class Bench {
         }
         m.ray_valid_i = 0;
         m.res_ready_i = 0;
+        m.stat_count_i = 0;
         // let the last handshake's counters settle
         tick();
         return true;
     }
 
     uint32_t stat(unsigned i) const { return model_->stat_ctr_o[i]; }
+    uint32_t stat_slots(unsigned i) const { return model_->stat_slots_o[i]; }
+    uint64_t launch_cycles = 0;   // cycles counted into the slot-cycles
     // stencil: passes (k), enabled slots (4 + k), occupied slots (8 + k) of kind k
     uint32_t stat_stencil(unsigned i) const { return model_->stat_stencil_o[i]; }
     uint32_t stat_rays() const { return model_->stat_rays_o; }
@@ -226,6 +232,8 @@ void make_rays(SceneCase &c, rt_rng *r, uint32_t n, int inside, const float *in_
 // One launch on both engines; compare everything.
 // Under the stencil: launch sums of the C model's steps per kind.
 uint64_t g_stencil_steps[RT_STEP_KINDS], g_stencil_passes;
+// Slot-cycles of the launches by class, [stencil][class].
+uint64_t g_slot_cycles[2][7];
 
 void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spill_base,
                     const std::vector<rt_ray> &rays, const char *what, bool corrupt,
@@ -287,6 +295,18 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
         }
         g_stencil_passes += passes;
     }
+    // slot-cycles: each slot in each launch cycle in exactly one class
+    uint64_t slot_sum = 0;
+    for (unsigned k = 0; k < 7; k++)
+        slot_sum += tb.stat_slots(k);
+    rt_check(s, slot_sum == kSlots * tb.launch_cycles,
+             "%s: slot-cycles sum to %llu, %u slots x %llu cycles = %llu", what,
+             (unsigned long long)slot_sum, kSlots, (unsigned long long)tb.launch_cycles,
+             (unsigned long long)(kSlots * tb.launch_cycles));
+    rt_check(s, stencil || tb.stat_slots(5) == 0, "%s: %u slot-cycles held by the stencil under mimd",
+             what, tb.stat_slots(5));
+    for (unsigned k = 0; k < 7; k++)
+        g_slot_cycles[stencil][k] += tb.stat_slots(k);
     if (!stencil)
         for (unsigned k = 0; k < 12; k++)
             rt_check(s, tb.stat_stencil(k) == 0, "%s: stencil counter %u is %u under mimd", what, k,
@@ -412,6 +432,21 @@ int main(int argc, char **argv)
         rt_check(&s, g_stencil_passes > 0 && en < g_stencil_passes * kSlots,
                  "stencil: %llu passes, every slot enabled in every pass", (unsigned long long)g_stencil_passes);
     }
+    for (int st = 0; st < 2; st++) {
+        uint64_t all = 0;
+        for (int k = 0; k < 7; k++)
+            all += g_slot_cycles[st][k];
+        std::printf("  slot-cycles %s: busy %.3f memory %.3f grant %.3f unit %.3f result %.3f held %.3f "
+                    "idle %.3f\n", st ? "stencil" : "mimd   ",
+                    (double)g_slot_cycles[st][0] / all, (double)g_slot_cycles[st][1] / all,
+                    (double)g_slot_cycles[st][2] / all, (double)g_slot_cycles[st][3] / all,
+                    (double)g_slot_cycles[st][4] / all, (double)g_slot_cycles[st][5] / all,
+                    (double)g_slot_cycles[st][6] / all);
+        rt_check(&s, g_slot_cycles[st][0] > 0 && g_slot_cycles[st][1] > 0 && g_slot_cycles[st][2] > 0 &&
+                         g_slot_cycles[st][3] > 0 && g_slot_cycles[st][4] > 0,
+                 "%s: a slot-cycle class never counted", st ? "stencil" : "mimd");
+    }
+    rt_check(&s, g_slot_cycles[1][5] > 0, "stencil: no slot-cycle held");
     rt_check(&s, g_totals[4] > 0 && g_totals[8] > 0 && g_totals[9] > 0,
              "restarts, spills or fills were never exercised");
     rt_check(&s, errors == 0, "%llu rays of correct images ended with an error status",

@@ -91,6 +91,17 @@ for k in setup node leaf pop; do
       [ "$(stat $tmp/xstencil stencil.$k.steps)" = "$(stat $tmp/gxstencil stencil.$k.steps)" ]' \
      "stencil $k steps: RTL $(stat $tmp/xstencil stencil.$k.steps), C model $(stat $tmp/gxstencil stencil.$k.steps)"
 done
+# slot-cycles (an accelerator built with ACCEL_SLOT_STATS=1): every slot in
+# every launch cycle in one class, held only under the stencil; none from
+# the default build or the golden engine
+if [ -n "$(stat $tmp/ref slots.cycles)" ]; then
+  ok '[ "$(stat $tmp/ref slots.cycles)" = "$((16 * $(stat $tmp/ref sim.launch_cycles)))" ] &&
+      [ "$(stat $tmp/xstencil slots.cycles)" = "$((16 * $(stat $tmp/xstencil sim.launch_cycles)))" ] &&
+      [ "$(stat $tmp/ref slots.held)" = 0 ] && [ "$(stat $tmp/xstencil slots.held)" -gt 0 ]' \
+     "slot-cycles: want 16 x the launch cycles, held only under the stencil"
+fi
+ok '[ -z "$(stat $tmp/golden slots.cycles)" ] && [ -n "$(stat $tmp/ref sim.launch_cycles)" ]' \
+   "slot-cycles from the untimed golden engine, or no sim.launch_cycles"
 ok '[ "$(stat $tmp/xstencil check.hits_compared)" = "$(stat $tmp/xstencil rays.total)" ] &&
     [ "$(stat $tmp/xstencil sim.cycles)" -gt "$ref_cycles" ]' \
    "RTL stencil: want every hit record checked and more cycles than mimd"
