@@ -355,12 +355,15 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         return fail("rtsim: --trace-window " + std::to_string(o.trace_begin) + ":" +
                     std::to_string(o.trace_end) + ": needs --trace FILE.fst");
     if (!o.scene.empty()) {
-        int fd = ::open(o.scene.c_str(), O_RDONLY | O_CLOEXEC);
+        // Non-blocking, so that a FIFO without a writer is refused, not waited on.
+        int fd = ::open(o.scene.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
         if (fd < 0) return fail("rtsim: --scene " + o.scene + ": cannot open: " + errno_text(errno));
         struct stat st;
-        bool dir = ::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode);
+        const bool known = ::fstat(fd, &st) == 0;
         ::close(fd);
-        if (dir) return fail("rtsim: --scene " + o.scene + ": is a directory");
+        if (known && S_ISDIR(st.st_mode)) return fail("rtsim: --scene " + o.scene + ": is a directory");
+        if (known && !S_ISREG(st.st_mode))
+            return fail("rtsim: --scene " + o.scene + ": not a regular file (a FIFO or a device)");
     }
 
     // Presets, then every parameter option in command-line order.

@@ -2,6 +2,7 @@
 // LoadedScene (see rt_scene_loader.h).
 #include "rt_scene_loader.h"
 
+#include "rt_scene_file.h"
 #include "rt_scene_geom.h"
 #include "rt_scene_json.h"
 #include "rt_scene_mesh.h"
@@ -579,32 +580,6 @@ struct Builder {
     }
 };
 
-// Whole file into `text`; "" or the problem.
-std::string read_file(const std::string &path, std::string &text)
-{
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
-    struct stat st;
-    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-        ::close(fd);
-        return "is a directory";
-    }
-    char buf[1 << 16];
-    for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const int e = errno;
-            ::close(fd);
-            return std::string("cannot read: ") + std::strerror(e);
-        }
-        if (n == 0) break;
-        text.append(buf, (size_t)n);
-    }
-    ::close(fd);
-    return "";
-}
-
 // "line L, column C" of byte offset `pos` (columns count characters: UTF-8
 // continuation bytes are skipped).
 std::string line_column(const std::string &text, size_t pos)
@@ -640,7 +615,8 @@ std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_t
 {
     out = LoadedScene{};
     std::string text;
-    if (std::string e = read_file(path, text); !e.empty()) return path + ": " + e;
+    if (std::string e = scene_file::read_regular_file(path, scene_file::kSceneMaxBytes, text); !e.empty())
+        return path + ": " + e;
     try {
         // A UTF-8 byte order mark is not JSON; skip it but keep offsets.
         const size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;

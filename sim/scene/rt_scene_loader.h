@@ -22,6 +22,8 @@
 //
 // Errors: ONE line, no trailing newline, starting with the path as given:
 //   scenes/cornell.json: cannot open: No such file or directory
+//   /dev/zero: not a regular file (a character device)
+//   big.json: larger than the limit of 67108864 bytes (70000000 bytes)
 //   scenes/cornell.json: line 12, column 5: JSON syntax error near "]"
 //   scenes/cornell.json: /shapes/3/materail: unknown key (did you mean material?)
 //   scenes/cornell.json: /camera/fov: required key missing
@@ -29,6 +31,7 @@
 //   scenes/cornell.json: /camera/eye/2: not a finite number
 //   scenes/cornell.json: /shapes/3/material: unknown material "whte" (did you mean white?)
 //   scenes/cornell.json: /shapes/5/file: cannot read mesh "bunny.ply": <assimp's message>
+//   scenes/cornell.json: /shapes/5/file: cannot read mesh "bunny.ply": PLY header: no end_header ...
 //   scenes/cornell.json: no triangles in the scene
 //   scenes/cornell.json: /shapes/5: more than 16777216 triangles (the limit)
 // docs/scenes.md lists them all. On an error `out` is reset to LoadedScene{}.

@@ -17,8 +17,14 @@ namespace scene_mesh {
 // triangles (aiProcess_Triangulate), points and lines skipped. Appends 9
 // floats per triangle (v0 xyz, v1 xyz, v2 xyz, as stored in the file) to
 // `tris` unless the file holds more than max_tris triangles.
+// Every file assimp opens for it (the mesh and the files it refers to) is
+// read whole by read_regular_file() (regular files only, together at most
+// kMeshMaxBytes) and parsed from memory; a PLY file is checked by
+// check_ply() first.
 // Returns "" on success, else the problem without the file name:
 //   "<assimp's message>", "no triangles in the file",
+//   "not a regular file (a FIFO)", "larger than the limit of N bytes (M bytes)",
+//   "PLY header: ...", "PLY body: ...", "\"<other file>\": <its problem>",
 //   "more than N triangles" (N = max_tris), "a vertex is not finite".
 // `count` gets the file's triangle count in every case where it is known.
 std::string read_mesh(const std::string &file, uint64_t max_tris, std::vector<float> &tris,

@@ -10,6 +10,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
+export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
 scene=scenes/cornell.json
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -96,10 +97,10 @@ ok 'grep -q "preset:small-cache" $tmp/cfg/config.json' "the preset is not named 
 expect() {   # expect CODE PATTERN ARGS...
   local code=$1 pat=$2; shift 2
   local out rc
-  out=$("$bin" "$@" 2>&1 >/dev/null)
+  out=$(timeout 60 "$bin" "$@" 2>&1 >/dev/null)
   rc=$?
   checks=$((checks + 1))
-  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat"; then
+  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
     fail "rtsim $*: exit $rc (want $code), message: $out"
   fi
 }
@@ -120,6 +121,22 @@ expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden
 printf '{ "camera": { "eye": [0, 0, 0] ' > "$tmp/bad.json"
 expect 1 "bad.json" --scene "$tmp/bad.json" --out "$tmp/bad"
+# input files that are not what they claim: refused at once with one line
+# (a FIFO or a device as the scene, a PLY whose header lies, a FIFO as a mesh)
+mkfifo "$tmp/scene.fifo" "$tmp/mesh.fifo"
+expect 2 "--scene /dev/zero: not a regular file" --scene /dev/zero --out "$tmp/bad"
+expect 2 "scene.fifo: not a regular file" --scene "$tmp/scene.fifo" --out "$tmp/bad"
+mesh_scene() {   # mesh_scene FILE: a scene of one mesh shape
+  printf '{"camera": {"eye": [0, 0, -5], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+  "materials": {"w": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+  "shapes": [{"type": "mesh", "material": "w", "file": "%s"}]}' "$1"
+}
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 500000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0123456789' > "$tmp/liar.ply"
+mesh_scene liar.ply > "$tmp/liar.json"
+expect 1 "liar.json: /shapes/0/file: cannot read mesh \"liar.ply\": PLY header: element vertex claims 500000000 entries" \
+  --scene "$tmp/liar.json" --out "$tmp/bad"
+mesh_scene mesh.fifo > "$tmp/fifo.json"
+expect 1 "cannot read mesh \"mesh.fifo\": not a regular file (a FIFO)" --scene "$tmp/fifo.json" --out "$tmp/bad"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \

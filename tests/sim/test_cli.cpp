@@ -677,6 +677,15 @@ static void test_cli_errors()
     EXPECT_ERR("rtsim: --scene /nonexistent/x.obj: cannot open: No such file or directory",
                "--scene", "/nonexistent/x.obj");
     EXPECT_ERR("rtsim: --scene " + g_tmp + ": is a directory", "--scene", g_tmp);
+    // A device or a FIFO is refused at once, not read (a FIFO without a
+    // writer would block an ordinary open).
+    EXPECT_ERR("rtsim: --scene /dev/zero: not a regular file (a FIFO or a device)", "--scene", "/dev/zero");
+    {
+        const std::string fifo = g_tmp + "/scene.fifo";
+        check(::mkfifo(fifo.c_str(), 0600) == 0, "mkfifo", __LINE__);
+        EXPECT_ERR("rtsim: --scene " + fifo + ": not a regular file (a FIFO or a device)", "--scene", fifo);
+        ::unlink(fifo.c_str());
+    }
 
     // --out that cannot be created.
     std::string file = temp_file("not a directory");
@@ -1166,6 +1175,8 @@ static void test_help()
 
 int main(int argc, char **argv)
 {
+    // A read that blocks (a FIFO taken for a scene) ends the suite as a failure.
+    ::alarm(120);
     g_presets = argc > 1 ? argv[1] : kDefaultPresetsPath;
     if (!exists(g_presets)) {
         std::fprintf(stderr, "test_cli: %s not found (run from the repository root or pass the presets path)\n",

@@ -829,6 +829,115 @@ static void test_meshes()
     expect_error(mesh_scene("quad.obj"), "/shapes/0/file: cannot read mesh \"quad.obj\": more than 2 triangles", __LINE__, 2);
 }
 
+// A binary little-endian PLY: 3 vertices (float x, y, z) and one face
+// (uchar count, int indices) with the given indices.
+static std::string binary_ply(const std::string &vertex_count, const std::vector<int> &face)
+{
+    std::string b = "ply\nformat binary_little_endian 1.0\ncomment test\nelement vertex " + vertex_count +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n";
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    b.append(reinterpret_cast<const char *>(v), sizeof v);
+    b += (char)face.size();
+    for (int i : face) b.append(reinterpret_cast<const char *>(&i), 4);
+    return b;
+}
+
+// Inputs that must be refused with one line, quickly, whatever the reader
+// would do with them: lying or truncated PLY files, FIFOs and devices, files
+// over the limits (docs/scenes.md, "Bad input").
+static void test_bad_input()
+{
+    const std::string pre = "/shapes/0/file: cannot read mesh ";
+    // The good file first, so that the bad ones differ from it only in the lie.
+    const std::string good = binary_ply("3", {0, 1, 2});
+    write_file(g_tmp + "/good.ply", good);
+    LoadedScene s;
+    CHECK_STR(load_text("good.json", mesh_scene("good.ply"), s), "");
+    CHECK_EQ(s.tri_count(), 1);
+
+    // Truncated: in the face list (the header's sizes still fit), and in the vertices.
+    write_file(g_tmp + "/cut.ply", good.substr(0, good.size() - 3));
+    EXPECT_ERROR(mesh_scene("cut.ply"), pre + "\"cut.ply\": PLY body: the file ends in element face, entry 0");
+    const size_t header = good.size() - 36 - 13;
+    write_file(g_tmp + "/cut2.ply", good.substr(0, header + 20));
+    EXPECT_ERROR(mesh_scene("cut2.ply"),
+                 pre + "\"cut2.ply\": PLY header: element vertex claims 3 entries, at least 36 bytes, but the file "
+                       "has 20 bytes after the header");
+    // 500M vertices claimed in a file of about 200 bytes.
+    const std::string liar = binary_ply("500000000", {0, 1, 2});
+    CHECK(liar.size() < 250);
+    write_file(g_tmp + "/liar.ply", liar);
+    EXPECT_ERROR(mesh_scene("liar.ply"),
+                 pre + "\"liar.ply\": PLY header: element vertex claims 500000000 entries, at least 6000000000 bytes, "
+                       "but the file has 49 bytes after the header");
+    // A count past any integer type.
+    write_file(g_tmp + "/huge.ply", binary_ply("99999999999999999999", {0, 1, 2}));
+    EXPECT_ERROR(mesh_scene("huge.ply"),
+                 pre + "\"huge.ply\": PLY header: line 4: element count \"99999999999999999999\" is not a count");
+    // A face index past the vertices, and a negative one.
+    write_file(g_tmp + "/index.ply", binary_ply("3", {0, 1, 3}));
+    EXPECT_ERROR(mesh_scene("index.ply"),
+                 pre + "\"index.ply\": PLY body: element face, entry 0: vertex index 3 out of range (3 vertices)");
+    write_file(g_tmp + "/neg.ply", binary_ply("3", {0, -1, 2}));
+    EXPECT_ERROR(mesh_scene("neg.ply"),
+                 pre + "\"neg.ply\": PLY body: element face, entry 0: vertex index -1 out of range (3 vertices)");
+    // No end_header: in a short file, and in a header longer than the bound.
+    const std::string open_header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
+    write_file(g_tmp + "/noend.ply", open_header);
+    EXPECT_ERROR(mesh_scene("noend.ply"), pre + "\"noend.ply\": PLY header: no end_header in the file's " +
+                                             std::to_string(open_header.size()) + " bytes");
+    std::string comments = open_header;
+    while (comments.size() < 70000) comments += "comment a header that never ends\n";
+    write_file(g_tmp + "/long.ply", comments + "end_header\n");
+    EXPECT_ERROR(mesh_scene("long.ply"), pre + "\"long.ply\": PLY header: no end_header in the first 65536 bytes");
+    // ASCII: a truncated body, a word for a number, an unknown type, and
+    // a header without a format line.
+    const std::string ascii_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    write_file(g_tmp + "/acut.ply", ascii_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n");
+    EXPECT_ERROR(mesh_scene("acut.ply"), pre + "\"acut.ply\": PLY body: the file ends in element face, entry 0");
+    write_file(g_tmp + "/aword.ply", ascii_head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_ERROR(mesh_scene("aword.ply"), pre + "\"aword.ply\": PLY body: element vertex, entry 1: \"zero\" is not a number");
+    write_file(g_tmp + "/atype.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty real x\nend_header\n");
+    EXPECT_ERROR(mesh_scene("atype.ply"), pre + "\"atype.ply\": PLY header: line 4: unknown type \"real\"");
+    write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
+    EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
+    // The same ASCII file, whole, loads.
+    write_file(g_tmp + "/aok.ply", ascii_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+    CHECK_STR(load_text("aok.json", mesh_scene("aok.ply"), s), "");
+    CHECK_EQ(s.tri_count(), 1);
+
+    // FIFOs and devices, as a mesh, as a file a mesh refers to, and as the scene.
+    const std::string fifo = g_tmp + "/pipe.ply";
+    CHECK(::mkfifo(fifo.c_str(), 0600) == 0);
+    EXPECT_ERROR(mesh_scene("pipe.ply"), pre + "\"pipe.ply\": not a regular file (a FIFO)");
+    EXPECT_ERROR(mesh_scene("/dev/zero"), pre + "\"/dev/zero\": not a regular file (a character device)");
+    const std::string mtl = g_tmp + "/pipe.mtl";
+    CHECK(::mkfifo(mtl.c_str(), 0600) == 0);
+    write_file(g_tmp + "/withmtl.obj", "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_ERROR(mesh_scene("withmtl.obj"), pre + "\"withmtl.obj\": \"" + mtl + "\": not a regular file (a FIFO)");
+    LoadedScene e = junk_scene();
+    CHECK_STR(load_scene(fifo, e), fifo + ": not a regular file (a FIFO)");
+    CHECK(scene_is_empty(e));
+    e = junk_scene();
+    CHECK_STR(load_scene("/dev/zero", e), "/dev/zero: not a regular file (a character device)");
+    CHECK(scene_is_empty(e));
+
+    // Files over the limits (sparse, so nothing is written).
+    const std::string big = g_tmp + "/big.json";
+    write_file(big, "");
+    CHECK(::truncate(big.c_str(), (off_t)(64ull << 20) + 1) == 0);
+    e = junk_scene();
+    CHECK_STR(load_scene(big, e), big + ": larger than the limit of 67108864 bytes (67108865 bytes)");
+    CHECK(scene_is_empty(e));
+    write_file(g_tmp + "/big.obj", "");
+    CHECK(::truncate((g_tmp + "/big.obj").c_str(), (off_t)(1ull << 30) + 1) == 0);
+    EXPECT_ERROR(mesh_scene("big.obj"), pre + "\"big.obj\": larger than the limit of 1073741824 bytes (1073741825 bytes)");
+    ::unlink(big.c_str());
+    ::unlink((g_tmp + "/big.obj").c_str());
+}
+
 static void test_degenerate()
 {
     // Repeated vertices, exactly collinear points with exact differences,
@@ -1107,6 +1216,8 @@ static int remove_entry(const char *path, const struct stat *, int, struct FTW *
 
 int main(int argc, char **argv)
 {
+    // A read that blocks or a reader that loops ends the suite as a failure.
+    ::alarm(120);
     std::string root = argc > 1 ? std::string(argv[1]) + "/" : "";
     char tmpl[] = "/tmp/test_scene.XXXXXX";
     if (!::mkdtemp(tmpl)) {
@@ -1120,6 +1231,7 @@ int main(int argc, char **argv)
     test_file_errors();
     test_schema_errors();
     test_meshes();
+    test_bad_input();
     test_degenerate();
     test_boxes();
     test_spheres();

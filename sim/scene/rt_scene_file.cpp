@@ -1,0 +1,73 @@
+// rt_scene_file.cpp - bounded reads of regular files (see rt_scene_file.h).
+#include "rt_scene_file.h"
+
+#include <cerrno>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace rtsim {
+namespace scene_file {
+
+namespace {
+
+const char *kind_of(mode_t mode)
+{
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a file";
+}
+
+}  // namespace
+
+std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::string &bytes)
+{
+    bytes.clear();
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
+    struct stat st;
+    std::string problem;
+    if (::fstat(fd, &st) != 0)
+        problem = std::string("cannot read: ") + std::strerror(errno);
+    else if (S_ISDIR(st.st_mode))
+        problem = "is a directory";
+    else if (!S_ISREG(st.st_mode))
+        problem = std::string("not a regular file (") + kind_of(st.st_mode) + ")";
+    else if ((uint64_t)st.st_size > max_bytes)
+        problem = "larger than the limit of " + std::to_string(max_bytes) + " bytes (" +
+                  std::to_string((uint64_t)st.st_size) + " bytes)";
+    if (!problem.empty()) {
+        ::close(fd);
+        return problem;
+    }
+    bytes.reserve((size_t)st.st_size);
+    // Reads to the end, not to st_size: the file may have grown since, and
+    // the limit still holds.
+    char buf[1 << 16];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int e = errno;
+            ::close(fd);
+            bytes.clear();
+            return std::string("cannot read: ") + std::strerror(e);
+        }
+        if (n == 0) break;
+        if (bytes.size() + (uint64_t)n > max_bytes) {
+            ::close(fd);
+            bytes.clear();
+            return "larger than the limit of " + std::to_string(max_bytes) + " bytes";
+        }
+        bytes.append(buf, (size_t)n);
+    }
+    ::close(fd);
+    return "";
+}
+
+}  // namespace scene_file
+}  // namespace rtsim

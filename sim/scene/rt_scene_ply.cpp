@@ -1,0 +1,277 @@
+// rt_scene_ply.cpp - structural check of PLY files (see rt_scene_ply.h).
+#include "rt_scene_ply.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace rtsim {
+namespace scene_ply {
+
+namespace {
+
+enum class Format { Ascii, LittleEndian, BigEndian };
+
+struct Type {
+    const char *name;
+    int size;
+    bool is_signed;
+    bool is_float;
+};
+
+const Type kTypes[] = {
+    {"char", 1, true, false},    {"int8", 1, true, false},     {"uchar", 1, false, false},
+    {"uint8", 1, false, false},  {"short", 2, true, false},    {"int16", 2, true, false},
+    {"ushort", 2, false, false}, {"uint16", 2, false, false},  {"int", 4, true, false},
+    {"int32", 4, true, false},   {"uint", 4, false, false},    {"uint32", 4, false, false},
+    {"float", 4, true, true},    {"float32", 4, true, true},   {"double", 8, true, true},
+    {"float64", 8, true, true},
+};
+
+const Type *type_named(const std::string &name)
+{
+    for (const Type &t : kTypes)
+        if (name == t.name) return &t;
+    return nullptr;
+}
+
+struct Property {
+    std::string name;
+    const Type *count = nullptr;  // a list's length type; nullptr for a scalar
+    const Type *item = nullptr;   // the value's (or the list items') type
+    bool vertex_indices = false;  // a face's vertex index list
+};
+
+struct Element {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<Property> props;
+};
+
+std::vector<std::string> split(const std::string &line)
+{
+    std::vector<std::string> t;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) i++;
+        size_t j = i;
+        while (j < line.size() && line[j] != ' ' && line[j] != '\t') j++;
+        if (j > i) t.push_back(line.substr(i, j - i));
+        i = j;
+    }
+    return t;
+}
+
+// A decimal count without sign, below 2^63; false otherwise.
+bool parse_count(const std::string &s, uint64_t &v)
+{
+    if (s.empty() || s.size() > 18) return false;
+    v = 0;
+    for (char c : s) {
+        if (c < '0' || c > '9') return false;
+        v = v * 10 + (uint64_t)(c - '0');
+    }
+    return true;
+}
+
+uint64_t sat_mul(uint64_t a, uint64_t b) { return b && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
+uint64_t sat_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
+
+std::string number_text(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+std::string where(const Element &e, uint64_t entry)
+{
+    return "element " + e.name + ", entry " + std::to_string(entry);
+}
+
+// The body's entries, one value at a time, in binary or ASCII.
+class Body {
+public:
+    Body(const std::string &b, size_t at, Format f) : b_(b), p_(at), f_(f) {}
+
+    // Reads one value of type t into v (integers exactly, floats as double);
+    // false at the end of the file. `bad` gets a problem with the value.
+    bool next(const Type &t, double &v, std::string &bad)
+    {
+        if (f_ != Format::Ascii) {
+            if (b_.size() - p_ < (size_t)t.size) return false;
+            uint64_t u = 0;
+            for (int k = 0; k < t.size; k++) {
+                const int at = f_ == Format::LittleEndian ? k : t.size - 1 - k;
+                u |= (uint64_t)(unsigned char)b_[p_ + (size_t)at] << (8 * k);
+            }
+            p_ += (size_t)t.size;
+            v = to_double(t, u);
+            return true;
+        }
+        while (p_ < b_.size() && is_space(b_[p_])) p_++;
+        if (p_ == b_.size()) return false;
+        size_t q = p_;
+        while (q < b_.size() && !is_space(b_[q])) q++;
+        // No number is longer than 64 characters; a longer token is not one.
+        const size_t len = q - p_;
+        const std::string tok = b_.substr(p_, std::min<size_t>(len, 64));
+        p_ = q;
+        char *end = nullptr;
+        v = std::strtod(tok.c_str(), &end);
+        if (*end != '\0' || len > 64) bad = "\"" + tok + "\" is not a number";
+        return true;
+    }
+
+private:
+    static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+    static double to_double(const Type &t, uint64_t u)
+    {
+        if (t.is_float) {
+            if (t.size == 4) {
+                uint32_t w = (uint32_t)u;
+                float f;
+                std::memcpy(&f, &w, 4);
+                return f;
+            }
+            double d;
+            std::memcpy(&d, &u, 8);
+            return d;
+        }
+        if (t.is_signed && (u >> (8 * t.size - 1)) & 1) return (double)(int64_t)(u | (~0ull << (8 * t.size)));
+        return (double)u;
+    }
+
+    const std::string &b_;
+    size_t p_;
+    Format f_;
+};
+
+}  // namespace
+
+bool looks_like_ply(const std::string &bytes)
+{
+    return bytes.compare(0, 4, "ply\n") == 0 || bytes.compare(0, 5, "ply\r\n") == 0;
+}
+
+std::string check_ply(const std::string &b)
+{
+    const std::string H = "PLY header: ";
+    if (!looks_like_ply(b)) return H + "the file does not begin with the line \"ply\"";
+
+    // ---- the header, line by line, within kPlyMaxHeaderBytes ----
+    bool have_format = false;
+    Format format = Format::Ascii;
+    std::vector<Element> els;
+    size_t pos = 0, body = std::string::npos;
+    for (unsigned line_no = 1; body == std::string::npos; line_no++) {
+        const size_t nl = b.find('\n', pos);
+        const size_t end = nl == std::string::npos ? b.size() : nl;
+        if (pos >= b.size() || end >= kPlyMaxHeaderBytes)
+            return b.size() > kPlyMaxHeaderBytes
+                       ? H + "no end_header in the first " + std::to_string(kPlyMaxHeaderBytes) + " bytes"
+                       : H + "no end_header in the file's " + std::to_string(b.size()) + " bytes";
+        std::string line = b.substr(pos, end - pos);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        pos = end + 1;
+        if (line_no == 1) continue;  // "ply"
+        const std::vector<std::string> t = split(line);
+        const std::string at = H + "line " + std::to_string(line_no) + ": ";
+        if (t.empty()) return at + "empty line";
+        const std::string &key = t[0];
+        if (key == "comment" || key == "obj_info") continue;
+        if (key == "format") {
+            if (have_format) return at + "a second format line";
+            if (t.size() != 3) return at + "expected \"format TYPE 1.0\"";
+            if (t[1] == "ascii") format = Format::Ascii;
+            else if (t[1] == "binary_little_endian") format = Format::LittleEndian;
+            else if (t[1] == "binary_big_endian") format = Format::BigEndian;
+            else return at + "unknown format \"" + t[1] + "\"";
+            if (t[2] != "1.0") return at + "unsupported version \"" + t[2] + "\"";
+            have_format = true;
+        } else if (key == "element") {
+            Element e;
+            if (t.size() != 3) return at + "expected \"element NAME COUNT\"";
+            e.name = t[1];
+            if (!parse_count(t[2], e.count)) return at + "element count \"" + t[2] + "\" is not a count";
+            els.push_back(e);
+        } else if (key == "property") {
+            if (els.empty()) return at + "property before any element";
+            Property p;
+            if (t.size() >= 2 && t[1] == "list") {
+                if (t.size() != 5) return at + "expected \"property list COUNT_TYPE ITEM_TYPE NAME\"";
+                p.count = type_named(t[2]);
+                p.item = type_named(t[3]);
+                p.name = t[4];
+                if (!p.count || p.count->is_float) return at + "list length type \"" + t[2] + "\" is not an integer type";
+                if (!p.item) return at + "unknown type \"" + t[3] + "\"";
+                p.vertex_indices = els.back().name == "face" &&
+                                   (p.name == "vertex_indices" || p.name == "vertex_index");
+                if (p.vertex_indices && p.item->is_float) return at + "vertex indices of type " + t[3];
+            } else {
+                if (t.size() != 3) return at + "expected \"property TYPE NAME\"";
+                p.item = type_named(t[1]);
+                p.name = t[2];
+                if (!p.item) return at + "unknown type \"" + t[1] + "\"";
+            }
+            els.back().props.push_back(p);
+        } else if (key == "end_header") {
+            if (!have_format) return H + "no format line";
+            body = std::min(pos, b.size());
+        } else {
+            return at + "unknown keyword \"" + key + "\"";
+        }
+    }
+
+    // ---- the least the declared entries take, against the file's size ----
+    const uint64_t body_bytes = b.size() - body;
+    uint64_t need = 0, vertices = 0;
+    for (const Element &e : els) {
+        if (e.count && e.props.empty())
+            return H + "element " + e.name + " has " + std::to_string(e.count) + " entries but no properties";
+        uint64_t least = 0;  // bytes per entry
+        for (const Property &p : e.props)
+            least += format == Format::Ascii ? 2 : (uint64_t)(p.count ? p.count->size : p.item->size);
+        need = sat_add(need, sat_mul(e.count, least));
+        // In ASCII the last value needs no separator after it.
+        if (need > body_bytes + (format == Format::Ascii ? 1 : 0))
+            return H + "element " + e.name + " claims " + std::to_string(e.count) + " entries, at least " +
+                   (need == UINT64_MAX ? std::string("2^64") : std::to_string(need)) +
+                   " bytes, but the file has " + std::to_string(body_bytes) + " bytes after the header";
+        if (e.name == "vertex") vertices = e.count;
+    }
+
+    // ---- every entry, value by value ----
+    Body in(b, body, format);
+    for (const Element &e : els) {
+        for (uint64_t i = 0; i < e.count; i++) {
+            for (const Property &p : e.props) {
+                double v = 0;
+                std::string bad;
+                uint64_t n = 1;
+                if (p.count) {
+                    if (!in.next(*p.count, v, bad)) return "PLY body: the file ends in " + where(e, i);
+                    if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
+                    if (!(v >= 0 && v < 0x1p63 && v == (double)(uint64_t)v))
+                        return "PLY body: " + where(e, i) + ": list length " + number_text(v) +
+                               " is not a count";
+                    n = (uint64_t)v;
+                }
+                for (uint64_t k = 0; k < n; k++) {
+                    if (!in.next(*p.item, v, bad)) return "PLY body: the file ends in " + where(e, i);
+                    if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
+                    if (p.vertex_indices && !(v >= 0 && v < (double)vertices && v == (double)(uint64_t)v))
+                        return "PLY body: " + where(e, i) + ": vertex index " + number_text(v) +
+                               " out of range (" + std::to_string(vertices) + " vertices)";
+                }
+            }
+        }
+    }
+    return "";
+}
+
+}  // namespace scene_ply
+}  // namespace rtsim
