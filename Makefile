@@ -132,7 +132,7 @@ VL_RUNTIME := $(BUILD)/obj/verilated.o $(BUILD)/obj/verilated_threads.o $(BUILD)
 OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO 2>/dev/null)
 OIIO_LIBS   := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
 SIM_CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror $(VL_DEFS) \
-                -Isim/platform -Isim/mem -Isim/cli -Isim/scene -Isim/image \
+                -Isim/platform -Isim/mem -Isim/cli -Isim/scene -Isim/image -Isim/io \
                 -Ifirmware/hal -Ifirmware/bvh -Ifirmware/render -Itests/sim -Itests/common \
                 -Irtl_model/cmodel -I$(ACCEL_DIR) -isystem $(VL_INC) -isystem $(VL_INC)/vltstd \
                 $(OIIO_CFLAGS)
@@ -160,16 +160,21 @@ $(BUILD)/test_platform: $(BUILD)/simobj/tests/sim/test_platform.o $(PLATFORM_OBJ
 
 # The rtsim command.
 RTSIM_OBJ := $(BUILD)/simobj/sim/rtsim_main.o $(PLATFORM_OBJ) \
-             $(patsubst %.cpp,$(BUILD)/simobj/%.o,$(wildcard sim/cli/*.cpp sim/scene/*.cpp sim/image/*.cpp))
+             $(patsubst %.cpp,$(BUILD)/simobj/%.o,$(wildcard sim/cli/*.cpp sim/scene/*.cpp sim/image/*.cpp sim/io/*.cpp))
 $(BUILD)/rtsim: $(RTSIM_OBJ) $(BUILD)/libfw.a $(CMODEL_LIB) $(VL_RUNTIME)
 	$(CXX) $(filter %.o,$^) $(BUILD)/libfw.a $(CMODEL_LIB) $(SIM_LIBS) -lcjson -lassimp \
 	  $(OIIO_LIBS) -o $@
 
+# Checked writes of every output file (images, statistics, config.json).
+IO_SRC := sim/io/rt_atomic_file.cpp
+IO_DEPS := $(IO_SRC) sim/io/rt_atomic_file.h
+
 # The rtsim command line, parameters, presets and statistics (no SystemC).
 CLI_SRC := $(wildcard sim/cli/*.cpp)
-$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h)
+$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli $(CLI_SRC) tests/sim/test_cli.cpp -lcjson -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
+	  -lcjson -o $@
 
 # The scene loader (cJSON, assimp).
 $(BUILD)/test_scene: tests/sim/test_scene.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h)
@@ -188,16 +193,18 @@ $(BUILD)/test_spd: tests/sim/test_spd.cpp tests/sim/sim_check.h $(wildcard sim/s
 	  tests/sim/test_spd.cpp -lcjson -lassimp -o $@
 
 # Image output through OpenImageIO.
-$(BUILD)/test_image: tests/sim/test_image.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h
+$(BUILD)/test_image: tests/sim/test_image.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h \
+                     $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Itests/sim $(OIIO_CFLAGS) tests/sim/test_image.cpp \
-	  sim/image/rt_image.cpp $(OIIO_LIBS) -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Isim/io -Itests/sim $(OIIO_CFLAGS) tests/sim/test_image.cpp \
+	  sim/image/rt_image.cpp $(IO_SRC) $(OIIO_LIBS) -o $@
 
 # Physically based tests of the path tracer, through rtsim (OpenImageIO reads the images).
-$(BUILD)/test_render: tests/sim/test_render.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h
+$(BUILD)/test_render: tests/sim/test_render.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h \
+                      $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Itests/sim $(OIIO_CFLAGS) $< \
-	  sim/image/rt_image.cpp $(OIIO_LIBS) -pthread -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Isim/io -Itests/sim $(OIIO_CFLAGS) $< \
+	  sim/image/rt_image.cpp $(IO_SRC) $(OIIO_LIBS) -pthread -o $@
 
 # Platform pieces without SystemC: the cache and DRAM timing model.
 $(BUILD)/test_mem_model: tests/sim/test_mem_model.cpp tests/sim/sim_check.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h

@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 
+#include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_image.h"
 #include "rt_params.h"
@@ -24,13 +25,23 @@
 
 namespace {
 
-// Ctrl-C: the first one lets the firmware finish its pass (the images and
-// stats are written, exit 130); a second one kills the process.
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_sigint(int)
+// Ctrl-C (SIGINT) or SIGTERM: the first one lets the firmware finish its
+// pass (the images and stats of the passes done are written, exit 128 + the
+// signal: 130 or 143); a second one ends the process at once, and removes
+// the temporary file of an output being written.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_second_signal(int sig)
 {
-    g_interrupted = 1;
-    std::signal(SIGINT, SIG_DFL);
+    if (const char *tmp = rtsim::atomic_file_in_progress())
+        ::unlink(tmp);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+extern "C" void on_stop_signal(int sig)
+{
+    g_stop_signal = sig;
+    std::signal(SIGINT, on_second_signal);
+    std::signal(SIGTERM, on_second_signal);
 }
 
 const uint32_t kSceneAddr = 0x100;
@@ -356,19 +367,22 @@ int sc_main(int argc, char **argv)
         return rtsim::write_images(opt.out_dir, "image", w, h, fb, io);
     };
     const uint32_t ckpt = (uint32_t)params.get_int("render.checkpoint_every");
+    // A checkpoint that cannot be written (a full disk) stops the render
+    // after its pass: the previous images stay, and rtsim exits 1.
     std::string ckpt_err;
+    uint32_t ckpt_pass = 0;
     p.cpu.on_pass = [&](uint32_t passes) {
         if (ckpt && passes % ckpt == 0 && passes < sc.spp && ckpt_err.empty()) {
             ckpt_err = write_image(passes, mean_image(passes));
-            if (!ckpt_err.empty())
-                std::fprintf(stderr, "rtsim: checkpoint: %s\n", ckpt_err.c_str());
+            ckpt_pass = passes;
         }
         if (!opt.quiet && isatty(2))
             std::fprintf(stderr, "\rrtsim: pass %u of %u%s", passes, sc.spp,
                          passes == sc.spp ? "\n" : "");
-        return g_interrupted ? 1 : 0;
+        return g_stop_signal || !ckpt_err.empty() ? 1 : 0;
     };
-    std::signal(SIGINT, on_sigint);
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
 
     if (!opt.quiet)
         std::printf("rtsim: %s, %u triangles, %dx%d, %u spp, engine %s, traversal %s, BVH%u\n",
@@ -414,20 +428,23 @@ int sc_main(int argc, char **argv)
         exit_code = 3;
     }
 
-    std::signal(SIGINT, SIG_DFL);
-    const bool interrupted = g_interrupted && exit_code == 0 && rs.passes < sc.spp;
+    // From here on a signal ends the process (without a temporary file left).
+    std::signal(SIGINT, on_second_signal);
+    std::signal(SIGTERM, on_second_signal);
+    const bool interrupted = g_stop_signal && exit_code == 0 && ckpt_err.empty() && rs.passes < sc.spp;
     if (interrupted) {
-        std::fprintf(stderr, "rtsim: interrupted: %u of %u passes done; writing the image and stats\n",
-                     rs.passes, sc.spp);
-        exit_code = 130;
+        std::fprintf(stderr, "rtsim: interrupted by %s: %u of %u passes done; writing the image and stats\n",
+                     g_stop_signal == SIGTERM ? "SIGTERM" : "SIGINT", rs.passes, sc.spp);
+        exit_code = 128 + g_stop_signal;
     }
     std::vector<float> fb = mean_image(rs.passes);
-    if (exit_code == 0 || (interrupted && rs.passes > 0)) {
-        std::string ierr = write_image(rs.passes, fb);
-        if (!ierr.empty()) {
-            std::fprintf(stderr, "rtsim: %s\n", ierr.c_str());
-            exit_code = 1;
-        }
+    // The output writes that failed, reported together as one line at the end.
+    std::string write_err;
+    if (!ckpt_err.empty()) {
+        write_err = "checkpoint after pass " + std::to_string(ckpt_pass) + ": " + ckpt_err +
+                    " (the render stopped; the images are the previous ones)";
+    } else if (exit_code == 0 || (interrupted && rs.passes > 0)) {
+        write_err = write_image(rs.passes, fb);
     }
 
     // A digest of the image's float bits: runs that must render the same
@@ -518,8 +535,12 @@ int sc_main(int argc, char **argv)
     if (werr.empty())
         werr = rtsim::write_config_json(opt, params);
     if (!werr.empty()) {
-        std::fprintf(stderr, "rtsim: %s\n", werr.c_str());
-        return exit_code ? exit_code : 1;
+        const std::string why = werr.compare(0, 7, "rtsim: ") == 0 ? werr.substr(7) : werr;
+        write_err += (write_err.empty() ? "" : "; ") + why;
+    }
+    if (!write_err.empty()) {
+        std::fprintf(stderr, "rtsim: %s\n", write_err.c_str());
+        return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
         std::printf("rtsim: %llu cycles, %.0f rays in %.2f s (%.0f cycles/s, %.0f rays/s); wrote %s/\n",

@@ -469,7 +469,7 @@ std::string config_json(const CliOptions &opt, const Params &params)
 
 std::string write_config_json(const CliOptions &opt, const Params &params)
 {
-    return write_file_atomic(opt.out_dir + "/config.json", config_json(opt, params));
+    return write_text(opt.out_dir + "/config.json", config_json(opt, params));
 }
 
 } // namespace rtsim

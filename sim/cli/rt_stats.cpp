@@ -1,5 +1,7 @@
-// rt_stats.cpp - statistics registry and atomic file writes (see rt_stats.h).
+// rt_stats.cpp - statistics registry (see rt_stats.h).
 #include "rt_stats.h"
+
+#include "rt_atomic_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -198,56 +200,20 @@ std::string Stats::to_json() const
     return o + "\n";
 }
 
+std::string write_text(const std::string &path, const std::string &text)
+{
+    const std::string e = write_file_atomic(path, text.data(), text.size());
+    return e.empty() ? e : "rtsim: " + e;
+}
+
 std::string Stats::write_txt(const std::string &path) const
 {
-    return write_file_atomic(path, to_txt());
+    return write_text(path, to_txt());
 }
 
 std::string Stats::write_json(const std::string &path) const
 {
-    return write_file_atomic(path, to_json());
-}
-
-std::string write_file_atomic(const std::string &path, const std::string &content)
-{
-    const std::string head = "rtsim: cannot write " + path + ": ";
-    if (path.empty()) return "rtsim: cannot write an empty path";
-    std::string tmpl = path + ".tmp.XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    int fd = ::mkstemp(buf.data());
-    if (fd < 0) return head + std::strerror(errno);
-    const std::string tmp(buf.data());
-    auto fail = [&](int e) {
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        return head + std::strerror(e);
-    };
-    size_t off = 0;
-    while (off < content.size()) {
-        ssize_t n = ::write(fd, content.data() + off, content.size() - off);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            return fail(errno);
-        }
-        off += (size_t)n;
-    }
-    // mkstemp creates the file 0600; give it what open(O_CREAT, 0666) would.
-    mode_t mask = ::umask(022);
-    ::umask(mask);
-    if (::fchmod(fd, 0666 & ~mask) != 0) return fail(errno);
-    if (::fsync(fd) != 0) return fail(errno);
-    if (::close(fd) != 0) {
-        int e = errno;
-        ::unlink(tmp.c_str());
-        return head + std::strerror(e);
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        int e = errno;
-        ::unlink(tmp.c_str());
-        return head + std::strerror(e);
-    }
-    return "";
+    return write_text(path, to_json());
 }
 
 } // namespace rtsim

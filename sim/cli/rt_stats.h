@@ -27,9 +27,9 @@
 // indent; integers exact, doubles with the fewest digits that read back
 // equal (up to 17), non-finite doubles as null.
 //
-// Files are written atomically: into PATH.tmp.XXXXXX in the same
-// directory, flushed to disk, then renamed over PATH, so an interrupted
-// run leaves either the old file or the whole new one, never half of one.
+// Files are written by write_file_atomic (sim/io/rt_atomic_file.h): into
+// PATH.tmp.XXXXXX in the same directory, checked end to end, then renamed
+// over PATH, so a failed or interrupted write leaves the old file whole.
 #ifndef RT_STATS_H
 #define RT_STATS_H
 
@@ -90,7 +90,8 @@ public:
 
     std::string to_txt() const;
     std::string to_json() const;
-    // Atomic writes (write_file_atomic); "" or the error line.
+    // Atomic writes (write_file_atomic, rt_atomic_file.h); "" or the error
+    // line "rtsim: cannot write PATH: REASON".
     std::string write_txt(const std::string &path) const;
     std::string write_json(const std::string &path) const;
 
@@ -102,10 +103,9 @@ private:
     std::unordered_set<std::string> groups_; // every proper prefix ("sim")
 };
 
-// Writes `content` to `path` atomically (temporary file in the same
-// directory, fsync, rename; mode 0666 minus the umask). Returns "" or
-// "rtsim: cannot write PATH: REASON"; on error no temporary file is left.
-std::string write_file_atomic(const std::string &path, const std::string &content);
+// Writes `text` to `path` with write_file_atomic (sim/io/rt_atomic_file.h).
+// Returns "" or "rtsim: cannot write PATH: REASON".
+std::string write_text(const std::string &path, const std::string &text);
 
 } // namespace rtsim
 

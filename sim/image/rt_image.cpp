@@ -1,18 +1,19 @@
 // rt_image.cpp - EXR / PNG output of rtsim framebuffers through OpenImageIO.
 // See rt_image.h for the conventions (sRGB curve, exposure, NaN handling,
-// temporary-file-then-rename writing).
+// checked temporary-file-then-rename writing).
 #include "rt_image.h"
 
+#include "rt_atomic_file.h"
+
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
 
-#include <fcntl.h>
 #include <unistd.h>
 
 namespace rtsim {
@@ -53,59 +54,31 @@ double srgb_encode(double v)
     return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
 
-// Creates a fresh temporary file next to final_path (O_EXCL, so concurrent
-// writers never share one). Returns "" and sets tmp, or an error.
-std::string make_temp(const std::string &dir, const std::string &file_name, std::string &tmp)
-{
-    static std::atomic<unsigned> counter{0};
-    for (int attempt = 0; attempt < 100; ++attempt) {
-        unsigned n = counter.fetch_add(1);
-        tmp = join_path(dir, "." + file_name + "." + std::to_string((long)getpid()) + "." +
-                                 std::to_string(n) + ".tmp");
-        int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd >= 0) {
-            ::close(fd);
-            return "";
-        }
-        if (errno != EEXIST)
-            return "cannot create temporary file " + tmp + ": " + std::strerror(errno);
-    }
-    return "cannot create temporary file " + tmp + ": too many name collisions";
-}
-
-// Best-effort fsync of a file or directory.
-void sync_path(const std::string &path, bool directory)
-{
-    int fd = ::open(path.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
-    if (fd >= 0) {
-        (void)::fsync(fd);
-        ::close(fd);
-    }
-}
-
-// Writes one image (any OIIO format, chosen by final_path's extension) via a
-// temporary file and rename(). Returns "" or a one-line error.
+// Encodes one image (any OIIO format with I/O proxy support, chosen by the
+// file name's extension) into memory, then writes the bytes with
+// write_file_atomic, which checks every step before the rename. Returns ""
+// or a one-line error.
 std::string write_one(const std::string &dir, const std::string &file_name,
                       const OIIO::ImageSpec &spec, OIIO::TypeDesc data_type, const void *data)
 {
     const std::string final_path = join_path(dir, file_name);
     const std::string prefix = "rt_image: cannot write " + final_path + ": ";
 
-    // The plugin is chosen from the final name; the temporary name's
-    // extension (.tmp) is irrelevant to the writer once it is created.
     std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(final_path);
     if (!out) {
         std::string msg = OIIO::geterror();
         return one_line(prefix + (msg.empty() ? "no OpenImageIO writer for this format" : msg));
     }
-
-    std::string tmp;
-    std::string err = make_temp(dir, file_name, tmp);
-    if (!err.empty())
-        return one_line(prefix + err);
-
-    bool ok = out->open(tmp, spec) && out->write_image(data_type, data);
-    // close() even after a failed write, so the file handle is released.
+    if (!out->supports("ioproxy"))
+        return one_line(prefix + "the OpenImageIO writer cannot write to memory");
+    // The writer's own file I/O reports some failures (a full disk under
+    // libpng, a sync) as success; in memory there is nothing to fail but
+    // the encoding, and the file write below is checked byte for byte.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    bool ok = out->set_ioproxy(&proxy) && out->open(final_path, spec) &&
+              out->write_image(data_type, data);
+    // close() even after a failed write, so the writer's state is released.
     bool closed = out->close();
     if (!ok || !closed) {
         std::string msg = out->geterror();
@@ -113,18 +86,12 @@ std::string write_one(const std::string &dir, const std::string &file_name,
             msg = OIIO::geterror();
         if (msg.empty())
             msg = "OpenImageIO reported a failure without a message";
-        ::unlink(tmp.c_str());
         return one_line(prefix + msg);
     }
-
-    sync_path(tmp, false);
-    if (::rename(tmp.c_str(), final_path.c_str()) != 0) {
-        int e = errno;
-        ::unlink(tmp.c_str());
-        return one_line(prefix + "rename from " + tmp + " failed: " + std::strerror(e));
-    }
-    sync_path(dir.empty() ? std::string(".") : dir, true);
-    return "";
+    if (bytes.empty())
+        return one_line(prefix + "OpenImageIO encoded no bytes");
+    const std::string err = write_file_atomic(final_path, bytes.data(), bytes.size());
+    return err.empty() ? err : one_line("rt_image: " + err);
 }
 
 void add_attributes(OIIO::ImageSpec &spec, const ImageOptions &opt)

@@ -11,10 +11,12 @@
 //                   s = 12.92 v                       for v <= 0.0031308
 //                   s = 1.055 v^(1/2.4) - 0.055       otherwise
 //                 computed in double and quantised as floor(s * 255 + 0.5).
-// Each file is written to a temporary file in the same directory
-// (".BASE.exr.PID.N.tmp") and then rename()d over the final name, so an
-// interrupted run never leaves a half-written BASE.exr / BASE.png (at worst a
-// stray *.tmp file). The directory must already exist.
+// Each file is encoded in memory by OpenImageIO, then written by
+// write_file_atomic (sim/io/rt_atomic_file.h): into BASE.exr.tmp.XXXXXX in
+// the same directory, every byte, the file size, fsync and close checked,
+// then rename()d over the final name. A failed write (a full disk, a file
+// size limit) leaves the previous BASE.exr / BASE.png as it was and no
+// temporary file, and is reported. The directory must already exist.
 //
 // The header does not include OpenImageIO; only rt_image.cpp does. Link with
 // $(pkg-config --libs OpenImageIO).

@@ -87,6 +87,39 @@ ok '[ "$(cat $tmp/int.rc)" = 130 ] && grep -q "interrupted" $tmp/int.log' \
 ok 'p=$(stat $tmp/int image.passes); [ -n "$p" ] && [ "$p" -ge 1 ] && [ "$p" -lt 65536 ] && [ -s $tmp/int/stats.json ]' \
    "SIGINT: want stats with the passes done"
 
+# SIGTERM is handled like SIGINT: the passes done are written, exit 143, no temporary file left
+"$bin" --scene "$scene" --res 16x16 --spp 65536 --engine golden --checkpoint-every 1 \
+  --out "$tmp/term" --quiet > "$tmp/term.log" 2>&1 &
+pid=$!
+for _ in $(seq 900); do [ -s "$tmp/term/image.exr" ] && break; sleep 0.1; done
+kill -TERM "$pid"
+wait "$pid"
+echo $? > "$tmp/term.rc"
+ok '[ "$(cat $tmp/term.rc)" = 143 ] && grep -q "interrupted by SIGTERM" $tmp/term.log' \
+   "SIGTERM: want exit 143 and a message, got $(cat $tmp/term.rc): $(cat $tmp/term.log)"
+ok 'p=$(stat $tmp/term image.passes); [ -n "$p" ] && [ "$p" -ge 1 ] && [ "$p" -lt 65536 ] &&
+    [ -s $tmp/term/stats.json ] && [ -s $tmp/term/image.png ] && ! ls $tmp/term | grep -q tmp' \
+   "SIGTERM: want the image and stats of the passes done and no temporary file: $(ls $tmp/term)"
+
+# a write that fails (a file size limit of 2 KiB, SIGXFSZ ignored: write()
+# fails with EFBIG as on a full disk): one line, exit 1, the previous images
+# byte for byte, no temporary file; at the end and at a checkpoint
+"$bin" --scene "$scene" --res 32x32 --spp 1 --engine golden --out "$tmp/full" --quiet > /dev/null 2>&1
+cp "$tmp/full/image.exr" "$tmp/full.exr"; cp "$tmp/full/image.png" "$tmp/full.png"
+for v in "end|--spp 1" "ckpt|--spp 4 --checkpoint-every 1"; do
+  name=${v%%|*}; args=${v#*|}
+  (ulimit -f 2; trap '' XFSZ; exec "$bin" --scene "$scene" --res 32x32 --engine golden --seed 2 $args \
+     --out "$tmp/full" --quiet) > /dev/null 2> "$tmp/full.$name.err"
+  echo $? > "$tmp/full.$name.rc"
+  ok '[ "$(cat $tmp/full.$name.rc)" = 1 ] && [ "$(wc -l < $tmp/full.$name.err)" = 1 ] &&
+      grep -q "^rtsim: .*cannot write $tmp/full/image.exr: File too large" $tmp/full.$name.err' \
+     "write failure ($name): want exit 1 and one line, got $(cat $tmp/full.$name.rc): $(cat $tmp/full.$name.err)"
+  ok 'cmp -s $tmp/full/image.exr $tmp/full.exr && cmp -s $tmp/full/image.png $tmp/full.png &&
+      ! ls $tmp/full | grep -q tmp' "write failure ($name): the previous images changed or a temporary file is left"
+done
+ok 'grep -q "checkpoint after pass 1: .*(the render stopped; the images are the previous ones)" $tmp/full.ckpt.err' \
+   "checkpoint write failure: want the pass and that the render stopped: $(cat $tmp/full.ckpt.err)"
+
 # configuration: a preset and a --set, as config.json records them
 run cfg --config sim/configs/presets.json:small-cache --set dram.latency=37
 ok 'grep -q "\"dram.latency\": *37" $tmp/cfg/config.json' "--set dram.latency=37 not in config.json"

@@ -1127,12 +1127,12 @@ static void test_stats()
     // A failed write leaves neither the file nor a temporary.
     CHECK_EQ(s.write_txt(dir + "/missing/stats.txt"),
              "rtsim: cannot write " + dir + "/missing/stats.txt: No such file or directory");
-    CHECK_EQ(write_file_atomic(dir, "x").substr(0, 21 + dir.size()), "rtsim: cannot write " + dir + ":");
+    CHECK_EQ(write_text(dir, "x").substr(0, 21 + dir.size()), "rtsim: cannot write " + dir + ":");
     CHECK(is_dir(dir));
     names = list_dir(dir);
     CHECK_NUM(names.size(), (size_t)2);
     for (const std::string &n : names) check(n.find(".tmp") == std::string::npos, n.c_str(), __LINE__);
-    CHECK_EQ(write_file_atomic(dir + "/empty.txt", ""), "");
+    CHECK_EQ(write_text(dir + "/empty.txt", ""), "");
     CHECK_EQ(read_text(dir + "/empty.txt"), "");
     ::umask(old_mask);
 }

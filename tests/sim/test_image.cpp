@@ -23,7 +23,10 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
 #include <dirent.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -176,6 +179,54 @@ static std::vector<float> make_image()
     set(6, 1e30f, -1e30f, 1e-30f);
     set(7, 0.5f, 0.5f, 0.5f);
     return img;
+}
+
+// A write that fails part way (a file size limit: RLIMIT_FSIZE with SIGXFSZ
+// ignored, so write() returns EFBIG as on a full disk) must leave
+// the previous images byte for byte, no temporary file, and a one-line
+// error naming the file. Then the same write without the limit succeeds.
+static void test_write_failure(const std::string &parent)
+{
+    const std::string dir = parent + "/fsize";
+    mkdir(dir.c_str(), 0755);
+    const std::vector<float> old_img((size_t)8 * 8 * 3, 0.25f);
+    CHECK_STR(rtsim::write_images(dir, "image", 8, 8, old_img), "");
+    const std::string old_exr = slurp(dir + "/image.exr"), old_png = slurp(dir + "/image.png");
+    CHECK(!old_exr.empty() && !old_png.empty());
+
+    // The new image is noise, so that neither file compresses below the limit.
+    const int nw = 128, nh = 128;
+    std::vector<float> noise((size_t)nw * nh * 3);
+    uint32_t r = 1;
+    for (float &v : noise) {
+        r = r * 1664525u + 1013904223u;
+        v = (float)(r >> 8) / 16777216.0f;
+    }
+    // In this process, not in a child: OpenImageIO's threads make fork()
+    // unsafe. The soft limit goes back up to the hard one afterwards.
+    const rlim_t limit = 4096;
+    struct rlimit saved;
+    CHECK(getrlimit(RLIMIT_FSIZE, &saved) == 0);
+    void (*old_handler)(int) = signal(SIGXFSZ, SIG_IGN);
+    struct rlimit rl = {limit, saved.rlim_max};
+    CHECK(setrlimit(RLIMIT_FSIZE, &rl) == 0);
+    const std::string msg = rtsim::write_images(dir, "image", nw, nh, noise);
+    CHECK(setrlimit(RLIMIT_FSIZE, &saved) == 0);
+    signal(SIGXFSZ, old_handler);
+    std::printf("  write error under a %u-byte file limit: %s\n", (unsigned)limit, msg.c_str());
+    CHECK_STR(msg, "rt_image: cannot write " + dir + "/image.exr: File too large; rt_image: cannot write " +
+                       dir + "/image.png: File too large");
+    CHECK(slurp(dir + "/image.exr") == old_exr);
+    CHECK(slurp(dir + "/image.png") == old_png);
+    CHECK(list_dir(dir) == std::set<std::string>({"image.exr", "image.png"}));
+    // Without the limit the same write goes through.
+    CHECK_STR(rtsim::write_images(dir, "image", nw, nh, noise), "");
+    CHECK(slurp(dir + "/image.exr").size() > limit && slurp(dir + "/image.png").size() > limit);
+    int w = 0, h = 0;
+    std::vector<float> back;
+    CHECK_STR(rtsim::read_exr(dir + "/image.exr", w, h, back), "");
+    CHECK(w == nw && h == nh && bits_equal(back, noise));
+    CHECK(list_dir(dir) == std::set<std::string>({"image.exr", "image.png"}));
 }
 
 int main()
@@ -550,6 +601,8 @@ int main()
             tmps += contains(n, ".tmp");
         CHECK_EQ(tmps, 0);
     }
+
+    test_write_failure(dir);
 
     remove_tree(dir);
     CHECK(access(dir.c_str(), F_OK) != 0);
