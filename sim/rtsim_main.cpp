@@ -49,7 +49,7 @@ const uint32_t kDataAddr = 0x1000;
 const uint32_t kVerilatedSlots = 16;       // rt_accel's NumSlots in this build
 const uint32_t kVerilatedStackDepth = 8;   // and StackDepth
 
-uint32_t align64(uint64_t a) { return (uint32_t)((a + 63u) & ~(uint64_t)63u); }
+uint64_t align64(uint64_t a) { return (a + 63u) & ~(uint64_t)63u; }
 
 void fput(rtsim::DeviceBytes &m, uint32_t addr, const void *src, size_t n)
 {
@@ -276,18 +276,49 @@ int sc_main(int argc, char **argv)
     if (params.source("render.spp") == "default" && scene.spp)
         spp = scene.spp;
 
+    const uint64_t pixels = (uint64_t)w * (uint64_t)h;
+    if (pixels > RT_RENDER_MAX_PIXELS) {
+        std::fprintf(stderr, "rtsim: the %dx%d image has %llu pixels, more than the renderer's limit "
+                     "of %u\n", w, h, (unsigned long long)pixels, RT_RENDER_MAX_PIXELS);
+        return 2;
+    }
+
     // ---- the scene block in device memory ----
+    // The layout is computed in 64 bits, and every part is checked against
+    // device memory before its address is narrowed to the block's 32 bits.
     const uint32_t n = (uint32_t)(scene.tris.size() / 9);
+    const uint64_t mem_bytes = pc.device_memory_bytes;
+    const uint64_t mat_ids_at = align64(kDataAddr + 36ull * n);
+    const uint64_t materials_at = align64(mat_ids_at + 4ull * n);
+    const uint64_t tri_light_at = align64(materials_at + sizeof(rt_fw_material) * scene.materials.size());
+    const uint64_t lights_at = align64(tri_light_at + 4ull * n);
+    const uint64_t fb_at = align64(lights_at + sizeof(rt_fw_light) * scene.lights.size());
+    const uint64_t fb_bytes = 12ull * pixels;
+    const uint64_t heap_at = align64(fb_at + fb_bytes);
+    if (fb_at >= mem_bytes) {
+        std::fprintf(stderr, "rtsim: %s: the scene (%u triangles) does not fit in device memory "
+                     "(platform.device_memory_bytes = %llu)\n", opt.scene.c_str(), n,
+                     (unsigned long long)mem_bytes);
+        return 1;
+    }
+    if (heap_at >= mem_bytes) {
+        std::fprintf(stderr, "rtsim: the frame buffer of the %dx%d image (%llu bytes) does not fit in "
+                     "device memory after the scene (%llu of platform.device_memory_bytes = %llu "
+                     "bytes free): lower --res or raise platform.device_memory_bytes\n", w, h,
+                     (unsigned long long)fb_bytes, (unsigned long long)(mem_bytes - fb_at),
+                     (unsigned long long)mem_bytes);
+        return 2;
+    }
     rt_fw_scene sc;
     std::memset(&sc, 0, sizeof sc);
     sc.magic = RT_SCENE_MAGIC;
     sc.version = RT_SCENE_VERSION;
     sc.tri_count = n;
     sc.tris_addr = kDataAddr;
-    sc.mat_ids_addr = align64((uint64_t)sc.tris_addr + 36ull * n);
+    sc.mat_ids_addr = (uint32_t)mat_ids_at;
     sc.material_count = (uint32_t)scene.materials.size();
-    sc.materials_addr = align64((uint64_t)sc.mat_ids_addr + 4ull * n);
-    sc.tri_light_addr = align64((uint64_t)sc.materials_addr + sizeof(rt_fw_material) * sc.material_count);
+    sc.materials_addr = (uint32_t)materials_at;
+    sc.tri_light_addr = (uint32_t)tri_light_at;
     std::vector<rt_fw_light> lights;
     std::vector<uint32_t> tri_light(n, RT_NO_LIGHT);
     for (const rtsim::SceneLight &l : scene.lights) {
@@ -296,21 +327,15 @@ int sc_main(int argc, char **argv)
         lights.push_back(fw_light(l));
     }
     sc.light_count = (uint32_t)lights.size();
-    sc.lights_addr = align64((uint64_t)sc.tri_light_addr + 4ull * n);
+    sc.lights_addr = (uint32_t)lights_at;
     camera(scene.camera, w, h, sc);
     sc.width = (uint32_t)w;
     sc.height = (uint32_t)h;
     sc.spp = spp;
     sc.seed = (uint32_t)params.get_int("render.seed");
-    sc.fb_addr = align64((uint64_t)sc.lights_addr + sizeof(rt_fw_light) * sc.light_count);
-    sc.heap_addr = align64((uint64_t)sc.fb_addr + 12ull * w * h);
-    if ((uint64_t)sc.heap_addr >= pc.device_memory_bytes) {
-        std::fprintf(stderr, "rtsim: %s: the scene (%u triangles) does not fit in device memory "
-                     "(platform.device_memory_bytes = %u)\n", opt.scene.c_str(), n,
-                     pc.device_memory_bytes);
-        return 1;
-    }
-    sc.heap_bytes = pc.device_memory_bytes - sc.heap_addr;
+    sc.fb_addr = (uint32_t)fb_at;
+    sc.heap_addr = (uint32_t)heap_at;
+    sc.heap_bytes = (uint32_t)(mem_bytes - heap_at);
     sc.arity = (uint32_t)std::stoi(params.get_string("accel.bvh"));
     sc.bins = (uint32_t)params.get_int("bvh.bins");
     sc.leaf_max = (uint32_t)params.get_int("bvh.leaf_max");

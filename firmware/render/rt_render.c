@@ -536,7 +536,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
         ((uint8_t *)sc)[i] = mem[scene_addr + i];
     uint64_t npix = (uint64_t)sc->width * sc->height;
     if (sc->magic != RT_SCENE_MAGIC || sc->version != RT_SCENE_VERSION || sc->tri_count == 0 ||
-        npix == 0 || npix > 0x10000000u || sc->spp == 0 || sc->material_count == 0 ||
+        npix == 0 || npix > RT_RENDER_MAX_PIXELS || sc->spp == 0 || sc->material_count == 0 ||
         sc->tile_px == 0 || !(sc->occlusion_floor > 0.0f && sc->occlusion_floor <= 1.0f) ||
         !(sc->ray_eps >= 0.0f) ||
         (uint64_t)sc->tris_addr + 36ull * sc->tri_count > mem_size ||

@@ -81,6 +81,9 @@ typedef struct {
  * paths are counted in rt_render_stats.capped. */
 #define RT_PATH_SEGMENTS_MAX 4096u
 
+/* The most pixels in a frame (width * height) the renderer takes. */
+#define RT_RENDER_MAX_PIXELS 0x10000000u
+
 #define RT_RENDER_BOUNCES 16           /* per-bounce statistics; the last bin takes deeper ones */
 
 /* Counters the renderer gathers (summed over launches and passes). */

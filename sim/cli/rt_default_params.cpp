@@ -64,8 +64,9 @@ void register_default_params(Params &p)
               "TLM-2.0 temporal decoupling quantum");
     p.add_double("platform.csr_latency_ns", 10, 0, 1000000, "ns",
                  "latency of one control-register access from the control CPU");
-    p.add_int("platform.device_memory_bytes", 268435456, 65536, 1LL << 32, "bytes",
-              "device memory size (32-bit device addresses)");
+    // At most 2^32 - 1: the platform holds sizes and addresses in 32 bits.
+    p.add_int("platform.device_memory_bytes", 268435456, 65536, u32max, "bytes",
+              "device memory size (32-bit sizes and device addresses)");
 
     // Run control.
     p.add_int("sim.max_cycles", 0, 0, i64max, "cycles",

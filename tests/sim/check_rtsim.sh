@@ -154,6 +154,28 @@ expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden
 printf '{ "camera": { "eye": [0, 0, 0] ' > "$tmp/bad.json"
 expect 1 "bad.json" --scene "$tmp/bad.json" --out "$tmp/bad"
+# sizes at the documented bounds, computed in 64 bits: an image past the
+# renderer's 2^28 pixels, a frame buffer past device memory (exit 2, naming
+# it and the limit, not as a scene that does not fit) found to the 64-byte
+# step, and the largest device memory the platform's 32-bit sizes hold
+expect 2 "the 21846x16384 image has 357924864 pixels, more than the renderer's limit of 268435456" \
+  --scene "$scene" --res 21846x16384 --engine golden --out "$tmp/size"
+expect 2 "the 65536x65536 image has 4294967296 pixels" --scene "$scene" --res 65536x65536 --out "$tmp/size"
+expect 2 "the frame buffer of the 8192x8192 image (805306368 bytes) does not fit in device memory .*= 268435456" \
+  --scene "$scene" --res 8192x8192 --engine golden --out "$tmp/size"
+expect 2 "out of range (65536..4294967295)" --scene "$scene" --set platform.device_memory_bytes=4294967296
+free=$("$bin" --scene "$scene" --res 128x128 --engine golden --set platform.device_memory_bytes=65536 \
+       --out "$tmp/size" 2>&1 | sed -n 's/.*(\([0-9]*\) of platform.device_memory_bytes = 65536 bytes free).*/\1/p')
+wmax=$(( (free - 64) / 192 ))   # 16 rows of 12-byte pixels, and the heap after it from a 64-byte boundary
+expect 2 "the frame buffer of the $((wmax + 1))x16 image" --scene "$scene" --res $((wmax + 1))x16 --engine golden \
+  --set platform.device_memory_bytes=65536 --out "$tmp/size"
+expect 3 "device memory too small for the BVH" --scene "$scene" --res ${wmax}x16 --engine golden \
+  --set platform.device_memory_bytes=65536 --out "$tmp/size"
+run mem4g --engine golden --set platform.device_memory_bytes=4294967295
+ok '[ "$(cat $tmp/mem4g.rc)" = 0 ] && [ "$(stat $tmp/mem4g image.digest)" = "$(stat $tmp/golden image.digest)" ] &&
+    grep -q "\"platform.device_memory_bytes\": 4294967295" $tmp/mem4g/config.json' \
+   "device memory of 2^32 - 1 bytes: want the golden image and the size in config.json: $(cat $tmp/mem4g.log)"
+
 # input files that are not what they claim: refused at once with one line
 # (a FIFO or a device as the scene, a PLY whose header lies, a FIFO as a mesh)
 mkfifo "$tmp/scene.fifo" "$tmp/mesh.fifo"

@@ -295,6 +295,17 @@ static void test_registry()
     // Typed reads.
     CHECK_NUM(p.get_int("accel.slots"), (int64_t)16);
     CHECK_NUM(p.get_int("platform.device_memory_bytes"), (int64_t)268435456);
+    // The documented maximum is what the platform's 32-bit sizes hold.
+    {
+        Params q;
+        register_default_params(q);
+        CHECK_EQ(q.set_text("platform.device_memory_bytes", "4294967295", "--set"), "");
+        CHECK_NUM(q.get_int("platform.device_memory_bytes"), (int64_t)4294967295);
+        CHECK_NUM((uint32_t)q.get_int("platform.device_memory_bytes"), (uint32_t)4294967295u);
+        CHECK_EQ(q.set_text("platform.device_memory_bytes", "4294967296", "--set"),
+                 "out of range (65536..4294967295)");
+        CHECK_EQ(q.find("platform.device_memory_bytes")->range_text(), "65536..4294967295");
+    }
     CHECK(p.get_bool("cache.enabled"));
     CHECK_NUM(p.get_double("accel.clock_mhz"), 1000.0);
     CHECK_EQ(p.get_string("render.res"), "128x128");
@@ -399,6 +410,11 @@ static void test_registry()
     CHECK(w == 1 && h == 1);
     CHECK_EQ(parse_resolution("1920x1080", w, h), "");
     CHECK(w == 1920 && h == 1080);
+    // The bounds: 65536 on each side (rtsim then refuses the pixel count,
+    // computed in 64 bits, against the renderer's limit).
+    CHECK_EQ(parse_resolution("65536x65536", w, h), "");
+    CHECK(w == 65536 && h == 65536);
+    CHECK_NUM((uint64_t)w * (uint64_t)h, (uint64_t)1 << 32);
     const char *bad_res[] = {"128by128", "x128", "128x", "0x128", "128x0", "-1x5", "12x12x12",
                              "128X128", " 1x1", "1x1 ", "65537x1", "1.5x2", ""};
     for (const char *b : bad_res)
