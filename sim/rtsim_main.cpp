@@ -20,8 +20,10 @@
 #include "rt_params.h"
 #include "rt_platform.h"
 #include "rt_render.h"
+#include "rt_regs.h"
 #include "rt_scene_loader.h"
 #include "rt_stats.h"
+#include "rt_trav.h"
 
 namespace {
 
@@ -349,7 +351,7 @@ int sc_main(int argc, char **argv)
     sc.rr_of = enum_index(params, "render.rr_of", {"albedo", "throughput"});
     sc.hemi_mode = enum_index(params, "render.hemisphere", {"cosine", "uniform"});
     sc.nee = params.get_bool("render.nee");
-    sc.mis = sc.nee && params.get_bool("render.mis");
+    sc.mis = rtsim::effective_bool(params, "render.mis");
     sc.light_select = enum_index(params, "render.light_select", {"uniform", "power"});
     sc.learned_occlusion = params.get_bool("render.learned_occlusion");
     sc.tile_px = (uint32_t)params.get_int("render.occlusion_tile");
@@ -433,11 +435,29 @@ int sc_main(int argc, char **argv)
                           "needs about 268 bytes per pixel): lower --res or raise "
                           "platform.device_memory_bytes", w, h, sc.heap_bytes);
             break;
-        case RT_RENDER_ERR_ACCEL:
-            std::snprintf(msg, sizeof msg,
-                          "firmware: the accelerator reported errors (ray status %u, unit %u, "
-                          "address 0x%08x)", rs.err_status, rs.err_unit, rs.err_addr);
+        case RT_RENDER_ERR_ACCEL: {
+            // In words: the first ray's status (with the limit it ran into)
+            // and the first access outside device memory.
+            std::string why;
+            if (rs.err_status != RT_TRAV_OK) {
+                why = "ray " + std::to_string(rs.err_ray) + " of a launch: " +
+                      rt_trav_status_name((rt_trav_status)rs.err_status);
+                if (rs.err_status == RT_TRAV_ERR_VISITS)
+                    why += " (accel.max_visits = " + std::to_string(sc.max_visits) + ")";
+                else if (rs.err_status == RT_TRAV_ERR_STACK)
+                    why += " (accel.stack_capacity = " + std::to_string(sc.stack_capacity) + ")";
+            }
+            static const char *const unit[] = {"", "a traversal access", "a ray fetch", "a hit write"};
+            if (rs.err_unit >= RT_UNIT_TRAVERSAL && rs.err_unit <= RT_UNIT_HIT_WRITE) {
+                char at[96];
+                std::snprintf(at, sizeof at, "%s at 0x%08x, outside device memory",
+                              unit[rs.err_unit], rs.err_addr);
+                why += (why.empty() ? "" : "; ") + std::string(at);
+            }
+            std::snprintf(msg, sizeof msg, "firmware: the accelerator reported errors: %s",
+                          why.empty() ? "no cause recorded" : why.c_str());
             break;
+        }
         default: {
             static const char *const why[] = {"error", "malformed scene block",
                                               "device memory too small", "BVH build failed",

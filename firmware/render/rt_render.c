@@ -153,6 +153,7 @@ static int launch(pt_ctx *c, uint32_t any_hit, uint32_t count, rt_launch_result 
         st->err_status = r->err_status;
         st->err_unit = r->err_unit;
         st->err_addr = r->err_addr;
+        st->err_ray = r->err_ray;
         return -1;
     }
     return 0;

@@ -103,6 +103,7 @@ typedef struct {
     uint64_t capped;                   /* paths ended at RT_PATH_SEGMENTS_MAX */
     uint32_t status;                   /* 0, or an RT_RENDER_ERR_* code */
     uint32_t err_status, err_unit, err_addr;
+    uint32_t err_ray;                  /* the ray of err_status, in its launch */
 } rt_render_stats;
 
 enum {

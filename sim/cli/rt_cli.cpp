@@ -464,7 +464,18 @@ std::string config_json(const CliOptions &opt, const Params &params)
                              : std::string("null")) + ",\n";
     run += std::string("    \"check\": ") + (opt.check ? "true" : "false") + ",\n";
     run += std::string("    \"quiet\": ") + (opt.quiet ? "true" : "false") + "\n  }";
-    return params.to_json({{"run", run}});
+    // The parameters another setting switched off: what the run used, and why.
+    std::string effective = "{";
+    for (const Param &p : params.all()) {
+        std::string because;
+        if (p.type != ParamType::Bool) continue;
+        const bool used = effective_bool(params, p.name, &because);
+        if (used == (p.i != 0)) continue;
+        effective += std::string(effective.size() > 1 ? "," : "") + "\n    " + json_str(p.name) +
+                     ": {\"value\": " + (used ? "true" : "false") + ", \"because\": " + json_str(because) + "}";
+    }
+    effective += effective.size() > 1 ? "\n  }" : "}";
+    return params.to_json({{"run", run}, {"effective", effective}});
 }
 
 std::string write_config_json(const CliOptions &opt, const Params &params)

@@ -102,7 +102,10 @@ std::string cli_help(const Params &params);
 
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or
-// null), check and quiet.
+// null), check and quiet, and an "effective" object with every parameter
+// that another setting switches off (effective_bool()), as the run uses it:
+//   "effective": {"render.mis": {"value": false, "because": "render.nee=false"}}
+// ({} when there is none; "params" keeps the value as set).
 std::string config_json(const CliOptions &opt, const Params &params);
 // Writes config_json() to OUT/config.json atomically; "" or the error line.
 std::string write_config_json(const CliOptions &opt, const Params &params);

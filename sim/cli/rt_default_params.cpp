@@ -119,4 +119,15 @@ void register_default_params(Params &p)
                  "secondary ray origin offset along the normal, relative to max(1, |position|)");
 }
 
+bool effective_bool(const Params &p, const std::string &name, std::string *because)
+{
+    if (because) because->clear();
+    const bool own = p.get_bool(name);
+    if (name == "render.mis" && own && !p.get_bool("render.nee")) {
+        if (because) *because = "render.nee=false";
+        return false;
+    }
+    return own;
+}
+
 } // namespace rtsim

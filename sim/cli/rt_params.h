@@ -182,6 +182,13 @@ private:
 // Registers every parameter of the platform (rt_default_params.cpp).
 void register_default_params(Params &p);
 
+// A boolean parameter of the defaults that another one can switch off, as
+// the run uses it: render.mis is false under render.nee=false (MIS weighs
+// NEE's samples against the BSDF's). Any other name is its own value.
+// `because`, when given, gets the setting that switched it off
+// ("render.nee=false"), or "" when the value is the parameter's own.
+bool effective_bool(const Params &p, const std::string &name, std::string *because = nullptr);
+
 // Parses "WxH" (positive decimal integers, each <= 65536). Returns "" and
 // sets w, h, or returns "expected WxH with positive integers".
 std::string parse_resolution(const std::string &text, int &w, int &h);

@@ -192,6 +192,20 @@ expect 1 "liar.json: /shapes/0/file: cannot read mesh \"liar.ply\": PLY header: 
   --scene "$tmp/liar.json" --out "$tmp/bad"
 mesh_scene mesh.fifo > "$tmp/fifo.json"
 expect 1 "cannot read mesh \"mesh.fifo\": not a regular file (a FIFO)" --scene "$tmp/fifo.json" --out "$tmp/bad"
+# accelerator errors in words, with the limit the ray ran into (exit 3)
+for e in rtl golden; do
+  expect 3 "the accelerator reported errors: ray [0-9]* of a launch: visit limit exceeded (accel.max_visits = 3)$" \
+    --scene "$scene" --res 8x8 --spp 1 --engine $e --set accel.max_visits=3 --out "$tmp/bad"
+done
+expect 3 "the accelerator reported errors: ray [0-9]* of a launch: stack overflow (accel.stack_capacity = 1)$" \
+  --scene "$scene" --res 8x8 --spp 1 --traversal full-stack --set accel.stack_onchip=1 \
+  --set accel.stack_capacity=1 --out "$tmp/bad"
+# a setting switched off by another: config.json records what the run used
+run nonee --engine golden --set render.nee=false
+ok '[ "$(cat $tmp/nonee.rc)" = 0 ] &&
+    grep -q "\"render.mis\": {\"value\": false, \"because\": \"render.nee=false\"}" $tmp/nonee/config.json &&
+    grep -q "\"effective\": {}" $tmp/ref/config.json' \
+   "render.nee=false: want render.mis effective false in config.json (and nothing in the reference's)"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \

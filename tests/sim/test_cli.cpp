@@ -983,6 +983,8 @@ static void test_config_json()
     CHECK(pv == nullptr && sv == nullptr);
     CHECK_NUM(k, r.params.all().size());
 
+    // Nothing switched off: "effective" is empty.
+    CHECK(cJSON_IsObject(member(root, "effective")) && member(root, "effective")->child == nullptr);
     CHECK_NUM(member(params, "cache.capacity_bytes")->valuedouble, 8192.0);
     CHECK_EQ(member(source, "cache.capacity_bytes")->valuestring, "preset:small-cache");
     CHECK_NUM(member(params, "cache.ways")->valuedouble, 8.0);
@@ -1023,6 +1025,26 @@ static void test_config_json()
     CHECK(cJSON_IsFalse(member(member(root, "params"), "a.b")));
     CHECK(member(root, "run") == nullptr);
     cJSON_Delete(root);
+
+    // render.mis under render.nee=false: kept as set in "params", false in "effective".
+    {
+        Run e = RUN_OK("--out", out, "--set", "render.nee=false");
+        CHECK(effective_bool(e.params, "render.mis") == false);
+        std::string because;
+        CHECK(effective_bool(e.params, "render.nee", &because) == false && because.empty());
+        cJSON *c = cJSON_Parse(config_json(e.opt, e.params).c_str());
+        const cJSON *mis = member(member(c, "effective"), "render.mis");
+        CHECK(cJSON_IsTrue(member(member(c, "params"), "render.mis")));
+        CHECK(cJSON_IsFalse(member(mis, "value")));
+        CHECK_EQ(cJSON_IsString(member(mis, "because")) ? member(mis, "because")->valuestring : "",
+                 "render.nee=false");
+        CHECK(member(c, "effective")->child == mis && mis->next == nullptr);
+        cJSON_Delete(c);
+        Run f = RUN_OK("--out", out, "--set", "render.nee=false", "--set", "render.mis=false");
+        CHECK(effective_bool(f.params, "render.mis", &because) == false && because.empty());
+        Run g = RUN_OK("--out", out);
+        CHECK(effective_bool(g.params, "render.mis", &because) == true && because.empty());
+    }
 
     // Write error.
     CliOptions bad = r.opt;
