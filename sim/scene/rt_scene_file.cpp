@@ -1,6 +1,7 @@
 // rt_scene_file.cpp - bounded reads of regular files (see rt_scene_file.h).
 #include "rt_scene_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -44,27 +45,31 @@ std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::
         ::close(fd);
         return problem;
     }
-    bytes.reserve((size_t)st.st_size);
-    // Reads to the end, not to st_size: the file may have grown since, and
-    // the limit still holds.
-    char buf[1 << 16];
+    // Reads straight into `bytes`, to the end rather than to st_size: the
+    // file may have grown since, and the limit still holds.
+    auto fail = [&](const std::string &why) {
+        ::close(fd);
+        bytes.clear();
+        return why;
+    };
+    const std::string too_large = "larger than the limit of " + std::to_string(max_bytes) + " bytes";
+    size_t have = 0;
+    bytes.resize((size_t)st.st_size + 1);
     for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (have == bytes.size()) {
+            if (have > max_bytes) return fail(too_large);
+            bytes.resize(std::min<uint64_t>(2 * (uint64_t)have, max_bytes + 1));
+        }
+        const ssize_t n = ::read(fd, &bytes[have], bytes.size() - have);
         if (n < 0) {
             if (errno == EINTR) continue;
-            const int e = errno;
-            ::close(fd);
-            bytes.clear();
-            return std::string("cannot read: ") + std::strerror(e);
+            return fail(std::string("cannot read: ") + std::strerror(errno));
         }
         if (n == 0) break;
-        if (bytes.size() + (uint64_t)n > max_bytes) {
-            ::close(fd);
-            bytes.clear();
-            return "larger than the limit of " + std::to_string(max_bytes) + " bytes";
-        }
-        bytes.append(buf, (size_t)n);
+        have += (size_t)n;
     }
+    if (have > max_bytes) return fail(too_large);
+    bytes.resize(have);
     ::close(fd);
     return "";
 }

@@ -908,6 +908,34 @@ static void test_bad_input()
     CHECK_STR(load_text("aok.json", mesh_scene("aok.ply"), s), "");
     CHECK_EQ(s.tri_count(), 1);
 
+    // The files a mesh refers to go through the same reads: a glTF whose
+    // buffer is a file beside it loads, and a missing material library of an
+    // OBJ is assimp's to skip.
+    {
+        const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        write_file(g_tmp + "/side.bin", std::string(reinterpret_cast<const char *>(pos), sizeof pos));
+        const std::string gltf =
+            "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}],"
+            " \"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0}}]}],"
+            " \"accessors\": [{\"bufferView\": 0, \"componentType\": 5126, \"count\": 3, \"type\": \"VEC3\","
+            " \"min\": [0, 0, 0], \"max\": [1, 1, 0]}],"
+            " \"bufferViews\": [{\"buffer\": 0, \"byteOffset\": 0, \"byteLength\": 36}],"
+            " \"buffers\": [{\"byteLength\": 36, \"uri\": \"side.bin\"}]}";
+        write_file(g_tmp + "/side.gltf", gltf);
+        CHECK_STR(load_text("side.json", mesh_scene("side.gltf"), s), "");
+        CHECK_EQ(s.tri_count(), 1);
+        write_file(g_tmp + "/nomtl.obj", "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        CHECK_STR(load_text("nomtl.json", mesh_scene("nomtl.obj"), s), "");
+        CHECK_EQ(s.tri_count(), 1);
+        // The glTF's buffer as a FIFO.
+        ::unlink((g_tmp + "/side.bin").c_str());
+        CHECK(::mkfifo((g_tmp + "/side.bin").c_str(), 0600) == 0);
+        LoadedScene f = junk_scene();
+        const std::string err = load_text("side.json", mesh_scene("side.gltf"), f);
+        CHECK_STR(err, g_tmp + "/side.json: " + pre + "\"side.gltf\": \"" + g_tmp + "/side.bin\": not a regular file (a FIFO)");
+        CHECK(scene_is_empty(f));
+    }
+
     // FIFOs and devices, as a mesh, as a file a mesh refers to, and as the scene.
     const std::string fifo = g_tmp + "/pipe.ply";
     CHECK(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -936,6 +964,54 @@ static void test_bad_input()
     EXPECT_ERROR(mesh_scene("big.obj"), pre + "\"big.obj\": larger than the limit of 1073741824 bytes (1073741825 bytes)");
     ::unlink(big.c_str());
     ::unlink((g_tmp + "/big.obj").c_str());
+}
+
+// The shipped bunny (binary PLY), cut at 200 points and with 400 bytes
+// changed one at a time (a fixed pseudo-random sequence): every cut file is
+// refused (each entry must be whole), and every changed one either loads
+// or is refused with one line naming the scene; none crashes the reader.
+static void test_mutated_ply(const std::string &root)
+{
+    std::string bunny;
+    {
+        FILE *f = std::fopen((root + "scenes/meshes/bunny.ply").c_str(), "rb");
+        CHECK(f != nullptr);
+        if (!f) return;
+        char buf[4096];
+        for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bunny.append(buf, n);
+        std::fclose(f);
+    }
+    const std::string scene = g_tmp + "/mut.json", mesh = g_tmp + "/mut.ply";
+    write_file(scene, mesh_scene("mut.ply"));
+    LoadedScene s;
+    write_file(mesh, bunny);
+    CHECK_STR(load_scene(scene, s), "");
+    CHECK_EQ(s.tri_count() + s.dropped_degenerate, 3674);
+    const std::string head = scene + ": /shapes/0/file: cannot read mesh \"mut.ply\": ";
+    unsigned cut_refused = 0, one_line = 0, loaded = 0;
+    for (unsigned k = 0; k < 200; k++) {
+        write_file(mesh, bunny.substr(0, (size_t)((uint64_t)bunny.size() * k / 200)));
+        const std::string e = load_scene(scene, s);
+        cut_refused += e.rfind(head, 0) == 0 && e.find('\n') == std::string::npos;
+    }
+    uint32_t r = 12345;
+    for (unsigned k = 0; k < 400; k++) {
+        std::string m = bunny;
+        r = r * 1664525u + 1013904223u;
+        // Half of the changes in the header (the first 300 bytes), half anywhere.
+        const size_t at = (k % 2 ? (r >> 8) % 300 : (r >> 8) % m.size());
+        r = r * 1664525u + 1013904223u;
+        m[at] = (char)(m[at] ^ (1 + (r >> 24) % 255));
+        write_file(mesh, m);
+        const std::string e = load_scene(scene, s);
+        loaded += e.empty();
+        one_line += e.empty() || (e.rfind(scene + ": ", 0) == 0 && e.find('\n') == std::string::npos);
+    }
+    std::printf("  mutated bunny: %u of 200 cuts refused, %u of 400 changed files loaded, %u one-line or loaded\n",
+                cut_refused, loaded, one_line);
+    CHECK_EQ(cut_refused, 200);
+    CHECK_EQ(one_line, 400);
+    CHECK(loaded > 0 && loaded < 400);
 }
 
 static void test_degenerate()
@@ -1232,6 +1308,7 @@ int main(int argc, char **argv)
     test_schema_errors();
     test_meshes();
     test_bad_input();
+    test_mutated_ply(root);
     test_degenerate();
     test_boxes();
     test_spheres();
