@@ -165,9 +165,9 @@ $(BUILD)/rtsim: $(RTSIM_OBJ) $(BUILD)/libfw.a $(CMODEL_LIB) $(VL_RUNTIME)
 	$(CXX) $(filter %.o,$^) $(BUILD)/libfw.a $(CMODEL_LIB) $(SIM_LIBS) -lcjson -lassimp \
 	  $(OIIO_LIBS) -o $@
 
-# Checked writes of every output file (images, statistics, config.json).
-IO_SRC := sim/io/rt_atomic_file.cpp
-IO_DEPS := $(IO_SRC) sim/io/rt_atomic_file.h
+# Bounded reads of every input file and checked writes of every output file.
+IO_SRC := $(wildcard sim/io/*.cpp)
+IO_DEPS := $(IO_SRC) $(wildcard sim/io/*.h)
 
 # The rtsim command line, parameters, presets and statistics (no SystemC).
 CLI_SRC := $(wildcard sim/cli/*.cpp)
@@ -177,20 +177,22 @@ $(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) $(I
 	  -lcjson -o $@
 
 # The scene loader (cJSON, assimp).
-$(BUILD)/test_scene: tests/sim/test_scene.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h)
+$(BUILD)/test_scene: tests/sim/test_scene.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h) \
+                     $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Itests/sim $(wildcard sim/scene/*.cpp) \
-	  tests/sim/test_scene.cpp -lcjson -lassimp -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Itests/sim $(wildcard sim/scene/*.cpp) \
+	  $(IO_SRC) tests/sim/test_scene.cpp -lcjson -lassimp -o $@
 
 # Haines' Standard Procedural Databases as scenes (scenes/spd/), and its test,
 # which runs it and loads what it writes.
 $(BUILD)/spd_gen: scenes/spd/spd_gen.c
 	@mkdir -p $(@D)
 	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off $< -lm -o $@
-$(BUILD)/test_spd: tests/sim/test_spd.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h)
+$(BUILD)/test_spd: tests/sim/test_spd.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h) \
+                   $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Itests/sim $(wildcard sim/scene/*.cpp) \
-	  tests/sim/test_spd.cpp -lcjson -lassimp -o $@
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Itests/sim $(wildcard sim/scene/*.cpp) \
+	  $(IO_SRC) tests/sim/test_spd.cpp -lcjson -lassimp -o $@
 
 # Image output through OpenImageIO.
 $(BUILD)/test_image: tests/sim/test_image.cpp tests/sim/sim_check.h sim/image/rt_image.cpp sim/image/rt_image.h \

@@ -1,6 +1,7 @@
 // rt_cli.cpp - the rtsim command line (see rt_cli.h).
 #include "rt_cli.h"
 
+#include "rt_read_file.h"
 #include "rt_stats.h"
 
 #include <cjson/cJSON.h>
@@ -355,15 +356,9 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         return fail("rtsim: --trace-window " + std::to_string(o.trace_begin) + ":" +
                     std::to_string(o.trace_end) + ": needs --trace FILE.fst");
     if (!o.scene.empty()) {
-        // Non-blocking, so that a FIFO without a writer is refused, not waited on.
-        int fd = ::open(o.scene.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-        if (fd < 0) return fail("rtsim: --scene " + o.scene + ": cannot open: " + errno_text(errno));
-        struct stat st;
-        const bool known = ::fstat(fd, &st) == 0;
-        ::close(fd);
-        if (known && S_ISDIR(st.st_mode)) return fail("rtsim: --scene " + o.scene + ": is a directory");
-        if (known && !S_ISREG(st.st_mode))
-            return fail("rtsim: --scene " + o.scene + ": not a regular file (a FIFO or a device)");
+        // The loader's own checks, without its limit (it reports that).
+        const std::string problem = check_regular_file(o.scene, UINT64_MAX);
+        if (!problem.empty()) return fail("rtsim: --scene " + o.scene + ": " + problem);
     }
 
     // Presets, then every parameter option in command-line order.

@@ -51,6 +51,7 @@
 //   rtsim: --exec simd:8: not implemented yet (only mimd is)
 //   rtsim: --out /proc/x: cannot create directory: No such file or directory
 //   rtsim: --scene x.obj: cannot open: No such file or directory
+//   rtsim: --scene /dev/zero: not a regular file (a character device)
 //   rtsim: --trace-window 10:20: needs --trace FILE.fst
 // and the --config errors of Params::load_preset().
 #ifndef RT_CLI_H

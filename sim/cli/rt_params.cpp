@@ -1,6 +1,8 @@
 // rt_params.cpp - typed parameter registry (see rt_params.h).
 #include "rt_params.h"
 
+#include "rt_read_file.h"
+
 #include <cjson/cJSON.h>
 
 #include <algorithm>
@@ -435,33 +437,6 @@ void Params::split_config_spec(const std::string &spec, const std::string &defau
     if (file.empty()) file = default_file;
 }
 
-// Whole file into `out`; "" or the problem ("cannot open: ...").
-static std::string read_whole_file(const std::string &path, std::string &out)
-{
-    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
-    struct stat st;
-    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-        ::close(fd);
-        return "cannot read: Is a directory";
-    }
-    out.clear();
-    char buf[65536];
-    for (;;) {
-        ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            std::string e = std::string("cannot read: ") + std::strerror(errno);
-            ::close(fd);
-            return e;
-        }
-        if (n == 0) break;
-        out.append(buf, (size_t)n);
-    }
-    ::close(fd);
-    return "";
-}
-
 // RFC 6901 JSON pointer segment.
 static std::string pointer_seg(const std::string &s)
 {
@@ -536,7 +511,7 @@ std::string Params::load_preset(const std::string &path, const std::string &pres
     const std::string head = "rtsim: --config " + spec + ": " +
                              (spec.compare(0, path.size(), path) == 0 ? "" : path + ": ");
     std::string text;
-    std::string problem = read_whole_file(path, text);
+    std::string problem = read_regular_file(path, kPresetsMaxBytes, text);
     if (!problem.empty()) return head + problem;
 
     const char *end = nullptr;

@@ -179,6 +179,9 @@ private:
     std::unordered_map<std::string, size_t> index_;
 };
 
+// The largest presets file load_preset() reads (1 MiB).
+constexpr uint64_t kPresetsMaxBytes = 1ull << 20;
+
 // Registers every parameter of the platform (rt_default_params.cpp).
 void register_default_params(Params &p);
 

@@ -2,10 +2,11 @@
 // LoadedScene (see rt_scene_loader.h).
 #include "rt_scene_loader.h"
 
-#include "rt_scene_file.h"
 #include "rt_scene_geom.h"
 #include "rt_scene_json.h"
 #include "rt_scene_mesh.h"
+
+#include "rt_read_file.h"
 
 #include <cjson/cJSON.h>
 
@@ -615,7 +616,7 @@ std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_t
 {
     out = LoadedScene{};
     std::string text;
-    if (std::string e = scene_file::read_regular_file(path, scene_file::kSceneMaxBytes, text); !e.empty())
+    if (std::string e = read_regular_file(path, kSceneMaxBytes, text); !e.empty())
         return path + ": " + e;
     try {
         // A UTF-8 byte order mark is not JSON; skip it but keep offsets.

@@ -109,6 +109,11 @@ struct LoadedScene {
 
 // Default for load_scene's max_tris.
 constexpr uint32_t kSceneMaxTris = 1u << 24;
+// The largest scene JSON file the loader reads (64 MiB).
+constexpr uint64_t kSceneMaxBytes = 64ull << 20;
+// The most bytes the loader reads for one mesh shape: the mesh file and
+// the files it refers to (an OBJ's .mtl, a glTF's buffers), 1 GiB.
+constexpr uint64_t kMeshMaxBytes = 1ull << 30;
 
 // Loads the scene file at `path` (mesh files relative to its directory).
 // Returns "" on success; else one line naming the file and the problem, and

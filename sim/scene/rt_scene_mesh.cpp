@@ -1,7 +1,8 @@
 // rt_scene_mesh.cpp - mesh files through assimp's C API (see rt_scene_mesh.h).
 #include "rt_scene_mesh.h"
 
-#include "rt_scene_file.h"
+#include "rt_read_file.h"
+#include "rt_scene_loader.h"
 #include "rt_scene_ply.h"
 
 #include <assimp/cfileio.h>
@@ -30,7 +31,7 @@ struct ReleaseImport {
 // more than once (to probe, then to read), so the bytes are kept by name.
 struct MeshFiles {
     aiFileIO io{};
-    uint64_t budget = scene_file::kMeshMaxBytes;
+    uint64_t budget = kMeshMaxBytes;
     std::string main_path;
     std::string refused;  // the first file refused and why
     std::map<std::string, std::shared_ptr<const std::string>> bytes;
@@ -85,7 +86,7 @@ aiFile *files_open(aiFileIO *io, const char *path, const char *mode)
     std::shared_ptr<const std::string> &bytes = mf->bytes[path];
     if (!bytes) {
         auto b = std::make_shared<std::string>();
-        const std::string problem = scene_file::read_regular_file(path, mf->budget, *b);
+        const std::string problem = read_regular_file(path, mf->budget, *b);
         if (!problem.empty()) {
             mf->bytes.erase(path);
             // A file that is not there is assimp's to report (it probes for
@@ -95,7 +96,7 @@ aiFile *files_open(aiFileIO *io, const char *path, const char *mode)
                 mf->refused = problem;
             else if (problem.rfind("larger than", 0) == 0)
                 mf->refused = "\"" + std::string(path) + "\": the mesh's files are larger than the limit of " +
-                              std::to_string(scene_file::kMeshMaxBytes) + " bytes";
+                              std::to_string(kMeshMaxBytes) + " bytes";
             else
                 mf->refused = "\"" + std::string(path) + "\": " + problem;
             return nullptr;

@@ -18,8 +18,8 @@ namespace scene_mesh {
 // floats per triangle (v0 xyz, v1 xyz, v2 xyz, as stored in the file) to
 // `tris` unless the file holds more than max_tris triangles.
 // Every file assimp opens for it (the mesh and the files it refers to) is
-// read whole by read_regular_file() (regular files only, together at most
-// kMeshMaxBytes) and parsed from memory; a PLY file is checked by
+// read whole by read_regular_file() (sim/io/rt_read_file.h: regular files
+// only, together at most kMeshMaxBytes) and parsed from memory; a PLY file is checked by
 // check_ply() first.
 // Returns "" on success, else the problem without the file name:
 //   "<assimp's message>", "no triangles in the file",

@@ -179,8 +179,8 @@ ok '[ "$(cat $tmp/mem4g.rc)" = 0 ] && [ "$(stat $tmp/mem4g image.digest)" = "$(s
 # input files that are not what they claim: refused at once with one line
 # (a FIFO or a device as the scene, a PLY whose header lies, a FIFO as a mesh)
 mkfifo "$tmp/scene.fifo" "$tmp/mesh.fifo"
-expect 2 "--scene /dev/zero: not a regular file" --scene /dev/zero --out "$tmp/bad"
-expect 2 "scene.fifo: not a regular file" --scene "$tmp/scene.fifo" --out "$tmp/bad"
+expect 2 "--scene /dev/zero: not a regular file (a character device)" --scene /dev/zero --out "$tmp/bad"
+expect 2 "scene.fifo: not a regular file (a FIFO)" --scene "$tmp/scene.fifo" --out "$tmp/bad"
 mesh_scene() {   # mesh_scene FILE: a scene of one mesh shape
   printf '{"camera": {"eye": [0, 0, -5], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
   "materials": {"w": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},

@@ -1,7 +1,7 @@
 // test_cli.cpp - tests of the rtsim command line, parameter registry, presets,
 // config.json and statistics files (sim/cli/).
 //
-//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli sim/cli/*.cpp
+//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io sim/cli/*.cpp sim/io/*.cpp
 //       tests/sim/test_cli.cpp -lcjson -o /tmp/test_cli && /tmp/test_cli
 //
 // Run from the repository root (the shipped presets are read from
@@ -208,6 +208,17 @@ static void expect_err_prefix(const std::vector<std::string> &args, const std::s
     check(r.err.find('\n') == std::string::npos, "error is one line", line);
 }
 #define EXPECT_ERR_PREFIX(prefix, ...) expect_err_prefix({__VA_ARGS__}, prefix, __LINE__)
+
+// A device or a FIFO given to `flag` is refused at once, not read (a FIFO
+// without a writer would block an ordinary open).
+static void expect_not_regular(const std::string &flag, int line)
+{
+    const std::string fifo = g_tmp + "/input.fifo";
+    check(::mkfifo(fifo.c_str(), 0600) == 0, "mkfifo", line);
+    expect_err({flag, "/dev/zero"}, "rtsim: " + flag + " /dev/zero: not a regular file (a character device)", line);
+    expect_err({flag, fifo}, "rtsim: " + flag + " " + fifo + ": not a regular file (a FIFO)", line);
+    ::unlink(fifo.c_str());
+}
 
 static Run run_ok(const std::vector<std::string> &args, int line)
 {
@@ -693,15 +704,7 @@ static void test_cli_errors()
     EXPECT_ERR("rtsim: --scene /nonexistent/x.obj: cannot open: No such file or directory",
                "--scene", "/nonexistent/x.obj");
     EXPECT_ERR("rtsim: --scene " + g_tmp + ": is a directory", "--scene", g_tmp);
-    // A device or a FIFO is refused at once, not read (a FIFO without a
-    // writer would block an ordinary open).
-    EXPECT_ERR("rtsim: --scene /dev/zero: not a regular file (a FIFO or a device)", "--scene", "/dev/zero");
-    {
-        const std::string fifo = g_tmp + "/scene.fifo";
-        check(::mkfifo(fifo.c_str(), 0600) == 0, "mkfifo", __LINE__);
-        EXPECT_ERR("rtsim: --scene " + fifo + ": not a regular file (a FIFO or a device)", "--scene", fifo);
-        ::unlink(fifo.c_str());
-    }
+    expect_not_regular("--scene", __LINE__);
 
     // --out that cannot be created.
     std::string file = temp_file("not a directory");
@@ -854,7 +857,15 @@ static void test_presets()
         CHECK_NUM(parse_cli((int)store.size(), argv.data(), o, p, err), 2);
         CHECK_EQ(err, "rtsim: --config :x: /nonexistent/p.json: cannot open: No such file or directory");
     }
-    EXPECT_ERR("rtsim: --config " + g_tmp + ": cannot read: Is a directory", "--config", g_tmp);
+    EXPECT_ERR("rtsim: --config " + g_tmp + ": is a directory", "--config", g_tmp);
+    expect_not_regular("--config", __LINE__);
+    {
+        // A presets file over the limit.
+        const std::string big = temp_file("");
+        check(::truncate(big.c_str(), (off_t)kPresetsMaxBytes + 1) == 0, "truncate", __LINE__);
+        EXPECT_ERR("rtsim: --config " + big + ": larger than the limit of 1048576 bytes (1048577 bytes)",
+                   "--config", big);
+    }
 
     std::string syn = temp_file("{\n  \"presets\": {\n    \"a\": {\"cache.ways\": 2,}\n  }\n}\n");
     EXPECT_ERR_PREFIX("rtsim: --config " + syn + ":a: JSON syntax error at line 3, column ", "--config", syn + ":a");

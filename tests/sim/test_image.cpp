@@ -3,8 +3,8 @@
 // exposure, clamping, NaN/inf handling and counts, metadata, temporary files,
 // error messages, compare_images and image_mean. Plain C++, no framework.
 //
-//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image sim/image/rt_image.cpp
-//       tests/sim/test_image.cpp $(pkg-config --cflags --libs OpenImageIO)
+//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/image -Isim/io -Itests/sim sim/image/rt_image.cpp
+//       sim/io/*.cpp tests/sim/test_image.cpp $(pkg-config --cflags --libs OpenImageIO)
 //       -o /tmp/test_image && /tmp/test_image
 #include "rt_image.h"
 

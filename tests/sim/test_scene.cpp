@@ -5,8 +5,8 @@
 // Plain C++, no framework. Run from the repository root (or give it as the
 // first argument):
 //
-//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene sim/scene/*.cpp
-//       tests/sim/test_scene.cpp -lcjson -lassimp -o /tmp/test_scene && /tmp/test_scene
+//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Itests/sim sim/scene/*.cpp
+//       sim/io/*.cpp tests/sim/test_scene.cpp -lcjson -lassimp -o /tmp/test_scene && /tmp/test_scene
 #include "rt_scene_geom.h"
 #include "rt_scene_loader.h"
 

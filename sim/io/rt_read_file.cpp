@@ -1,5 +1,5 @@
-// rt_scene_file.cpp - bounded reads of regular files (see rt_scene_file.h).
-#include "rt_scene_file.h"
+// rt_read_file.cpp - bounded reads of regular files (see rt_read_file.h).
+#include "rt_read_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 namespace rtsim {
-namespace scene_file {
 
 namespace {
 
@@ -23,14 +22,13 @@ const char *kind_of(mode_t mode)
     return "not a file";
 }
 
-}  // namespace
-
-std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::string &bytes)
+// Opens `path` non-blocking (a FIFO without a writer does not block) and
+// checks it is a regular file of at most max_bytes. Returns "" with fd set,
+// or the problem with the file closed.
+std::string open_regular(const std::string &path, uint64_t max_bytes, int &fd, struct stat &st)
 {
-    bytes.clear();
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
-    struct stat st;
     std::string problem;
     if (::fstat(fd, &st) != 0)
         problem = std::string("cannot read: ") + std::strerror(errno);
@@ -41,10 +39,27 @@ std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::
     else if ((uint64_t)st.st_size > max_bytes)
         problem = "larger than the limit of " + std::to_string(max_bytes) + " bytes (" +
                   std::to_string((uint64_t)st.st_size) + " bytes)";
-    if (!problem.empty()) {
-        ::close(fd);
-        return problem;
-    }
+    if (!problem.empty()) ::close(fd);
+    return problem;
+}
+
+}  // namespace
+
+std::string check_regular_file(const std::string &path, uint64_t max_bytes)
+{
+    int fd;
+    struct stat st;
+    const std::string problem = open_regular(path, max_bytes, fd, st);
+    if (problem.empty()) ::close(fd);
+    return problem;
+}
+
+std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::string &bytes)
+{
+    bytes.clear();
+    int fd;
+    struct stat st;
+    if (std::string problem = open_regular(path, max_bytes, fd, st); !problem.empty()) return problem;
     // Reads straight into `bytes`, to the end rather than to st_size: the
     // file may have grown since, and the limit still holds.
     auto fail = [&](const std::string &why) {
@@ -74,5 +89,4 @@ std::string read_regular_file(const std::string &path, uint64_t max_bytes, std::
     return "";
 }
 
-}  // namespace scene_file
 }  // namespace rtsim
