@@ -10,6 +10,7 @@
 #include "rt_scene_geom.h"
 #include "rt_scene_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -855,6 +856,21 @@ static void test_bad_input()
     LoadedScene s;
     CHECK_STR(load_text("good.json", mesh_scene("good.ply"), s), "");
     CHECK_EQ(s.tri_count(), 1);
+
+    // The same file big-endian (every value's bytes reversed) loads to the
+    // same triangle: the check reads the indices in the file's byte order.
+    {
+        std::string be = binary_ply("3", {0, 1, 2});
+        be.replace(be.find("binary_little_endian"), 20, "binary_big_endian");
+        const size_t body = be.find("end_header\n") + 11;
+        for (size_t k = 0; k < 9; k++) std::reverse(be.begin() + (long)(body + 4 * k), be.begin() + (long)(body + 4 * k + 4));
+        for (size_t k = 0; k < 3; k++)
+            std::reverse(be.begin() + (long)(body + 37 + 4 * k), be.begin() + (long)(body + 41 + 4 * k));
+        write_file(g_tmp + "/be.ply", be);
+        LoadedScene b;
+        CHECK_STR(load_text("be.json", mesh_scene("be.ply"), b), "");
+        CHECK(b.tris == s.tris);
+    }
 
     // Truncated: in the face list (the header's sizes still fit), and in the vertices.
     write_file(g_tmp + "/cut.ply", good.substr(0, good.size() - 3));
