@@ -148,7 +148,11 @@ std::string read_mesh(const std::string &file, uint64_t max_tris, std::vector<fl
     std::unique_ptr<const aiScene, ReleaseImport> scene(aiImportFileEx(file.c_str(), flags, &mf.io));
     if (!mf.refused.empty()) return mf.refused;
     if (!scene) {
+        // Assimp's message, on one line: it can quote the file's bytes.
         std::string msg = aiGetErrorString();
+        for (char &c : msg)
+            if ((unsigned char)c < 0x20 || c == 0x7f) c = ' ';
+        while (!msg.empty() && msg.back() == ' ') msg.pop_back();
         return msg.empty() ? "assimp could not read it" : msg;
     }
     for (unsigned m = 0; m < scene->mNumMeshes; m++) {

@@ -79,6 +79,21 @@ bool parse_count(const std::string &s, uint64_t &v)
 uint64_t sat_mul(uint64_t a, uint64_t b) { return b && a > UINT64_MAX / b ? UINT64_MAX : a * b; }
 uint64_t sat_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
 
+// Text from the file, for a message: control bytes as '?', at most 32
+// characters (then "..."), so that a binary or hostile header cannot break
+// the one-line message or flood it.
+std::string shown(const std::string &text)
+{
+    std::string r;
+    for (size_t i = 0; i < text.size() && i < 32; i++) {
+        const unsigned char c = (unsigned char)text[i];
+        r += c < 0x20 || c == 0x7f ? '?' : (char)c;
+    }
+    return text.size() > 32 ? r + "..." : r;
+}
+
+std::string quoted(const std::string &text) { return "\"" + shown(text) + "\""; }
+
 std::string number_text(double v)
 {
     char buf[32];
@@ -88,7 +103,7 @@ std::string number_text(double v)
 
 std::string where(const Element &e, uint64_t entry)
 {
-    return "element " + e.name + ", entry " + std::to_string(entry);
+    return "element " + shown(e.name) + ", entry " + std::to_string(entry);
 }
 
 // The body's entries, one value at a time, in binary or ASCII.
@@ -121,7 +136,7 @@ public:
         p_ = q;
         char *end = nullptr;
         v = std::strtod(tok.c_str(), &end);
-        if (*end != '\0' || len > 64) bad = "\"" + tok + "\" is not a number";
+        if (*end != '\0' || len > 64) bad = quoted(tok) + " is not a number";
         return true;
     }
 
@@ -189,14 +204,14 @@ std::string check_ply(const std::string &b)
             if (t[1] == "ascii") format = Format::Ascii;
             else if (t[1] == "binary_little_endian") format = Format::LittleEndian;
             else if (t[1] == "binary_big_endian") format = Format::BigEndian;
-            else return at + "unknown format \"" + t[1] + "\"";
-            if (t[2] != "1.0") return at + "unsupported version \"" + t[2] + "\"";
+            else return at + "unknown format " + quoted(t[1]);
+            if (t[2] != "1.0") return at + "unsupported version " + quoted(t[2]);
             have_format = true;
         } else if (key == "element") {
             Element e;
             if (t.size() != 3) return at + "expected \"element NAME COUNT\"";
             e.name = t[1];
-            if (!parse_count(t[2], e.count)) return at + "element count \"" + t[2] + "\" is not a count";
+            if (!parse_count(t[2], e.count)) return at + "element count " + quoted(t[2]) + " is not a count";
             els.push_back(e);
         } else if (key == "property") {
             if (els.empty()) return at + "property before any element";
@@ -206,23 +221,23 @@ std::string check_ply(const std::string &b)
                 p.count = type_named(t[2]);
                 p.item = type_named(t[3]);
                 p.name = t[4];
-                if (!p.count || p.count->is_float) return at + "list length type \"" + t[2] + "\" is not an integer type";
-                if (!p.item) return at + "unknown type \"" + t[3] + "\"";
+                if (!p.count || p.count->is_float) return at + "list length type " + quoted(t[2]) + " is not an integer type";
+                if (!p.item) return at + "unknown type " + quoted(t[3]);
                 p.vertex_indices = els.back().name == "face" &&
                                    (p.name == "vertex_indices" || p.name == "vertex_index");
-                if (p.vertex_indices && p.item->is_float) return at + "vertex indices of type " + t[3];
+                if (p.vertex_indices && p.item->is_float) return at + "vertex indices of type " + shown(t[3]);
             } else {
                 if (t.size() != 3) return at + "expected \"property TYPE NAME\"";
                 p.item = type_named(t[1]);
                 p.name = t[2];
-                if (!p.item) return at + "unknown type \"" + t[1] + "\"";
+                if (!p.item) return at + "unknown type " + quoted(t[1]);
             }
             els.back().props.push_back(p);
         } else if (key == "end_header") {
             if (!have_format) return H + "no format line";
             body = std::min(pos, b.size());
         } else {
-            return at + "unknown keyword \"" + key + "\"";
+            return at + "unknown keyword " + quoted(key);
         }
     }
 
@@ -231,14 +246,14 @@ std::string check_ply(const std::string &b)
     uint64_t need = 0, vertices = 0;
     for (const Element &e : els) {
         if (e.count && e.props.empty())
-            return H + "element " + e.name + " has " + std::to_string(e.count) + " entries but no properties";
+            return H + "element " + shown(e.name) + " has " + std::to_string(e.count) + " entries but no properties";
         uint64_t least = 0;  // bytes per entry
         for (const Property &p : e.props)
             least += format == Format::Ascii ? 2 : (uint64_t)(p.count ? p.count->size : p.item->size);
         need = sat_add(need, sat_mul(e.count, least));
         // In ASCII the last value needs no separator after it.
         if (need > body_bytes + (format == Format::Ascii ? 1 : 0))
-            return H + "element " + e.name + " claims " + std::to_string(e.count) + " entries, at least " +
+            return H + "element " + shown(e.name) + " claims " + std::to_string(e.count) + " entries, at least " +
                    (need == UINT64_MAX ? std::string("2^64") : std::to_string(need)) +
                    " bytes, but the file has " + std::to_string(body_bytes) + " bytes after the header";
         if (e.name == "vertex") vertices = e.count;

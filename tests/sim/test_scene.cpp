@@ -917,6 +917,10 @@ static void test_bad_input()
     EXPECT_ERROR(mesh_scene("aword.ply"), pre + "\"aword.ply\": PLY body: element vertex, entry 1: \"zero\" is not a number");
     write_file(g_tmp + "/atype.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty real x\nend_header\n");
     EXPECT_ERROR(mesh_scene("atype.ply"), pre + "\"atype.ply\": PLY header: line 4: unknown type \"real\"");
+    // Text from the file in a message: control bytes shown as '?', shortened.
+    write_file(g_tmp + "/akey.ply", "ply\nformat ascii 1.0\n\x1b[2Jwipe" + std::string(100, 'x') + " 1\nend_header\n");
+    EXPECT_ERROR(mesh_scene("akey.ply"),
+                 pre + "\"akey.ply\": PLY header: line 3: unknown keyword \"?[2Jwipexxxxxxxxxxxxxxxxxxxxxxxx...\"");
     write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
     EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
     // The same ASCII file, whole, loads.
