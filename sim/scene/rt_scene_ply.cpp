@@ -94,6 +94,20 @@ std::string shown(const std::string &text)
 
 std::string quoted(const std::string &text) { return "\"" + shown(text) + "\""; }
 
+// "" for a line of text (tabs allowed), else the first control byte.
+std::string control_char(const std::string &line)
+{
+    for (char c : line) {
+        const unsigned char u = (unsigned char)c;
+        if ((u < 0x20 && c != '\t') || u == 0x7f) {
+            char buf[48];
+            std::snprintf(buf, sizeof buf, "a control character (0x%02x) in the line", u);
+            return buf;
+        }
+    }
+    return "";
+}
+
 std::string number_text(double v)
 {
     char buf[32];
@@ -106,13 +120,41 @@ std::string where(const Element &e, uint64_t entry)
     return "element " + shown(e.name) + ", entry " + std::to_string(entry);
 }
 
-// The body's entries, one value at a time, in binary or ASCII.
+// The body's entries, one value at a time, in binary or ASCII. An ASCII
+// entry is one line (as assimp reads it): its values separated by spaces or
+// tabs, integers as plain decimal digits, reals as decimal numbers.
 class Body {
 public:
     Body(const std::string &b, size_t at, Format f) : b_(b), p_(at), f_(f) {}
 
-    // Reads one value of type t into v (integers exactly, floats as double);
-    // false at the end of the file. `bad` gets a problem with the value.
+    // ASCII: starts the next entry's line; "" or the problem. Binary: "".
+    std::string begin_entry()
+    {
+        if (f_ != Format::Ascii) return "";
+        if (p_ >= b_.size()) return "end";
+        size_t nl = b_.find('\n', p_);
+        if (nl == std::string::npos) nl = b_.size();
+        line_ = b_.substr(p_, nl - p_);
+        p_ = nl + 1;
+        if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+        if (std::string bad = control_char(line_); !bad.empty()) return bad;
+        tok_ = split(line_);
+        next_tok_ = 0;
+        if (tok_.empty()) return "an empty line";
+        return "";
+    }
+
+    // ASCII: "" when the entry's line has no values left.
+    std::string end_entry() const
+    {
+        if (f_ == Format::Ascii && next_tok_ < tok_.size())
+            return "more values on the line than the header declares";
+        return "";
+    }
+
+    // Reads one value of type t into v (integers exactly, floats as
+    // double). Returns false at the end of the file (binary) or of the line
+    // (ASCII). `bad` gets a problem with the value.
     bool next(const Type &t, double &v, std::string &bad)
     {
         if (f_ != Format::Ascii) {
@@ -126,22 +168,49 @@ public:
             v = to_double(t, u);
             return true;
         }
-        while (p_ < b_.size() && is_space(b_[p_])) p_++;
-        if (p_ == b_.size()) return false;
-        size_t q = p_;
-        while (q < b_.size() && !is_space(b_[q])) q++;
-        // No number is longer than 64 characters; a longer token is not one.
-        const size_t len = q - p_;
-        const std::string tok = b_.substr(p_, std::min<size_t>(len, 64));
-        p_ = q;
-        char *end = nullptr;
-        v = std::strtod(tok.c_str(), &end);
-        if (*end != '\0' || len > 64) bad = quoted(tok) + " is not a number";
+        if (next_tok_ == tok_.size()) return false;
+        const std::string &tok = tok_[next_tok_++];
+        if (!(t.is_float ? is_decimal_real(tok) : is_decimal_integer(tok, t.is_signed))) {
+            bad = quoted(tok) + (t.is_float ? " is not a number" : " is not an integer");
+            return true;
+        }
+        v = std::strtod(tok.c_str(), nullptr);
         return true;
     }
 
 private:
-    static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+    // [-]digits (the sign only for signed types), at most 20 characters.
+    static bool is_decimal_integer(const std::string &s, bool is_signed)
+    {
+        size_t i = is_signed && !s.empty() && s[0] == '-' ? 1 : 0;
+        if (i == s.size() || s.size() > 20) return false;
+        for (; i < s.size(); i++)
+            if (s[i] < '0' || s[i] > '9') return false;
+        return true;
+    }
+
+    // [+-]digits[.digits][(e|E)[+-]digits], with a digit before or after
+    // the point; at most 64 characters.
+    static bool is_decimal_real(const std::string &s)
+    {
+        if (s.size() > 64) return false;
+        size_t i = s.size() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+        size_t digits = 0;
+        while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, digits++;
+        if (i < s.size() && s[i] == '.') {
+            i++;
+            while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, digits++;
+        }
+        if (digits == 0) return false;
+        if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+            i++;
+            if (i < s.size() && (s[i] == '-' || s[i] == '+')) i++;
+            size_t exp = 0;
+            while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, exp++;
+            if (exp == 0) return false;
+        }
+        return i == s.size();
+    }
 
     static double to_double(const Type &t, uint64_t u)
     {
@@ -163,6 +232,9 @@ private:
     const std::string &b_;
     size_t p_;
     Format f_;
+    std::string line_;              // ASCII: the entry's line,
+    std::vector<std::string> tok_;  // its values
+    size_t next_tok_ = 0;           // and the next one to read
 };
 
 }  // namespace
@@ -192,9 +264,13 @@ std::string check_ply(const std::string &b)
         std::string line = b.substr(pos, end - pos);
         if (!line.empty() && line.back() == '\r') line.pop_back();
         pos = end + 1;
+        const std::string at = H + "line " + std::to_string(line_no) + ": ";
+        // Assimp also ends a line at CR, NUL and form feed: such a byte
+        // inside a line would show it lines (and elements) this check
+        // does not see.
+        if (std::string bad = control_char(line); !bad.empty()) return at + bad;
         if (line_no == 1) continue;  // "ply"
         const std::vector<std::string> t = split(line);
-        const std::string at = H + "line " + std::to_string(line_no) + ": ";
         if (t.empty()) return at + "empty line";
         const std::string &key = t[0];
         if (key == "comment" || key == "obj_info") continue;
@@ -263,26 +339,34 @@ std::string check_ply(const std::string &b)
     Body in(b, body, format);
     for (const Element &e : els) {
         for (uint64_t i = 0; i < e.count; i++) {
+            if (std::string bad = in.begin_entry(); !bad.empty())
+                return bad == "end" ? "PLY body: the file ends in " + where(e, i) : "PLY body: " + where(e, i) + ": " + bad;
             for (const Property &p : e.props) {
                 double v = 0;
                 std::string bad;
                 uint64_t n = 1;
+                const std::string short_entry = format == Format::Ascii
+                                                    ? "PLY body: " + where(e, i) + ": the line ends before its values do"
+                                                    : "PLY body: the file ends in " + where(e, i);
                 if (p.count) {
-                    if (!in.next(*p.count, v, bad)) return "PLY body: the file ends in " + where(e, i);
+                    if (!in.next(*p.count, v, bad)) return short_entry;
                     if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
                     if (!(v >= 0 && v < 0x1p63 && v == (double)(uint64_t)v))
                         return "PLY body: " + where(e, i) + ": list length " + number_text(v) +
                                " is not a count";
                     n = (uint64_t)v;
+                    // Assimp's triangulation aborts on a face of no vertices.
+                    if (p.vertex_indices && n == 0) return "PLY body: " + where(e, i) + ": a face without vertices";
                 }
                 for (uint64_t k = 0; k < n; k++) {
-                    if (!in.next(*p.item, v, bad)) return "PLY body: the file ends in " + where(e, i);
+                    if (!in.next(*p.item, v, bad)) return short_entry;
                     if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
                     if (p.vertex_indices && !(v >= 0 && v < (double)vertices && v == (double)(uint64_t)v))
                         return "PLY body: " + where(e, i) + ": vertex index " + number_text(v) +
                                " out of range (" + std::to_string(vertices) + " vertices)";
                 }
             }
+            if (std::string bad = in.end_entry(); !bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
         }
     }
     return "";

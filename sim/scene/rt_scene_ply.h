@@ -27,8 +27,8 @@ bool looks_like_ply(const std::string &bytes);
 // has room for every entry the header declares (at least the size of its
 // fixed properties and list counts in binary, two bytes per value in
 // ASCII), and, entry by entry, that every value and list is complete and
-// that every index of a face's vertex_indices (or vertex_index) list is
-// below the vertex count. Returns "" or the first problem, one line
+// that every face's vertex_indices (or vertex_index) list has at least one
+// index and every index is below the vertex count. Returns "" or the first problem, one line
 // starting "PLY ", e.g.
 //   "PLY header: no end_header in the file's 200 bytes"
 //   "PLY header: element vertex claims 500000000 entries, at least
