@@ -250,7 +250,7 @@ std::string check_ply(const std::string &b)
     if (!looks_like_ply(b)) return H + "the file does not begin with the line \"ply\"";
 
     // ---- the header, line by line, within kPlyMaxHeaderBytes ----
-    bool have_format = false;
+    bool have_format = false, in_element = false;
     Format format = Format::Ascii;
     std::vector<Element> els;
     size_t pos = 0, body = std::string::npos;
@@ -273,6 +273,10 @@ std::string check_ply(const std::string &b)
         const std::vector<std::string> t = split(line);
         if (t.empty()) return at + "empty line";
         const std::string &key = t[0];
+        // Assimp (5.2) ends an element's property list at the first line
+        // that is not a property, a comment included: a later property line
+        // is no element's there, so it is refused here.
+        if (key != "property") in_element = key == "element";
         if (key == "comment" || key == "obj_info") continue;
         if (key == "format") {
             if (have_format) return at + "a second format line";
@@ -291,6 +295,7 @@ std::string check_ply(const std::string &b)
             els.push_back(e);
         } else if (key == "property") {
             if (els.empty()) return at + "property before any element";
+            if (!in_element) return at + "property after other lines than its element's";
             Property p;
             if (t.size() >= 2 && t[1] == "list") {
                 if (t.size() != 5) return at + "expected \"property list COUNT_TYPE ITEM_TYPE NAME\"";

@@ -954,6 +954,15 @@ static void test_bad_input()
     hidden.insert(hidden.find("end_header"), "comment x\relement face 50000000\nproperty list uchar int vertex_indices\n");
     write_file(g_tmp + "/hidden.ply", hidden);
     EXPECT_ERROR(mesh_scene("hidden.ply"), pre + "\"hidden.ply\": PLY header: line 10: a control character (0x0d) in the line");
+    // A property after an obj_info or a comment line: assimp gives it to no
+    // element (and its triangulation then aborts on these files).
+    for (const char *line : {"obj_info made by hand\n", "comment y follows\n"}) {
+        std::string info = good;
+        info.insert(info.find("property float y"), line);
+        write_file(g_tmp + "/info.ply", info);
+        EXPECT_ERROR(mesh_scene("info.ply"),
+                     pre + "\"info.ply\": PLY header: line 7: property after other lines than its element's");
+    }
     write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
     EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
     // The same ASCII file, whole, loads.
@@ -1017,6 +1026,20 @@ static void test_bad_input()
     EXPECT_ERROR(mesh_scene("big.obj"), pre + "\"big.obj\": larger than the limit of 1073741824 bytes (1073741825 bytes)");
     ::unlink(big.c_str());
     ::unlink((g_tmp + "/big.obj").c_str());
+}
+
+// The words of a line, split at spaces.
+static std::vector<std::string> split_words(const std::string &line)
+{
+    std::vector<std::string> t;
+    size_t i = 0;
+    while (i < line.size()) {
+        const size_t j = line.find(' ', i);
+        const size_t end = j == std::string::npos ? line.size() : j;
+        if (end > i) t.push_back(line.substr(i, end - i));
+        i = end + 1;
+    }
+    return t;
 }
 
 // The bunny as an ASCII PLY, from its binary file (whose layout the header
@@ -1109,6 +1132,89 @@ static void test_mutated_ply(const std::string &root)
         CHECK_EQ(one_line, 400);
         CHECK(loaded > 0 && loaded < 400);
     }
+}
+
+// 1,500 PLY headers made by changing a good one (a word replaced by one of
+// the format's words or a number, a line of such words inserted, a line
+// removed or repeated; a fixed pseudo-random sequence), over a body of 4
+// vertices and 2 faces in ASCII or binary: each loads or is refused with one
+// line naming the scene, and none crashes the reader (a comment or an
+// obj_info line among an element's properties once made assimp abort).
+static void test_mutated_ply_headers()
+{
+    static const char *const words[] = {
+        "element", "property", "list", "uchar", "int", "float", "double", "char", "ushort", "uint",
+        "short", "vertex", "face", "tristrips", "edge", "material", "x", "y", "z", "nx",
+        "vertex_indices", "vertex_index", "red", "0", "1", "3", "7", "255", "-1", "comment",
+        "obj_info", "end_header", "format", "ascii", "binary_little_endian", "binary_big_endian", "1.0",
+        "texcoord", "u", "v"};
+    const size_t nwords = sizeof words / sizeof words[0];
+    const std::string scene = g_tmp + "/hdr.json", mesh = g_tmp + "/hdr.ply";
+    write_file(scene, mesh_scene("hdr.ply"));
+    static const char *const formats[] = {"ascii", "binary_little_endian", "binary_big_endian"};
+    uint32_t r = 2024;
+    auto next = [&r]() {
+        r = r * 1664525u + 1013904223u;
+        return r >> 8;
+    };
+    unsigned loaded = 0, one_line = 0;
+    const unsigned n = 1500;
+    for (unsigned k = 0; k < n; k++) {
+        const unsigned f = k % 3;
+        std::vector<std::string> lines = {"format " + std::string(formats[f]) + " 1.0", "element vertex 4",
+                                          "property float x", "property float y", "property float z",
+                                          "element face 2", "property list uchar int vertex_indices"};
+        for (unsigned c = 0, changes = 1 + next() % 3; c < changes; c++) {
+            const size_t i = next() % lines.size();
+            switch (next() % 4) {
+            case 0: {
+                std::vector<std::string> t = split_words(lines[i]);
+                if (!t.empty()) t[next() % t.size()] = words[next() % nwords];
+                lines[i].clear();
+                for (const std::string &w : t) lines[i] += (lines[i].empty() ? "" : " ") + w;
+                break;
+            }
+            case 1: {
+                std::string l;
+                for (unsigned w = 0, nw = 1 + next() % 5; w < nw; w++) l += (w ? " " : "") + std::string(words[next() % nwords]);
+                lines.insert(lines.begin() + (long)i, l);
+                break;
+            }
+            case 2:
+                if (lines.size() > 2) lines.erase(lines.begin() + (long)i);
+                break;
+            default: lines.insert(lines.begin() + (long)i, lines[next() % lines.size()]);
+            }
+        }
+        std::string text = "ply\n";
+        for (const std::string &l : lines) text += l + "\n";
+        text += "end_header\n";
+        if (f == 0) {
+            text += "0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n";
+        } else {
+            const float v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+            const int32_t idx[6] = {0, 1, 2, 1, 3, 2};
+            auto put = [&](const void *p4) {
+                char b[4];
+                std::memcpy(b, p4, 4);
+                if (f == 2) std::reverse(b, b + 4);
+                text.append(b, 4);
+            };
+            for (float x : v) put(&x);
+            for (int face = 0; face < 2; face++) {
+                text += (char)3;
+                for (int j = 0; j < 3; j++) put(&idx[3 * face + j]);
+            }
+        }
+        write_file(mesh, text);
+        LoadedScene s;
+        const std::string e = load_scene(scene, s);
+        loaded += e.empty();
+        one_line += e.empty() || (e.rfind(scene + ": ", 0) == 0 && e.find('\n') == std::string::npos);
+    }
+    std::printf("  mutated PLY headers: %u of %u loaded, %u one-line or loaded\n", loaded, n, one_line);
+    CHECK_EQ(one_line, n);
+    CHECK(loaded > 0 && loaded < n);
 }
 
 static void test_degenerate()
@@ -1406,6 +1512,7 @@ int main(int argc, char **argv)
     test_meshes();
     test_bad_input();
     test_mutated_ply(root);
+    test_mutated_ply_headers();
     test_degenerate();
     test_boxes();
     test_spheres();
