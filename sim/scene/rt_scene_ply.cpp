@@ -325,9 +325,17 @@ std::string check_ply(const std::string &b)
     // ---- the least the declared entries take, against the file's size ----
     const uint64_t body_bytes = b.size() - body;
     uint64_t need = 0, vertices = 0;
-    for (const Element &e : els) {
+    for (size_t k = 0; k < els.size(); k++) {
+        const Element &e = els[k];
         if (e.count && e.props.empty())
             return H + "element " + shown(e.name) + " has " + std::to_string(e.count) + " entries but no properties";
+        // Assimp 5.2 reads the faces after an element of another name as
+        // empty, and its triangulation then aborts; tristrips go unchecked.
+        if (e.count && e.name != "vertex" && e.name != "face" && e.name != "edge" && e.name != "material")
+            return H + "element " + shown(e.name) + " (" + std::to_string(e.count) +
+                   " entries): only vertex, face, edge and material elements are read";
+        for (size_t j = 0; j < k; j++)
+            if (els[j].name == e.name) return H + "a second element " + shown(e.name);
         uint64_t least = 0;  // bytes per entry
         for (const Property &p : e.props)
             least += format == Format::Ascii ? 2 : (uint64_t)(p.count ? p.count->size : p.item->size);

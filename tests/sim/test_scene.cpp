@@ -963,6 +963,18 @@ static void test_bad_input()
         EXPECT_ERROR(mesh_scene("info.ply"),
                      pre + "\"info.ply\": PLY header: line 7: property after other lines than its element's");
     }
+    // An element of another name with entries (assimp then reads the faces
+    // as empty and aborts), and a second vertex element.
+    std::string other = good;
+    other.insert(other.find("element vertex"), "element u 1\nproperty float x\n");
+    other.insert(other.find("end_header\n") + 11, std::string(4, '\0'));
+    write_file(g_tmp + "/other.ply", other);
+    EXPECT_ERROR(mesh_scene("other.ply"), pre + "\"other.ply\": PLY header: element u (1 entries): only vertex, "
+                                              "face, edge and material elements are read");
+    std::string twice = good;
+    twice.insert(twice.find("element face"), "element vertex 0\nproperty float x\n");
+    write_file(g_tmp + "/twice.ply", twice);
+    EXPECT_ERROR(mesh_scene("twice.ply"), pre + "\"twice.ply\": PLY header: a second element vertex");
     write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
     EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
     // The same ASCII file, whole, loads.
