@@ -127,29 +127,32 @@ class Body {
 public:
     Body(const std::string &b, size_t at, Format f) : b_(b), p_(at), f_(f) {}
 
-    // ASCII: starts the next entry's line; "" or the problem. Binary: "".
+    // ASCII: starts the next entry's line; "" or the problem ("end" at the
+    // end of the file). Binary: "".
     std::string begin_entry()
     {
-        if (f_ != Format::Ascii) return "";
+        if (f_ != Format::Ascii) return std::string();
         if (p_ >= b_.size()) return "end";
         size_t nl = b_.find('\n', p_);
         if (nl == std::string::npos) nl = b_.size();
-        line_ = b_.substr(p_, nl - p_);
+        tok_ = p_;
+        end_ = nl > p_ && b_[nl - 1] == '\r' ? nl - 1 : nl;
         p_ = nl + 1;
-        if (!line_.empty() && line_.back() == '\r') line_.pop_back();
-        if (std::string bad = control_char(line_); !bad.empty()) return bad;
-        tok_ = split(line_);
-        next_tok_ = 0;
-        if (tok_.empty()) return "an empty line";
-        return "";
+        for (size_t i = tok_; i < end_; i++) {
+            const unsigned char u = (unsigned char)b_[i];
+            if ((u < 0x20 && u != '\t') || u == 0x7f) return control_char(std::string(1, (char)u));
+        }
+        skip_blanks();
+        if (tok_ == end_) return "an empty line";
+        return std::string();
     }
 
     // ASCII: "" when the entry's line has no values left.
-    std::string end_entry() const
+    std::string end_entry()
     {
-        if (f_ == Format::Ascii && next_tok_ < tok_.size())
-            return "more values on the line than the header declares";
-        return "";
+        if (f_ != Format::Ascii) return std::string();
+        skip_blanks();
+        return tok_ < end_ ? "more values on the line than the header declares" : std::string();
     }
 
     // Reads one value of type t into v (integers exactly, floats as
@@ -168,48 +171,64 @@ public:
             v = to_double(t, u);
             return true;
         }
-        if (next_tok_ == tok_.size()) return false;
-        const std::string &tok = tok_[next_tok_++];
-        if (!(t.is_float ? is_decimal_real(tok) : is_decimal_integer(tok, t.is_signed))) {
-            bad = quoted(tok) + (t.is_float ? " is not a number" : " is not an integer");
-            return true;
-        }
-        v = std::strtod(tok.c_str(), nullptr);
+        skip_blanks();
+        if (tok_ == end_) return false;
+        size_t q = tok_;
+        while (q < end_ && b_[q] != ' ' && b_[q] != '\t') q++;
+        const char *s = b_.data() + tok_;
+        const size_t n = q - tok_;
+        tok_ = q;
+        if (!(t.is_float ? real_value(s, n, v) : integer_value(s, n, t.is_signed, v)))
+            bad = quoted(std::string(s, n)) + (t.is_float ? " is not a number" : " is not an integer");
         return true;
     }
 
 private:
-    // [-]digits (the sign only for signed types), at most 20 characters.
-    static bool is_decimal_integer(const std::string &s, bool is_signed)
+    void skip_blanks()
     {
-        size_t i = is_signed && !s.empty() && s[0] == '-' ? 1 : 0;
-        if (i == s.size() || s.size() > 20) return false;
-        for (; i < s.size(); i++)
+        while (tok_ < end_ && (b_[tok_] == ' ' || b_[tok_] == '\t')) tok_++;
+    }
+
+    // [-]digits (the sign only for signed types), at most 20 characters.
+    static bool integer_value(const char *s, size_t n, bool is_signed, double &v)
+    {
+        size_t i = is_signed && n && s[0] == '-' ? 1 : 0;
+        if (i == n || n > 20) return false;
+        double m = 0;
+        for (; i < n; i++) {
             if (s[i] < '0' || s[i] > '9') return false;
+            m = m * 10 + (s[i] - '0');
+        }
+        v = s[0] == '-' ? -m : m;
         return true;
     }
 
     // [+-]digits[.digits][(e|E)[+-]digits], with a digit before or after
     // the point; at most 64 characters.
-    static bool is_decimal_real(const std::string &s)
+    static bool real_value(const char *s, size_t n, double &v)
     {
-        if (s.size() > 64) return false;
-        size_t i = s.size() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+        if (n > 64) return false;
+        size_t i = n && (s[0] == '-' || s[0] == '+') ? 1 : 0;
         size_t digits = 0;
-        while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, digits++;
-        if (i < s.size() && s[i] == '.') {
+        while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
+        if (i < n && s[i] == '.') {
             i++;
-            while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, digits++;
+            while (i < n && s[i] >= '0' && s[i] <= '9') i++, digits++;
         }
         if (digits == 0) return false;
-        if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+        if (i < n && (s[i] == 'e' || s[i] == 'E')) {
             i++;
-            if (i < s.size() && (s[i] == '-' || s[i] == '+')) i++;
+            if (i < n && (s[i] == '-' || s[i] == '+')) i++;
             size_t exp = 0;
-            while (i < s.size() && s[i] >= '0' && s[i] <= '9') i++, exp++;
+            while (i < n && s[i] >= '0' && s[i] <= '9') i++, exp++;
             if (exp == 0) return false;
         }
-        return i == s.size();
+        if (i != n) return false;
+        char buf[72];
+        std::memcpy(buf, s, n);
+        buf[n] = '\0';
+        v = std::strtod(buf, nullptr);
+        return true;
     }
 
     static double to_double(const Type &t, uint64_t u)
@@ -230,11 +249,9 @@ private:
     }
 
     const std::string &b_;
-    size_t p_;
+    size_t p_;   // binary: the next value; ASCII: the next line
     Format f_;
-    std::string line_;              // ASCII: the entry's line,
-    std::vector<std::string> tok_;  // its values
-    size_t next_tok_ = 0;           // and the next one to read
+    size_t tok_ = 0, end_ = 0;  // ASCII: the rest of the entry's line
 };
 
 }  // namespace
@@ -350,6 +367,11 @@ std::string check_ply(const std::string &b)
 
     // ---- every entry, value by value ----
     Body in(b, body, format);
+    // Built only on a failure: the walk takes a few ns per value.
+    auto short_entry = [format](const Element &e, uint64_t i) {
+        return format == Format::Ascii ? "PLY body: " + where(e, i) + ": the line ends before its values do"
+                                       : "PLY body: the file ends in " + where(e, i);
+    };
     for (const Element &e : els) {
         for (uint64_t i = 0; i < e.count; i++) {
             if (std::string bad = in.begin_entry(); !bad.empty())
@@ -358,11 +380,8 @@ std::string check_ply(const std::string &b)
                 double v = 0;
                 std::string bad;
                 uint64_t n = 1;
-                const std::string short_entry = format == Format::Ascii
-                                                    ? "PLY body: " + where(e, i) + ": the line ends before its values do"
-                                                    : "PLY body: the file ends in " + where(e, i);
                 if (p.count) {
-                    if (!in.next(*p.count, v, bad)) return short_entry;
+                    if (!in.next(*p.count, v, bad)) return short_entry(e, i);
                     if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
                     if (!(v >= 0 && v < 0x1p63 && v == (double)(uint64_t)v))
                         return "PLY body: " + where(e, i) + ": list length " + number_text(v) +
@@ -372,7 +391,7 @@ std::string check_ply(const std::string &b)
                     if (p.vertex_indices && n == 0) return "PLY body: " + where(e, i) + ": a face without vertices";
                 }
                 for (uint64_t k = 0; k < n; k++) {
-                    if (!in.next(*p.item, v, bad)) return short_entry;
+                    if (!in.next(*p.item, v, bad)) return short_entry(e, i);
                     if (!bad.empty()) return "PLY body: " + where(e, i) + ": " + bad;
                     if (p.vertex_indices && !(v >= 0 && v < (double)vertices && v == (double)(uint64_t)v))
                         return "PLY body: " + where(e, i) + ": vertex index " + number_text(v) +
