@@ -2,6 +2,7 @@
 #include "rt_scene_ply.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -258,13 +259,19 @@ private:
 
 bool looks_like_ply(const std::string &bytes)
 {
-    return bytes.compare(0, 4, "ply\n") == 0 || bytes.compare(0, 5, "ply\r\n") == 0;
+    // Assimp parses any file as PLY whose first three bytes are "ply" in
+    // any case, whatever its name.
+    if (bytes.size() < 3) return false;
+    for (int k = 0; k < 3; k++)
+        if (std::tolower((unsigned char)bytes[(size_t)k]) != "ply"[k]) return false;
+    return true;
 }
 
 std::string check_ply(const std::string &b)
 {
     const std::string H = "PLY header: ";
-    if (!looks_like_ply(b)) return H + "the file does not begin with the line \"ply\"";
+    if (b.compare(0, 4, "ply\n") != 0 && b.compare(0, 5, "ply\r\n") != 0)
+        return H + "the file does not begin with the line \"ply\"";
 
     // ---- the header, line by line, within kPlyMaxHeaderBytes ----
     bool have_format = false, in_element = false;

@@ -17,7 +17,8 @@ namespace scene_ply {
 // end_header must come within this many bytes of the start of the file.
 constexpr size_t kPlyMaxHeaderBytes = 64 * 1024;
 
-// True for the bytes of a PLY file: they begin with the line "ply".
+// True for the bytes assimp reads as a PLY file, whatever the file's name:
+// they begin with "ply" in any case.
 bool looks_like_ply(const std::string &bytes);
 
 // Checks the PLY file in `bytes`: the "ply" line, one "format ascii 1.0",

@@ -975,6 +975,16 @@ static void test_bad_input()
     twice.insert(twice.find("element face"), "element vertex 0\nproperty float x\n");
     write_file(g_tmp + "/twice.ply", twice);
     EXPECT_ERROR(mesh_scene("twice.ply"), pre + "\"twice.ply\": PLY header: a second element vertex");
+    // Assimp reads any file beginning with "ply" in any case as PLY, so the
+    // check runs on it too, whatever its name (assimp aborts on this one's
+    // face of no vertices).
+    for (const char *magic : {"ply \n", "PLY\n", "Ply\t\n"}) {
+        std::string named = binary_ply("3", {});
+        named.replace(0, 4, magic);
+        write_file(g_tmp + "/named.bin", named);
+        EXPECT_ERROR(mesh_scene("named.bin"),
+                     pre + "\"named.bin\": PLY header: the file does not begin with the line \"ply\"");
+    }
     write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
     EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
     // The same ASCII file, whole, loads.
