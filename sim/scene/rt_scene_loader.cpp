@@ -121,6 +121,7 @@ float vertex_coord(double d, const std::string &ptr)
 struct Builder {
     LoadedScene s;
     uint32_t max_tris = kSceneMaxTris;
+    MeshReaderLimits limits;
     std::string dir;  // the scene file's directory with a trailing '/', or ""
     std::map<std::string, uint32_t> material_index;
     std::vector<std::string> material_names;
@@ -466,7 +467,7 @@ struct Builder {
         if (S_ISDIR(st.st_mode)) fail(fp, "cannot open mesh \"" + file + "\": is a directory");
         std::vector<float> raw;
         uint64_t count = 0;
-        const std::string err = scene_mesh::read_mesh(full, max_tris, raw, count);
+        const std::string err = scene_mesh::read_mesh(full, max_tris, limits, raw, count);
         if (!err.empty()) fail(fp, "cannot read mesh \"" + file + "\": " + err);
 
         double sn, cs;
@@ -612,7 +613,8 @@ std::string near_text(const std::string &text, size_t pos)
 
 }  // namespace
 
-std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_tris)
+std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_tris,
+                       const MeshReaderLimits &limits)
 {
     out = LoadedScene{};
     std::string text;
@@ -635,6 +637,7 @@ std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_t
         }
         Builder b;
         b.max_tris = max_tris;
+        b.limits = limits;
         const size_t slash = path.find_last_of('/');
         if (slash != std::string::npos) b.dir = path.substr(0, slash + 1);
         b.scene(root.get(), path);

@@ -114,12 +114,22 @@ constexpr uint64_t kSceneMaxBytes = 64ull << 20;
 // The most bytes the loader reads for one mesh shape: the mesh file and
 // the files it refers to (an OBJ's .mtl, a glTF's buffers), 1 GiB.
 constexpr uint64_t kMeshMaxBytes = 1ull << 30;
+// Each mesh is read by assimp in a child process, so that whatever the
+// reader does with a hostile file (crash, abort, loop, allocate without
+// bound) becomes a one-line error naming the file. Its limits: CPU time
+// (120 s by default) and address space beyond the loader's own (8 GiB by
+// default; a mesh of 2^24 triangles takes about 2 GiB).
+struct MeshReaderLimits {
+    unsigned cpu_seconds = 120;
+    uint64_t memory_bytes = 8ull << 30;
+};
 
 // Loads the scene file at `path` (mesh files relative to its directory).
 // Returns "" on success; else one line naming the file and the problem, and
-// `out` is reset. More than max_tris triangles is an error.
+// `out` is reset. More than max_tris triangles is an error; `limits` bound
+// each mesh's reader process.
 std::string load_scene(const std::string &path, LoadedScene &out,
-                       uint32_t max_tris = kSceneMaxTris);
+                       uint32_t max_tris = kSceneMaxTris, const MeshReaderLimits &limits = {});
 
 // "lambert", "mirror", ... as spelled in the file.
 const char *scene_material_type_name(SceneMaterial::Type t);

@@ -11,10 +11,19 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <new>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace rtsim {
 namespace scene_mesh {
@@ -129,10 +138,9 @@ void files_close(aiFileIO *, aiFile *f)
     if (f) delete open_of(f);
 }
 
-}  // namespace
-
-std::string read_mesh(const std::string &file, uint64_t max_tris, std::vector<float> &tris,
-                      uint64_t &count)
+// The import itself (in the reader process): read_mesh's contract.
+std::string import_mesh(const std::string &file, uint64_t max_tris, std::vector<float> &tris,
+                        uint64_t &count)
 {
     count = 0;
     MeshFiles mf;
@@ -176,6 +184,129 @@ std::string read_mesh(const std::string &file, uint64_t max_tris, std::vector<fl
             }
         }
     }
+    return "";
+}
+
+bool write_all(int fd, const void *data, size_t n)
+{
+    const char *p = static_cast<const char *>(data);
+    while (n > 0) {
+        const ssize_t w = ::write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return false;
+        p += w;
+        n -= (size_t)w;
+    }
+    return true;
+}
+
+bool read_all(int fd, void *data, size_t n)
+{
+    char *p = static_cast<char *>(data);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, p, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        p += r;
+        n -= (size_t)r;
+    }
+    return true;
+}
+
+// The address space this process has now, so that the reader's limit is
+// counted from it (the reader starts as a copy of this process).
+uint64_t address_space_bytes()
+{
+    unsigned long long pages = 0;
+    if (FILE *f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
+        std::fclose(f);
+    }
+    return (uint64_t)pages * (uint64_t)::sysconf(_SC_PAGESIZE);
+}
+
+// The reader process: limits, the import, then on `fd` the message's
+// length, the triangle count and the float count (3 uint64), the message
+// and the floats.
+[[noreturn]] void run_reader(int fd, const std::string &file, uint64_t max_tris, const MeshReaderLimits &limits)
+{
+    // What a crashing reader prints (assimp's ai_assert message) is not
+    // rtsim's one line, and it leaves no core file.
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0) ::dup2(null, 2);
+    struct rlimit core = {0, 0};
+    ::setrlimit(RLIMIT_CORE, &core);
+    struct rlimit cpu = {limits.cpu_seconds, limits.cpu_seconds + 1};
+    ::setrlimit(RLIMIT_CPU, &cpu);
+    const rlim_t as = (rlim_t)(address_space_bytes() + limits.memory_bytes);
+    struct rlimit mem = {as, as};
+    ::setrlimit(RLIMIT_AS, &mem);
+    std::vector<float> tris;
+    uint64_t count = 0;
+    std::string msg;
+    try {
+        msg = import_mesh(file, max_tris, tris, count);
+    } catch (const std::bad_alloc &) {
+        msg = "std::bad_alloc";
+    }
+    if (msg == "std::bad_alloc" || msg.find("bad_alloc") != std::string::npos) {
+        msg = "the mesh reader ran out of its memory limit of " + std::to_string(limits.memory_bytes) + " bytes";
+        tris.clear();
+    }
+    if (!msg.empty()) tris.clear();
+    const uint64_t head[3] = {msg.size(), count, tris.size()};
+    const bool ok = write_all(fd, head, sizeof head) && write_all(fd, msg.data(), msg.size()) &&
+                    write_all(fd, tris.data(), tris.size() * sizeof(float));
+    ::_exit(ok ? 0 : 1);
+}
+
+}  // namespace
+
+std::string read_mesh(const std::string &file, uint64_t max_tris, const MeshReaderLimits &limits,
+                      std::vector<float> &tris, uint64_t &count)
+{
+    count = 0;
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) return std::string("cannot start the mesh reader: ") + std::strerror(errno);
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        const int e = errno;
+        ::close(fds[0]);
+        ::close(fds[1]);
+        return std::string("cannot start the mesh reader: ") + std::strerror(e);
+    }
+    if (pid == 0) {
+        ::close(fds[0]);
+        run_reader(fds[1], file, max_tris, limits);
+    }
+    ::close(fds[1]);
+    uint64_t head[3] = {0, 0, 0};
+    std::string msg;
+    std::vector<float> got;
+    bool whole = read_all(fds[0], head, sizeof head) && head[0] <= 65536 && head[2] <= 9 * max_tris &&
+                 head[2] % 9 == 0;
+    if (whole) {
+        msg.resize((size_t)head[0]);
+        got.resize((size_t)head[2]);
+        whole = read_all(fds[0], &msg[0], msg.size()) && read_all(fds[0], got.data(), got.size() * sizeof(float));
+    }
+    ::close(fds[0]);
+    if (!whole) ::kill(pid, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status)) {
+        const int sig = WTERMSIG(status);
+            if (sig == SIGXCPU)
+            return "the mesh reader used up its " + std::to_string(limits.cpu_seconds) + " s of CPU time";
+        return "the mesh reader crashed (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")";
+    }
+    if (!whole || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return "the mesh reader failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    count = head[1];
+    if (!msg.empty()) return msg;
+    tris.insert(tris.end(), got.begin(), got.end());
     return "";
 }
 

@@ -190,6 +190,10 @@ printf 'ply\nformat binary_little_endian 1.0\nelement vertex 500000000\nproperty
 mesh_scene liar.ply > "$tmp/liar.json"
 expect 1 "liar.json: /shapes/0/file: cannot read mesh \"liar.ply\": PLY header: element vertex claims 500000000 entries" \
   --scene "$tmp/liar.json" --out "$tmp/bad"
+printf 'OFF\n3000000000 1 0\n0 0 0\n' > "$tmp/liar.off"
+mesh_scene liar.off > "$tmp/off.json"
+expect 1 "cannot read mesh \"liar.off\": the mesh reader ran out of its memory limit of 8589934592 bytes" \
+  --scene "$tmp/off.json" --out "$tmp/bad"
 mesh_scene mesh.fifo > "$tmp/fifo.json"
 expect 1 "cannot read mesh \"mesh.fifo\": not a regular file (a FIFO)" --scene "$tmp/fifo.json" --out "$tmp/bad"
 # accelerator errors in words, with the limit the ray ran into (exit 3)

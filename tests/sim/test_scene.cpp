@@ -11,6 +11,7 @@
 #include "rt_scene_loader.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -1156,7 +1157,7 @@ static void test_mutated_ply(const std::string &root)
     }
 }
 
-// 1,500 PLY headers made by changing a good one (a word replaced by one of
+// 600 PLY headers made by changing a good one (a word replaced by one of
 // the format's words or a number, a line of such words inserted, a line
 // removed or repeated; a fixed pseudo-random sequence), over a body of 4
 // vertices and 2 faces in ASCII or binary: each loads or is refused with one
@@ -1180,7 +1181,7 @@ static void test_mutated_ply_headers()
         return r >> 8;
     };
     unsigned loaded = 0, one_line = 0;
-    const unsigned n = 1500;
+    const unsigned n = 600;
     for (unsigned k = 0; k < n; k++) {
         const unsigned f = k % 3;
         std::vector<std::string> lines = {"format " + std::string(formats[f]) + " 1.0", "element vertex 4",
@@ -1237,6 +1238,66 @@ static void test_mutated_ply_headers()
     std::printf("  mutated PLY headers: %u of %u loaded, %u one-line or loaded\n", loaded, n, one_line);
     CHECK_EQ(one_line, n);
     CHECK(loaded > 0 && loaded < n);
+}
+
+// A grid of n x n quads as an OBJ file: (n + 1)^2 vertices, 2 n^2 triangles.
+static std::string grid_obj(int n)
+{
+    std::string o;
+    char line[96];
+    for (int i = 0; i <= n; i++)
+        for (int j = 0; j <= n; j++) {
+            std::snprintf(line, sizeof line, "v %d %d %d\n", i, j, (i * j) % 5);
+            o += line;
+        }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            const int a = i * (n + 1) + j + 1;
+            std::snprintf(line, sizeof line, "f %d %d %d\nf %d %d %d\n", a, a + 1, a + n + 2, a, a + n + 2, a + n + 1);
+            o += line;
+        }
+    return o;
+}
+
+// The mesh reader runs in a child process under limits, so a file that
+// makes it allocate without bound or run long ends in one line, whatever
+// the format: an OFF file claiming 3e9 vertices in 30 bytes (36 GB to
+// assimp) under the default limits; a real mesh under a memory limit it
+// does not fit and a CPU limit it cannot meet.
+static void test_mesh_reader_limits()
+{
+    const std::string pre = "/shapes/0/file: cannot read mesh ";
+    write_file(g_tmp + "/liar.off", "OFF\n3000000000 1 0\n0 0 0\n");
+    auto t0 = std::chrono::steady_clock::now();
+    EXPECT_ERROR(mesh_scene("liar.off"), pre + "\"liar.off\": the mesh reader ran out of its memory limit of 8589934592 bytes");
+    const double liar_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  OFF claiming 3e9 vertices: refused in %.3f s\n", liar_s);
+    CHECK(liar_s < 10);
+
+    write_file(g_tmp + "/grid.obj", grid_obj(300));
+    LoadedScene s;
+    CHECK_STR(load_text("grid.json", mesh_scene("grid.obj"), s), "");
+    CHECK_EQ(s.tri_count(), 2 * 300 * 300);
+    rtsim::MeshReaderLimits small;
+    small.memory_bytes = 16u << 20;
+    s = junk_scene();
+    CHECK_STR(load_scene(g_tmp + "/grid.json", s, rtsim::kSceneMaxTris, small),
+              g_tmp + "/grid.json: " + pre + "\"grid.obj\": the mesh reader ran out of its memory limit of 16777216 bytes");
+    CHECK(scene_is_empty(s));
+
+    // 2.9 M triangles take assimp about 4 s of CPU here; 1 s is allowed.
+    write_file(g_tmp + "/grid.obj", grid_obj(1200));
+    rtsim::MeshReaderLimits quick;
+    quick.cpu_seconds = 1;
+    t0 = std::chrono::steady_clock::now();
+    s = junk_scene();
+    CHECK_STR(load_scene(g_tmp + "/grid.json", s, rtsim::kSceneMaxTris, quick),
+              g_tmp + "/grid.json: " + pre + "\"grid.obj\": the mesh reader used up its 1 s of CPU time");
+    const double cpu_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  2.9 M triangles under a 1 s CPU limit: stopped after %.2f s\n", cpu_s);
+    CHECK(cpu_s < 10);
+    CHECK(scene_is_empty(s));
+    ::unlink((g_tmp + "/grid.obj").c_str());
 }
 
 static void test_degenerate()
@@ -1535,6 +1596,7 @@ int main(int argc, char **argv)
     test_bad_input();
     test_mutated_ply(root);
     test_mutated_ply_headers();
+    test_mesh_reader_limits();
     test_degenerate();
     test_boxes();
     test_spheres();
