@@ -187,31 +187,26 @@ std::string import_mesh(const std::string &file, uint64_t max_tris, std::vector<
     return "";
 }
 
-bool write_all(int fd, const void *data, size_t n)
+// Moves n bytes with read() or write(), through short transfers and EINTR.
+template <class Byte, class Op>
+bool transfer(int fd, Byte *p, size_t n, Op op)
 {
-    const char *p = static_cast<const char *>(data);
     while (n > 0) {
-        const ssize_t w = ::write(fd, p, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) return false;
-        p += w;
-        n -= (size_t)w;
+        const ssize_t k = op(fd, p, n);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) return false;
+        p += k;
+        n -= (size_t)k;
     }
     return true;
 }
 
-bool read_all(int fd, void *data, size_t n)
+bool write_all(int fd, const void *data, size_t n)
 {
-    char *p = static_cast<char *>(data);
-    while (n > 0) {
-        const ssize_t r = ::read(fd, p, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        p += r;
-        n -= (size_t)r;
-    }
-    return true;
+    return transfer(fd, static_cast<const char *>(data), n, ::write);
 }
+
+bool read_all(int fd, void *data, size_t n) { return transfer(fd, static_cast<char *>(data), n, ::read); }
 
 // The address space this process has now, so that the reader's limit is
 // counted from it (the reader starts as a copy of this process).
