@@ -187,6 +187,9 @@ std::string import_mesh(const std::string &file, uint64_t max_tris, std::vector<
     return "";
 }
 
+// The longest message the reader sends back.
+constexpr size_t kMaxMessage = 4096;
+
 // Moves n bytes with read() or write(), through short transfers and EINTR.
 template <class Byte, class Op>
 bool transfer(int fd, Byte *p, size_t n, Op op)
@@ -249,6 +252,7 @@ uint64_t address_space_bytes()
         tris.clear();
     }
     if (!msg.empty()) tris.clear();
+    if (msg.size() > kMaxMessage) msg.resize(kMaxMessage);
     const uint64_t head[3] = {msg.size(), count, tris.size()};
     const bool ok = write_all(fd, head, sizeof head) && write_all(fd, msg.data(), msg.size()) &&
                     write_all(fd, tris.data(), tris.size() * sizeof(float));
@@ -278,31 +282,35 @@ std::string read_mesh(const std::string &file, uint64_t max_tris, const MeshRead
     ::close(fds[1]);
     uint64_t head[3] = {0, 0, 0};
     std::string msg;
-    std::vector<float> got;
-    bool whole = read_all(fds[0], head, sizeof head) && head[0] <= 65536 && head[2] <= 9 * max_tris &&
+    const size_t base = tris.size();
+    bool whole = read_all(fds[0], head, sizeof head) && head[0] <= kMaxMessage && head[2] <= 9 * max_tris &&
                  head[2] % 9 == 0;
     if (whole) {
+        // The triangles go straight to their place at the end of `tris`.
         msg.resize((size_t)head[0]);
-        got.resize((size_t)head[2]);
-        whole = read_all(fds[0], &msg[0], msg.size()) && read_all(fds[0], got.data(), got.size() * sizeof(float));
+        tris.resize(base + (size_t)head[2]);
+        whole = read_all(fds[0], &msg[0], msg.size()) &&
+                read_all(fds[0], tris.data() + base, (size_t)head[2] * sizeof(float));
     }
     ::close(fds[0]);
     if (!whole) ::kill(pid, SIGKILL);
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
+    std::string problem;
     if (WIFSIGNALED(status)) {
         const int sig = WTERMSIG(status);
-            if (sig == SIGXCPU)
-            return "the mesh reader used up its " + std::to_string(limits.cpu_seconds) + " s of CPU time";
-        return "the mesh reader crashed (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")";
+        problem = sig == SIGXCPU ? "the mesh reader used up its " + std::to_string(limits.cpu_seconds) + " s of CPU time"
+                                 : "the mesh reader crashed (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")";
+    } else if (!whole || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        problem = "the mesh reader failed (exit status " +
+                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    } else {
+        count = head[1];
+        problem = msg;
     }
-    if (!whole || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return "the mesh reader failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
-    count = head[1];
-    if (!msg.empty()) return msg;
-    tris.insert(tris.end(), got.begin(), got.end());
-    return "";
+    if (!problem.empty()) tris.resize(base);
+    return problem;
 }
 
 }  // namespace scene_mesh
