@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_exec.h"
 #include "rt_image.h"
@@ -22,18 +23,30 @@
 #include "rt_platform.h"
 #include "rt_regs.h"
 #include "rt_render.h"
+#include "rt_regs.h"
 #include "rt_scene_loader.h"
 #include "rt_stats.h"
+#include "rt_trav.h"
 
 namespace {
 
-// Ctrl-C: the first one lets the firmware finish its pass (the images and
-// stats are written, exit 130); a second one kills the process.
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_sigint(int)
+// Ctrl-C (SIGINT) or SIGTERM: the first one lets the firmware finish its
+// pass (the images and stats of the passes done are written, exit 128 + the
+// signal: 130 or 143); a second one ends the process at once, and removes
+// the temporary file of an output being written.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_second_signal(int sig)
 {
-    g_interrupted = 1;
-    std::signal(SIGINT, SIG_DFL);
+    if (const char *tmp = rtsim::atomic_file_in_progress())
+        ::unlink(tmp);
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+extern "C" void on_stop_signal(int sig)
+{
+    g_stop_signal = sig;
+    std::signal(SIGINT, on_second_signal);
+    std::signal(SIGTERM, on_second_signal);
 }
 
 const uint32_t kSceneAddr = 0x100;
@@ -41,7 +54,7 @@ const uint32_t kDataAddr = 0x1000;
 const uint32_t kVerilatedSlots = 16;       // rt_accel's NumSlots in this build
 const uint32_t kVerilatedStackDepth = 8;   // and StackDepth
 
-uint32_t align64(uint64_t a) { return (uint32_t)((a + 63u) & ~(uint64_t)63u); }
+uint64_t align64(uint64_t a) { return (a + 63u) & ~(uint64_t)63u; }
 
 void fput(rtsim::DeviceBytes &m, uint32_t addr, const void *src, size_t n)
 {
@@ -403,18 +416,49 @@ int sc_main(int argc, char **argv)
     if (params.source("render.spp") == "default" && scene.spp)
         spp = scene.spp;
 
+    const uint64_t pixels = (uint64_t)w * (uint64_t)h;
+    if (pixels > RT_RENDER_MAX_PIXELS) {
+        std::fprintf(stderr, "rtsim: the %dx%d image has %llu pixels, more than the renderer's limit "
+                     "of %u\n", w, h, (unsigned long long)pixels, RT_RENDER_MAX_PIXELS);
+        return 2;
+    }
+
     // ---- the scene block in device memory ----
+    // The layout is computed in 64 bits, and every part is checked against
+    // device memory before its address is narrowed to the block's 32 bits.
     const uint32_t n = (uint32_t)(scene.tris.size() / 9);
+    const uint64_t mem_bytes = pc.device_memory_bytes;
+    const uint64_t mat_ids_at = align64(kDataAddr + 36ull * n);
+    const uint64_t materials_at = align64(mat_ids_at + 4ull * n);
+    const uint64_t tri_light_at = align64(materials_at + sizeof(rt_fw_material) * scene.materials.size());
+    const uint64_t lights_at = align64(tri_light_at + 4ull * n);
+    const uint64_t fb_at = align64(lights_at + sizeof(rt_fw_light) * scene.lights.size());
+    const uint64_t fb_bytes = 12ull * pixels;
+    const uint64_t heap_at = align64(fb_at + fb_bytes);
+    if (fb_at >= mem_bytes) {
+        std::fprintf(stderr, "rtsim: %s: the scene (%u triangles) does not fit in device memory "
+                     "(platform.device_memory_bytes = %llu)\n", opt.scene.c_str(), n,
+                     (unsigned long long)mem_bytes);
+        return 1;
+    }
+    if (heap_at >= mem_bytes) {
+        std::fprintf(stderr, "rtsim: the frame buffer of the %dx%d image (%llu bytes) does not fit in "
+                     "device memory after the scene (%llu of platform.device_memory_bytes = %llu "
+                     "bytes free): lower --res or raise platform.device_memory_bytes\n", w, h,
+                     (unsigned long long)fb_bytes, (unsigned long long)(mem_bytes - fb_at),
+                     (unsigned long long)mem_bytes);
+        return 2;
+    }
     rt_fw_scene sc;
     std::memset(&sc, 0, sizeof sc);
     sc.magic = RT_SCENE_MAGIC;
     sc.version = RT_SCENE_VERSION;
     sc.tri_count = n;
     sc.tris_addr = kDataAddr;
-    sc.mat_ids_addr = align64((uint64_t)sc.tris_addr + 36ull * n);
+    sc.mat_ids_addr = (uint32_t)mat_ids_at;
     sc.material_count = (uint32_t)scene.materials.size();
-    sc.materials_addr = align64((uint64_t)sc.mat_ids_addr + 4ull * n);
-    sc.tri_light_addr = align64((uint64_t)sc.materials_addr + sizeof(rt_fw_material) * sc.material_count);
+    sc.materials_addr = (uint32_t)materials_at;
+    sc.tri_light_addr = (uint32_t)tri_light_at;
     std::vector<rt_fw_light> lights;
     std::vector<uint32_t> tri_light(n, RT_NO_LIGHT);
     for (const rtsim::SceneLight &l : scene.lights) {
@@ -423,21 +467,15 @@ int sc_main(int argc, char **argv)
         lights.push_back(fw_light(l));
     }
     sc.light_count = (uint32_t)lights.size();
-    sc.lights_addr = align64((uint64_t)sc.tri_light_addr + 4ull * n);
+    sc.lights_addr = (uint32_t)lights_at;
     camera(scene.camera, w, h, sc);
     sc.width = (uint32_t)w;
     sc.height = (uint32_t)h;
     sc.spp = spp;
     sc.seed = (uint32_t)params.get_int("render.seed");
-    sc.fb_addr = align64((uint64_t)sc.lights_addr + sizeof(rt_fw_light) * sc.light_count);
-    sc.heap_addr = align64((uint64_t)sc.fb_addr + 12ull * w * h);
-    if ((uint64_t)sc.heap_addr >= pc.device_memory_bytes) {
-        std::fprintf(stderr, "rtsim: %s: the scene (%u triangles) does not fit in device memory "
-                     "(platform.device_memory_bytes = %u)\n", opt.scene.c_str(), n,
-                     pc.device_memory_bytes);
-        return 1;
-    }
-    sc.heap_bytes = pc.device_memory_bytes - sc.heap_addr;
+    sc.fb_addr = (uint32_t)fb_at;
+    sc.heap_addr = (uint32_t)heap_at;
+    sc.heap_bytes = (uint32_t)(mem_bytes - heap_at);
     sc.arity = (uint32_t)std::stoi(params.get_string("accel.bvh"));
     sc.bins = (uint32_t)params.get_int("bvh.bins");
     sc.leaf_max = (uint32_t)params.get_int("bvh.leaf_max");
@@ -456,7 +494,7 @@ int sc_main(int argc, char **argv)
     sc.rr_of = enum_index(params, "render.rr_of", {"albedo", "throughput"});
     sc.hemi_mode = enum_index(params, "render.hemisphere", {"cosine", "uniform"});
     sc.nee = params.get_bool("render.nee");
-    sc.mis = sc.nee && params.get_bool("render.mis");
+    sc.mis = rtsim::effective_bool(params, "render.mis");
     sc.light_select = enum_index(params, "render.light_select", {"uniform", "power"});
     sc.learned_occlusion = params.get_bool("render.learned_occlusion");
     sc.tile_px = (uint32_t)params.get_int("render.occlusion_tile");
@@ -499,19 +537,22 @@ int sc_main(int argc, char **argv)
         return rtsim::write_images(opt.out_dir, "image", w, h, fb, io);
     };
     const uint32_t ckpt = (uint32_t)params.get_int("render.checkpoint_every");
+    // A checkpoint that cannot be written (a full disk) stops the render
+    // after its pass: the previous images stay, and rtsim exits 1.
     std::string ckpt_err;
+    uint32_t ckpt_pass = 0;
     p.cpu.on_pass = [&](uint32_t passes) {
         if (ckpt && passes % ckpt == 0 && passes < sc.spp && ckpt_err.empty()) {
             ckpt_err = write_image(passes, mean_image(passes));
-            if (!ckpt_err.empty())
-                std::fprintf(stderr, "rtsim: checkpoint: %s\n", ckpt_err.c_str());
+            ckpt_pass = passes;
         }
         if (!opt.quiet && isatty(2))
             std::fprintf(stderr, "\rrtsim: pass %u of %u%s", passes, sc.spp,
                          passes == sc.spp ? "\n" : "");
-        return g_interrupted ? 1 : 0;
+        return g_stop_signal || !ckpt_err.empty() ? 1 : 0;
     };
-    std::signal(SIGINT, on_sigint);
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
 
     if (!opt.quiet)
         std::printf("rtsim: %s, %u triangles, %dx%d, %u spp, engine %s, traversal %s, BVH%u, exec %s\n",
@@ -537,11 +578,29 @@ int sc_main(int argc, char **argv)
                           "needs about 268 bytes per pixel): lower --res or raise "
                           "platform.device_memory_bytes", w, h, sc.heap_bytes);
             break;
-        case RT_RENDER_ERR_ACCEL:
-            std::snprintf(msg, sizeof msg,
-                          "firmware: the accelerator reported errors (ray status %u, unit %u, "
-                          "address 0x%08x)", rs.err_status, rs.err_unit, rs.err_addr);
+        case RT_RENDER_ERR_ACCEL: {
+            // In words: the first ray's status (with the limit it ran into)
+            // and the first access outside device memory.
+            std::string why;
+            if (rs.err_status != RT_TRAV_OK) {
+                why = "ray " + std::to_string(rs.err_ray) + " of a launch: " +
+                      rt_trav_status_name((rt_trav_status)rs.err_status);
+                if (rs.err_status == RT_TRAV_ERR_VISITS)
+                    why += " (accel.max_visits = " + std::to_string(sc.max_visits) + ")";
+                else if (rs.err_status == RT_TRAV_ERR_STACK)
+                    why += " (accel.stack_capacity = " + std::to_string(sc.stack_capacity) + ")";
+            }
+            static const char *const unit[] = {"", "a traversal access", "a ray fetch", "a hit write"};
+            if (rs.err_unit >= RT_UNIT_TRAVERSAL && rs.err_unit <= RT_UNIT_HIT_WRITE) {
+                char at[96];
+                std::snprintf(at, sizeof at, "%s at 0x%08x, outside device memory",
+                              unit[rs.err_unit], rs.err_addr);
+                why += (why.empty() ? "" : "; ") + std::string(at);
+            }
+            std::snprintf(msg, sizeof msg, "firmware: the accelerator reported errors: %s",
+                          why.empty() ? "no cause recorded" : why.c_str());
             break;
+        }
         default: {
             static const char *const why[] = {"error", "malformed scene block",
                                               "device memory too small", "BVH build failed",
@@ -557,20 +616,23 @@ int sc_main(int argc, char **argv)
         exit_code = 3;
     }
 
-    std::signal(SIGINT, SIG_DFL);
-    const bool interrupted = g_interrupted && exit_code == 0 && rs.passes < sc.spp;
+    // From here on a signal ends the process (without a temporary file left).
+    std::signal(SIGINT, on_second_signal);
+    std::signal(SIGTERM, on_second_signal);
+    const bool interrupted = g_stop_signal && exit_code == 0 && ckpt_err.empty() && rs.passes < sc.spp;
     if (interrupted) {
-        std::fprintf(stderr, "rtsim: interrupted: %u of %u passes done; writing the image and stats\n",
-                     rs.passes, sc.spp);
-        exit_code = 130;
+        std::fprintf(stderr, "rtsim: interrupted by %s: %u of %u passes done; writing the image and stats\n",
+                     g_stop_signal == SIGTERM ? "SIGTERM" : "SIGINT", rs.passes, sc.spp);
+        exit_code = 128 + g_stop_signal;
     }
     std::vector<float> fb = mean_image(rs.passes);
-    if (exit_code == 0 || (interrupted && rs.passes > 0)) {
-        std::string ierr = write_image(rs.passes, fb);
-        if (!ierr.empty()) {
-            std::fprintf(stderr, "rtsim: %s\n", ierr.c_str());
-            exit_code = 1;
-        }
+    // The output writes that failed, reported together as one line at the end.
+    std::string write_err;
+    if (!ckpt_err.empty()) {
+        write_err = "checkpoint after pass " + std::to_string(ckpt_pass) + ": " + ckpt_err +
+                    " (the render stopped; the images are the previous ones)";
+    } else if (exit_code == 0 || (interrupted && rs.passes > 0)) {
+        write_err = write_image(rs.passes, fb);
     }
 
     // A digest of the image's float bits: runs that must render the same
@@ -661,8 +723,12 @@ int sc_main(int argc, char **argv)
     if (werr.empty())
         werr = rtsim::write_config_json(opt, params);
     if (!werr.empty()) {
-        std::fprintf(stderr, "rtsim: %s\n", werr.c_str());
-        return exit_code ? exit_code : 1;
+        const std::string why = werr.compare(0, 7, "rtsim: ") == 0 ? werr.substr(7) : werr;
+        write_err += (write_err.empty() ? "" : "; ") + why;
+    }
+    if (!write_err.empty()) {
+        std::fprintf(stderr, "rtsim: %s\n", write_err.c_str());
+        return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
         std::printf("rtsim: %llu cycles, %.0f rays in %.2f s (%.0f cycles/s, %.0f rays/s); wrote %s/\n",

@@ -168,6 +168,7 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
         st->err_status = r->err_status;
         st->err_unit = r->err_unit;
         st->err_addr = r->err_addr;
+        st->err_ray = r->err_ray;
         return -1;
     }
     return 0;
@@ -558,7 +559,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
         ((uint8_t *)sc)[i] = mem[scene_addr + i];
     uint64_t npix = (uint64_t)sc->width * sc->height;
     if (sc->magic != RT_SCENE_MAGIC || sc->version != RT_SCENE_VERSION || sc->tri_count == 0 ||
-        npix == 0 || npix > 0x10000000u || sc->spp == 0 || sc->material_count == 0 ||
+        npix == 0 || npix > RT_RENDER_MAX_PIXELS || sc->spp == 0 || sc->material_count == 0 ||
         sc->tile_px == 0 || !(sc->occlusion_floor > 0.0f && sc->occlusion_floor <= 1.0f) ||
         !(sc->ray_eps >= 0.0f) || sc->exec > RT_MODE_EXEC_STENCIL ||
         (sc->exec == RT_MODE_EXEC_PACKET && sc->packet_w != 4 && sc->packet_w != 8 &&

@@ -83,6 +83,9 @@ typedef struct {
  * paths are counted in rt_render_stats.capped. */
 #define RT_PATH_SEGMENTS_MAX 4096u
 
+/* The most pixels in a frame (width * height) the renderer takes. */
+#define RT_RENDER_MAX_PIXELS 0x10000000u
+
 #define RT_RENDER_BOUNCES 16           /* per-bounce statistics; the last bin takes deeper ones */
 
 /* Counters the renderer gathers (summed over launches and passes). */
@@ -114,6 +117,7 @@ typedef struct {
     uint64_t capped;                   /* paths ended at RT_PATH_SEGMENTS_MAX */
     uint32_t status;                   /* 0, or an RT_RENDER_ERR_* code */
     uint32_t err_status, err_unit, err_addr;
+    uint32_t err_ray;                  /* the ray of err_status, in its launch */
 } rt_render_stats;
 
 enum {

@@ -1,6 +1,7 @@
 // rt_cli.cpp - the rtsim command line (see rt_cli.h).
 #include "rt_cli.h"
 
+#include "rt_read_file.h"
 #include "rt_stats.h"
 
 #include <cjson/cJSON.h>
@@ -358,12 +359,9 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         return fail("rtsim: --trace-window " + std::to_string(o.trace_begin) + ":" +
                     std::to_string(o.trace_end) + ": needs --trace FILE.fst");
     if (!o.scene.empty()) {
-        int fd = ::open(o.scene.c_str(), O_RDONLY | O_CLOEXEC);
-        if (fd < 0) return fail("rtsim: --scene " + o.scene + ": cannot open: " + errno_text(errno));
-        struct stat st;
-        bool dir = ::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode);
-        ::close(fd);
-        if (dir) return fail("rtsim: --scene " + o.scene + ": is a directory");
+        // The loader's own checks, without its limit (it reports that).
+        const std::string problem = check_regular_file(o.scene, UINT64_MAX);
+        if (!problem.empty()) return fail("rtsim: --scene " + o.scene + ": " + problem);
     }
 
     // Presets, then every parameter option in command-line order.
@@ -487,12 +485,23 @@ std::string config_json(const CliOptions &opt, const Params &params)
                              : std::string("null")) + ",\n";
     run += std::string("    \"check\": ") + (opt.check ? "true" : "false") + ",\n";
     run += std::string("    \"quiet\": ") + (opt.quiet ? "true" : "false") + "\n  }";
-    return params.to_json({{"run", run}});
+    // The parameters another setting switched off: what the run used, and why.
+    std::string effective = "{";
+    for (const Param &p : params.all()) {
+        std::string because;
+        if (p.type != ParamType::Bool) continue;
+        const bool used = effective_bool(params, p.name, &because);
+        if (used == (p.i != 0)) continue;
+        effective += std::string(effective.size() > 1 ? "," : "") + "\n    " + json_str(p.name) +
+                     ": {\"value\": " + (used ? "true" : "false") + ", \"because\": " + json_str(because) + "}";
+    }
+    effective += effective.size() > 1 ? "\n  }" : "}";
+    return params.to_json({{"run", run}, {"effective", effective}});
 }
 
 std::string write_config_json(const CliOptions &opt, const Params &params)
 {
-    return write_file_atomic(opt.out_dir + "/config.json", config_json(opt, params));
+    return write_text(opt.out_dir + "/config.json", config_json(opt, params));
 }
 
 } // namespace rtsim

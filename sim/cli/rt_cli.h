@@ -51,6 +51,7 @@
 //   rtsim: --exec simd:8: not implemented yet (mimd, packet:W and stencil are)
 //   rtsim: --out /proc/x: cannot create directory: No such file or directory
 //   rtsim: --scene x.obj: cannot open: No such file or directory
+//   rtsim: --scene /dev/zero: not a regular file (a character device)
 //   rtsim: --trace-window 10:20: needs --trace FILE.fst
 // and the --config errors of Params::load_preset().
 #ifndef RT_CLI_H
@@ -106,7 +107,10 @@ std::string exec_conflict(const Params &params, const std::string &engine);
 
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or
-// null), check and quiet.
+// null), check and quiet, and an "effective" object with every parameter
+// that another setting switches off (effective_bool()), as the run uses it:
+//   "effective": {"render.mis": {"value": false, "because": "render.nee=false"}}
+// ({} when there is none; "params" keeps the value as set).
 std::string config_json(const CliOptions &opt, const Params &params);
 // Writes config_json() to OUT/config.json atomically; "" or the error line.
 std::string write_config_json(const CliOptions &opt, const Params &params);

@@ -71,8 +71,9 @@ void register_default_params(Params &p)
               "TLM-2.0 temporal decoupling quantum");
     p.add_double("platform.csr_latency_ns", 10, 0, 1000000, "ns",
                  "latency of one control-register access from the control CPU");
-    p.add_int("platform.device_memory_bytes", 268435456, 65536, 1LL << 32, "bytes",
-              "device memory size (32-bit device addresses)");
+    // At most 2^32 - 1: the platform holds sizes and addresses in 32 bits.
+    p.add_int("platform.device_memory_bytes", 268435456, 65536, u32max, "bytes",
+              "device memory size (32-bit sizes and device addresses)");
 
     // Run control.
     p.add_int("sim.max_cycles", 0, 0, i64max, "cycles",
@@ -123,6 +124,17 @@ void register_default_params(Params &p)
               "write the images every N passes (0 = only at the end)");
     p.add_double("render.ray_eps", 1e-4, 0, 0.01, "",
                  "secondary ray origin offset along the normal, relative to max(1, |position|)");
+}
+
+bool effective_bool(const Params &p, const std::string &name, std::string *because)
+{
+    if (because) because->clear();
+    const bool own = p.get_bool(name);
+    if (name == "render.mis" && own && !p.get_bool("render.nee")) {
+        if (because) *because = "render.nee=false";
+        return false;
+    }
+    return own;
 }
 
 } // namespace rtsim

@@ -6,6 +6,8 @@
 #include "rt_scene_json.h"
 #include "rt_scene_mesh.h"
 
+#include "rt_read_file.h"
+
 #include <cjson/cJSON.h>
 
 #include <cerrno>
@@ -119,6 +121,7 @@ float vertex_coord(double d, const std::string &ptr)
 struct Builder {
     LoadedScene s;
     uint32_t max_tris = kSceneMaxTris;
+    MeshReaderLimits limits;
     std::string dir;  // the scene file's directory with a trailing '/', or ""
     std::map<std::string, uint32_t> material_index;
     std::vector<std::string> material_names;
@@ -464,7 +467,7 @@ struct Builder {
         if (S_ISDIR(st.st_mode)) fail(fp, "cannot open mesh \"" + file + "\": is a directory");
         std::vector<float> raw;
         uint64_t count = 0;
-        const std::string err = scene_mesh::read_mesh(full, max_tris, raw, count);
+        const std::string err = scene_mesh::read_mesh(full, max_tris, limits, raw, count);
         if (!err.empty()) fail(fp, "cannot read mesh \"" + file + "\": " + err);
 
         double sn, cs;
@@ -579,32 +582,6 @@ struct Builder {
     }
 };
 
-// Whole file into `text`; "" or the problem.
-std::string read_file(const std::string &path, std::string &text)
-{
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
-    struct stat st;
-    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-        ::close(fd);
-        return "is a directory";
-    }
-    char buf[1 << 16];
-    for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const int e = errno;
-            ::close(fd);
-            return std::string("cannot read: ") + std::strerror(e);
-        }
-        if (n == 0) break;
-        text.append(buf, (size_t)n);
-    }
-    ::close(fd);
-    return "";
-}
-
 // "line L, column C" of byte offset `pos` (columns count characters: UTF-8
 // continuation bytes are skipped).
 std::string line_column(const std::string &text, size_t pos)
@@ -636,11 +613,13 @@ std::string near_text(const std::string &text, size_t pos)
 
 }  // namespace
 
-std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_tris)
+std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_tris,
+                       const MeshReaderLimits &limits)
 {
     out = LoadedScene{};
     std::string text;
-    if (std::string e = read_file(path, text); !e.empty()) return path + ": " + e;
+    if (std::string e = read_regular_file(path, kSceneMaxBytes, text); !e.empty())
+        return path + ": " + e;
     try {
         // A UTF-8 byte order mark is not JSON; skip it but keep offsets.
         const size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
@@ -658,6 +637,7 @@ std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_t
         }
         Builder b;
         b.max_tris = max_tris;
+        b.limits = limits;
         const size_t slash = path.find_last_of('/');
         if (slash != std::string::npos) b.dir = path.substr(0, slash + 1);
         b.scene(root.get(), path);

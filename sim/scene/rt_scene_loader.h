@@ -22,6 +22,8 @@
 //
 // Errors: ONE line, no trailing newline, starting with the path as given:
 //   scenes/cornell.json: cannot open: No such file or directory
+//   /dev/zero: not a regular file (a character device)
+//   big.json: larger than the limit of 67108864 bytes (70000000 bytes)
 //   scenes/cornell.json: line 12, column 5: JSON syntax error near "]"
 //   scenes/cornell.json: /shapes/3/materail: unknown key (did you mean material?)
 //   scenes/cornell.json: /camera/fov: required key missing
@@ -29,6 +31,7 @@
 //   scenes/cornell.json: /camera/eye/2: not a finite number
 //   scenes/cornell.json: /shapes/3/material: unknown material "whte" (did you mean white?)
 //   scenes/cornell.json: /shapes/5/file: cannot read mesh "bunny.ply": <assimp's message>
+//   scenes/cornell.json: /shapes/5/file: cannot read mesh "bunny.ply": PLY header: no end_header ...
 //   scenes/cornell.json: no triangles in the scene
 //   scenes/cornell.json: /shapes/5: more than 16777216 triangles (the limit)
 // docs/scenes.md lists them all. On an error `out` is reset to LoadedScene{}.
@@ -106,12 +109,27 @@ struct LoadedScene {
 
 // Default for load_scene's max_tris.
 constexpr uint32_t kSceneMaxTris = 1u << 24;
+// The largest scene JSON file the loader reads (64 MiB).
+constexpr uint64_t kSceneMaxBytes = 64ull << 20;
+// The most bytes the loader reads for one mesh shape: the mesh file and
+// the files it refers to (an OBJ's .mtl, a glTF's buffers), 1 GiB.
+constexpr uint64_t kMeshMaxBytes = 1ull << 30;
+// Each mesh is read by assimp in a child process, so that whatever the
+// reader does with a hostile file (crash, abort, loop, allocate without
+// bound) becomes a one-line error naming the file. Its limits: CPU time
+// (120 s by default) and address space beyond the loader's own (8 GiB by
+// default; a mesh of 2^24 triangles takes about 2 GiB).
+struct MeshReaderLimits {
+    unsigned cpu_seconds = 120;
+    uint64_t memory_bytes = 8ull << 30;
+};
 
 // Loads the scene file at `path` (mesh files relative to its directory).
 // Returns "" on success; else one line naming the file and the problem, and
-// `out` is reset. More than max_tris triangles is an error.
+// `out` is reset. More than max_tris triangles is an error; `limits` bound
+// each mesh's reader process.
 std::string load_scene(const std::string &path, LoadedScene &out,
-                       uint32_t max_tris = kSceneMaxTris);
+                       uint32_t max_tris = kSceneMaxTris, const MeshReaderLimits &limits = {});
 
 // "lambert", "mirror", ... as spelled in the file.
 const char *scene_material_type_name(SceneMaterial::Type t);

@@ -11,6 +11,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
+export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
 scene=scenes/cornell.json
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -126,6 +127,39 @@ ok '[ "$(cat $tmp/int.rc)" = 130 ] && grep -q "interrupted" $tmp/int.log' \
 ok 'p=$(stat $tmp/int image.passes); [ -n "$p" ] && [ "$p" -ge 1 ] && [ "$p" -lt 65536 ] && [ -s $tmp/int/stats.json ]' \
    "SIGINT: want stats with the passes done"
 
+# SIGTERM is handled like SIGINT: the passes done are written, exit 143, no temporary file left
+"$bin" --scene "$scene" --res 16x16 --spp 65536 --engine golden --checkpoint-every 1 \
+  --out "$tmp/term" --quiet > "$tmp/term.log" 2>&1 &
+pid=$!
+for _ in $(seq 900); do [ -s "$tmp/term/image.exr" ] && break; sleep 0.1; done
+kill -TERM "$pid"
+wait "$pid"
+echo $? > "$tmp/term.rc"
+ok '[ "$(cat $tmp/term.rc)" = 143 ] && grep -q "interrupted by SIGTERM" $tmp/term.log' \
+   "SIGTERM: want exit 143 and a message, got $(cat $tmp/term.rc): $(cat $tmp/term.log)"
+ok 'p=$(stat $tmp/term image.passes); [ -n "$p" ] && [ "$p" -ge 1 ] && [ "$p" -lt 65536 ] &&
+    [ -s $tmp/term/stats.json ] && [ -s $tmp/term/image.png ] && ! ls $tmp/term | grep -q tmp' \
+   "SIGTERM: want the image and stats of the passes done and no temporary file: $(ls $tmp/term)"
+
+# a write that fails (a file size limit of 2 KiB, SIGXFSZ ignored: write()
+# fails with EFBIG as on a full disk): one line, exit 1, the previous images
+# byte for byte, no temporary file; at the end and at a checkpoint
+"$bin" --scene "$scene" --res 32x32 --spp 1 --engine golden --out "$tmp/full" --quiet > /dev/null 2>&1
+cp "$tmp/full/image.exr" "$tmp/full.exr"; cp "$tmp/full/image.png" "$tmp/full.png"
+for v in "end|--spp 1" "ckpt|--spp 4 --checkpoint-every 1"; do
+  name=${v%%|*}; args=${v#*|}
+  (ulimit -f 2; trap '' XFSZ; exec "$bin" --scene "$scene" --res 32x32 --engine golden --seed 2 $args \
+     --out "$tmp/full" --quiet) > /dev/null 2> "$tmp/full.$name.err"
+  echo $? > "$tmp/full.$name.rc"
+  ok '[ "$(cat $tmp/full.$name.rc)" = 1 ] && [ "$(wc -l < $tmp/full.$name.err)" = 1 ] &&
+      grep -q "^rtsim: .*cannot write $tmp/full/image.exr: File too large" $tmp/full.$name.err' \
+     "write failure ($name): want exit 1 and one line, got $(cat $tmp/full.$name.rc): $(cat $tmp/full.$name.err)"
+  ok 'cmp -s $tmp/full/image.exr $tmp/full.exr && cmp -s $tmp/full/image.png $tmp/full.png &&
+      ! ls $tmp/full | grep -q tmp' "write failure ($name): the previous images changed or a temporary file is left"
+done
+ok 'grep -q "checkpoint after pass 1: .*(the render stopped; the images are the previous ones)" $tmp/full.ckpt.err' \
+   "checkpoint write failure: want the pass and that the render stopped: $(cat $tmp/full.ckpt.err)"
+
 # configuration: a preset and a --set, as config.json records them
 run cfg --config sim/configs/presets.json:small-cache --set dram.latency=37
 ok 'grep -q "\"dram.latency\": *37" $tmp/cfg/config.json' "--set dram.latency=37 not in config.json"
@@ -145,10 +179,10 @@ ok '! echo "$out" | grep -qi copyright && echo "$out" | grep -q "exec packet:4"'
 expect() {   # expect CODE PATTERN ARGS...
   local code=$1 pat=$2; shift 2
   local out rc
-  out=$("$bin" "$@" 2>&1 >/dev/null)
+  out=$(timeout 60 "$bin" "$@" 2>&1 >/dev/null)
   rc=$?
   checks=$((checks + 1))
-  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat"; then
+  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
     fail "rtsim $*: exit $rc (want $code), message: $out"
   fi
 }
@@ -174,6 +208,62 @@ expect 2 "does not divide the packet width" --scene "$scene" --engine golden --e
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden
 printf '{ "camera": { "eye": [0, 0, 0] ' > "$tmp/bad.json"
 expect 1 "bad.json" --scene "$tmp/bad.json" --out "$tmp/bad"
+# sizes at the documented bounds, computed in 64 bits: an image past the
+# renderer's 2^28 pixels, a frame buffer past device memory (exit 2, naming
+# it and the limit, not as a scene that does not fit) found to the 64-byte
+# step, and the largest device memory the platform's 32-bit sizes hold
+expect 2 "the 21846x16384 image has 357924864 pixels, more than the renderer's limit of 268435456" \
+  --scene "$scene" --res 21846x16384 --engine golden --out "$tmp/size"
+expect 2 "the 65536x65536 image has 4294967296 pixels" --scene "$scene" --res 65536x65536 --out "$tmp/size"
+expect 2 "the frame buffer of the 8192x8192 image (805306368 bytes) does not fit in device memory .*= 268435456" \
+  --scene "$scene" --res 8192x8192 --engine golden --out "$tmp/size"
+expect 2 "out of range (65536..4294967295)" --scene "$scene" --set platform.device_memory_bytes=4294967296
+free=$("$bin" --scene "$scene" --res 128x128 --engine golden --set platform.device_memory_bytes=65536 \
+       --out "$tmp/size" 2>&1 | sed -n 's/.*(\([0-9]*\) of platform.device_memory_bytes = 65536 bytes free).*/\1/p')
+wmax=$(( (free - 64) / 192 ))   # 16 rows of 12-byte pixels, and the heap after it from a 64-byte boundary
+expect 2 "the frame buffer of the $((wmax + 1))x16 image" --scene "$scene" --res $((wmax + 1))x16 --engine golden \
+  --set platform.device_memory_bytes=65536 --out "$tmp/size"
+expect 3 "device memory too small for the BVH" --scene "$scene" --res ${wmax}x16 --engine golden \
+  --set platform.device_memory_bytes=65536 --out "$tmp/size"
+run mem4g --engine golden --set platform.device_memory_bytes=4294967295
+ok '[ "$(cat $tmp/mem4g.rc)" = 0 ] && [ "$(stat $tmp/mem4g image.digest)" = "$(stat $tmp/golden image.digest)" ] &&
+    grep -q "\"platform.device_memory_bytes\": 4294967295" $tmp/mem4g/config.json' \
+   "device memory of 2^32 - 1 bytes: want the golden image and the size in config.json: $(cat $tmp/mem4g.log)"
+
+# input files that are not what they claim: refused at once with one line
+# (a FIFO or a device as the scene, a PLY whose header lies, a FIFO as a mesh)
+mkfifo "$tmp/scene.fifo" "$tmp/mesh.fifo"
+expect 2 "--scene /dev/zero: not a regular file (a character device)" --scene /dev/zero --out "$tmp/bad"
+expect 2 "scene.fifo: not a regular file (a FIFO)" --scene "$tmp/scene.fifo" --out "$tmp/bad"
+mesh_scene() {   # mesh_scene FILE: a scene of one mesh shape
+  printf '{"camera": {"eye": [0, 0, -5], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+  "materials": {"w": {"type": "lambert", "albedo": [0.5, 0.5, 0.5]}},
+  "shapes": [{"type": "mesh", "material": "w", "file": "%s"}]}' "$1"
+}
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 500000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0123456789' > "$tmp/liar.ply"
+mesh_scene liar.ply > "$tmp/liar.json"
+expect 1 "liar.json: /shapes/0/file: cannot read mesh \"liar.ply\": PLY header: element vertex claims 500000000 entries" \
+  --scene "$tmp/liar.json" --out "$tmp/bad"
+printf 'OFF\n3000000000 1 0\n0 0 0\n' > "$tmp/liar.off"
+mesh_scene liar.off > "$tmp/off.json"
+expect 1 "cannot read mesh \"liar.off\": the mesh reader ran out of its memory limit of 8589934592 bytes" \
+  --scene "$tmp/off.json" --out "$tmp/bad"
+mesh_scene mesh.fifo > "$tmp/fifo.json"
+expect 1 "cannot read mesh \"mesh.fifo\": not a regular file (a FIFO)" --scene "$tmp/fifo.json" --out "$tmp/bad"
+# accelerator errors in words, with the limit the ray ran into (exit 3)
+for e in rtl golden; do
+  expect 3 "the accelerator reported errors: ray [0-9]* of a launch: visit limit exceeded (accel.max_visits = 3)$" \
+    --scene "$scene" --res 8x8 --spp 1 --engine $e --set accel.max_visits=3 --out "$tmp/bad"
+done
+expect 3 "the accelerator reported errors: ray [0-9]* of a launch: stack overflow (accel.stack_capacity = 1)$" \
+  --scene "$scene" --res 8x8 --spp 1 --traversal full-stack --set accel.stack_onchip=1 \
+  --set accel.stack_capacity=1 --out "$tmp/bad"
+# a setting switched off by another: config.json records what the run used
+run nonee --engine golden --set render.nee=false
+ok '[ "$(cat $tmp/nonee.rc)" = 0 ] &&
+    grep -q "\"render.mis\": {\"value\": false, \"because\": \"render.nee=false\"}" $tmp/nonee/config.json &&
+    grep -q "\"effective\": {}" $tmp/ref/config.json' \
+   "render.nee=false: want render.mis effective false in config.json (and nothing in the reference's)"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \

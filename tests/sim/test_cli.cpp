@@ -1,7 +1,7 @@
 // test_cli.cpp - tests of the rtsim command line, parameter registry, presets,
 // config.json and statistics files (sim/cli/).
 //
-//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli sim/cli/*.cpp
+//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io sim/cli/*.cpp sim/io/*.cpp
 //       tests/sim/test_cli.cpp -lcjson -o /tmp/test_cli && /tmp/test_cli
 //
 // Run from the repository root (the shipped presets are read from
@@ -209,6 +209,17 @@ static void expect_err_prefix(const std::vector<std::string> &args, const std::s
 }
 #define EXPECT_ERR_PREFIX(prefix, ...) expect_err_prefix({__VA_ARGS__}, prefix, __LINE__)
 
+// A device or a FIFO given to `flag` is refused at once, not read (a FIFO
+// without a writer would block an ordinary open).
+static void expect_not_regular(const std::string &flag, int line)
+{
+    const std::string fifo = g_tmp + "/input.fifo";
+    check(::mkfifo(fifo.c_str(), 0600) == 0, "mkfifo", line);
+    expect_err({flag, "/dev/zero"}, "rtsim: " + flag + " /dev/zero: not a regular file (a character device)", line);
+    expect_err({flag, fifo}, "rtsim: " + flag + " " + fifo + ": not a regular file (a FIFO)", line);
+    ::unlink(fifo.c_str());
+}
+
 static Run run_ok(const std::vector<std::string> &args, int line)
 {
     Run r = run(args);
@@ -298,6 +309,17 @@ static void test_registry()
     // Typed reads.
     CHECK_NUM(p.get_int("accel.slots"), (int64_t)16);
     CHECK_NUM(p.get_int("platform.device_memory_bytes"), (int64_t)268435456);
+    // The documented maximum is what the platform's 32-bit sizes hold.
+    {
+        Params q;
+        register_default_params(q);
+        CHECK_EQ(q.set_text("platform.device_memory_bytes", "4294967295", "--set"), "");
+        CHECK_NUM(q.get_int("platform.device_memory_bytes"), (int64_t)4294967295);
+        CHECK_NUM((uint32_t)q.get_int("platform.device_memory_bytes"), (uint32_t)4294967295u);
+        CHECK_EQ(q.set_text("platform.device_memory_bytes", "4294967296", "--set"),
+                 "out of range (65536..4294967295)");
+        CHECK_EQ(q.find("platform.device_memory_bytes")->range_text(), "65536..4294967295");
+    }
     CHECK(p.get_bool("cache.enabled"));
     CHECK_NUM(p.get_double("accel.clock_mhz"), 1000.0);
     CHECK_EQ(p.get_string("render.res"), "128x128");
@@ -402,6 +424,11 @@ static void test_registry()
     CHECK(w == 1 && h == 1);
     CHECK_EQ(parse_resolution("1920x1080", w, h), "");
     CHECK(w == 1920 && h == 1080);
+    // The bounds: 65536 on each side (rtsim then refuses the pixel count,
+    // computed in 64 bits, against the renderer's limit).
+    CHECK_EQ(parse_resolution("65536x65536", w, h), "");
+    CHECK(w == 65536 && h == 65536);
+    CHECK_NUM((uint64_t)w * (uint64_t)h, (uint64_t)1 << 32);
     const char *bad_res[] = {"128by128", "x128", "128x", "0x128", "128x0", "-1x5", "12x12x12",
                              "128X128", " 1x1", "1x1 ", "65537x1", "1.5x2", ""};
     for (const char *b : bad_res)
@@ -713,6 +740,7 @@ static void test_cli_errors()
     EXPECT_ERR("rtsim: --scene /nonexistent/x.obj: cannot open: No such file or directory",
                "--scene", "/nonexistent/x.obj");
     EXPECT_ERR("rtsim: --scene " + g_tmp + ": is a directory", "--scene", g_tmp);
+    expect_not_regular("--scene", __LINE__);
 
     // --out that cannot be created.
     std::string file = temp_file("not a directory");
@@ -865,7 +893,15 @@ static void test_presets()
         CHECK_NUM(parse_cli((int)store.size(), argv.data(), o, p, err), 2);
         CHECK_EQ(err, "rtsim: --config :x: /nonexistent/p.json: cannot open: No such file or directory");
     }
-    EXPECT_ERR("rtsim: --config " + g_tmp + ": cannot read: Is a directory", "--config", g_tmp);
+    EXPECT_ERR("rtsim: --config " + g_tmp + ": is a directory", "--config", g_tmp);
+    expect_not_regular("--config", __LINE__);
+    {
+        // A presets file over the limit.
+        const std::string big = temp_file("");
+        check(::truncate(big.c_str(), (off_t)kPresetsMaxBytes + 1) == 0, "truncate", __LINE__);
+        EXPECT_ERR("rtsim: --config " + big + ": larger than the limit of 1048576 bytes (1048577 bytes)",
+                   "--config", big);
+    }
 
     std::string syn = temp_file("{\n  \"presets\": {\n    \"a\": {\"cache.ways\": 2,}\n  }\n}\n");
     EXPECT_ERR_PREFIX("rtsim: --config " + syn + ":a: JSON syntax error at line 3, column ", "--config", syn + ":a");
@@ -994,6 +1030,8 @@ static void test_config_json()
     CHECK(pv == nullptr && sv == nullptr);
     CHECK_NUM(k, r.params.all().size());
 
+    // Nothing switched off: "effective" is empty.
+    CHECK(cJSON_IsObject(member(root, "effective")) && member(root, "effective")->child == nullptr);
     CHECK_NUM(member(params, "cache.capacity_bytes")->valuedouble, 8192.0);
     CHECK_EQ(member(source, "cache.capacity_bytes")->valuestring, "preset:small-cache");
     CHECK_NUM(member(params, "cache.ways")->valuedouble, 8.0);
@@ -1034,6 +1072,26 @@ static void test_config_json()
     CHECK(cJSON_IsFalse(member(member(root, "params"), "a.b")));
     CHECK(member(root, "run") == nullptr);
     cJSON_Delete(root);
+
+    // render.mis under render.nee=false: kept as set in "params", false in "effective".
+    {
+        Run e = RUN_OK("--out", out, "--set", "render.nee=false");
+        CHECK(effective_bool(e.params, "render.mis") == false);
+        std::string because;
+        CHECK(effective_bool(e.params, "render.nee", &because) == false && because.empty());
+        cJSON *c = cJSON_Parse(config_json(e.opt, e.params).c_str());
+        const cJSON *mis = member(member(c, "effective"), "render.mis");
+        CHECK(cJSON_IsTrue(member(member(c, "params"), "render.mis")));
+        CHECK(cJSON_IsFalse(member(mis, "value")));
+        CHECK_EQ(cJSON_IsString(member(mis, "because")) ? member(mis, "because")->valuestring : "",
+                 "render.nee=false");
+        CHECK(member(c, "effective")->child == mis && mis->next == nullptr);
+        cJSON_Delete(c);
+        Run f = RUN_OK("--out", out, "--set", "render.nee=false", "--set", "render.mis=false");
+        CHECK(effective_bool(f.params, "render.mis", &because) == false && because.empty());
+        Run g = RUN_OK("--out", out);
+        CHECK(effective_bool(g.params, "render.mis", &because) == true && because.empty());
+    }
 
     // Write error.
     CliOptions bad = r.opt;
@@ -1154,12 +1212,12 @@ static void test_stats()
     // A failed write leaves neither the file nor a temporary.
     CHECK_EQ(s.write_txt(dir + "/missing/stats.txt"),
              "rtsim: cannot write " + dir + "/missing/stats.txt: No such file or directory");
-    CHECK_EQ(write_file_atomic(dir, "x").substr(0, 21 + dir.size()), "rtsim: cannot write " + dir + ":");
+    CHECK_EQ(write_text(dir, "x").substr(0, 21 + dir.size()), "rtsim: cannot write " + dir + ":");
     CHECK(is_dir(dir));
     names = list_dir(dir);
     CHECK_NUM(names.size(), (size_t)2);
     for (const std::string &n : names) check(n.find(".tmp") == std::string::npos, n.c_str(), __LINE__);
-    CHECK_EQ(write_file_atomic(dir + "/empty.txt", ""), "");
+    CHECK_EQ(write_text(dir + "/empty.txt", ""), "");
     CHECK_EQ(read_text(dir + "/empty.txt"), "");
     ::umask(old_mask);
 }
@@ -1202,6 +1260,8 @@ static void test_help()
 
 int main(int argc, char **argv)
 {
+    // A read that blocks (a FIFO taken for a scene) ends the suite as a failure.
+    ::alarm(120);
     g_presets = argc > 1 ? argv[1] : kDefaultPresetsPath;
     if (!exists(g_presets)) {
         std::fprintf(stderr, "test_cli: %s not found (run from the repository root or pass the presets path)\n",

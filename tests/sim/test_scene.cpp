@@ -5,11 +5,13 @@
 // Plain C++, no framework. Run from the repository root (or give it as the
 // first argument):
 //
-//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene sim/scene/*.cpp
-//       tests/sim/test_scene.cpp -lcjson -lassimp -o /tmp/test_scene && /tmp/test_scene
+//   g++ -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Itests/sim sim/scene/*.cpp
+//       sim/io/*.cpp tests/sim/test_scene.cpp -lcjson -lassimp -o /tmp/test_scene && /tmp/test_scene
 #include "rt_scene_geom.h"
 #include "rt_scene_loader.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -829,6 +831,475 @@ static void test_meshes()
     expect_error(mesh_scene("quad.obj"), "/shapes/0/file: cannot read mesh \"quad.obj\": more than 2 triangles", __LINE__, 2);
 }
 
+// A binary little-endian PLY: 3 vertices (float x, y, z) and one face
+// (uchar count, int indices) with the given indices.
+static std::string binary_ply(const std::string &vertex_count, const std::vector<int> &face)
+{
+    std::string b = "ply\nformat binary_little_endian 1.0\ncomment test\nelement vertex " + vertex_count +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n";
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    b.append(reinterpret_cast<const char *>(v), sizeof v);
+    b += (char)face.size();
+    for (int i : face) b.append(reinterpret_cast<const char *>(&i), 4);
+    return b;
+}
+
+// Inputs that must be refused with one line, quickly, whatever the reader
+// would do with them: lying or truncated PLY files, FIFOs and devices, files
+// over the limits (docs/scenes.md, "Bad input").
+static void test_bad_input()
+{
+    const std::string pre = "/shapes/0/file: cannot read mesh ";
+    // The good file first, so that the bad ones differ from it only in the lie.
+    const std::string good = binary_ply("3", {0, 1, 2});
+    write_file(g_tmp + "/good.ply", good);
+    LoadedScene s;
+    CHECK_STR(load_text("good.json", mesh_scene("good.ply"), s), "");
+    CHECK_EQ(s.tri_count(), 1);
+
+    // The same file big-endian (every value's bytes reversed) loads to the
+    // same triangle: the check reads the indices in the file's byte order.
+    {
+        std::string be = binary_ply("3", {0, 1, 2});
+        be.replace(be.find("binary_little_endian"), 20, "binary_big_endian");
+        const size_t body = be.find("end_header\n") + 11;
+        for (size_t k = 0; k < 9; k++) std::reverse(be.begin() + (long)(body + 4 * k), be.begin() + (long)(body + 4 * k + 4));
+        for (size_t k = 0; k < 3; k++)
+            std::reverse(be.begin() + (long)(body + 37 + 4 * k), be.begin() + (long)(body + 41 + 4 * k));
+        write_file(g_tmp + "/be.ply", be);
+        LoadedScene b;
+        CHECK_STR(load_text("be.json", mesh_scene("be.ply"), b), "");
+        CHECK(b.tris == s.tris);
+    }
+
+    // Truncated: in the face list (the header's sizes still fit), and in the vertices.
+    write_file(g_tmp + "/cut.ply", good.substr(0, good.size() - 3));
+    EXPECT_ERROR(mesh_scene("cut.ply"), pre + "\"cut.ply\": PLY body: the file ends in element face, entry 0");
+    const size_t header = good.size() - 36 - 13;
+    write_file(g_tmp + "/cut2.ply", good.substr(0, header + 20));
+    EXPECT_ERROR(mesh_scene("cut2.ply"),
+                 pre + "\"cut2.ply\": PLY header: element vertex claims 3 entries, at least 36 bytes, but the file "
+                       "has 20 bytes after the header");
+    // 500M vertices claimed in a file of about 200 bytes.
+    const std::string liar = binary_ply("500000000", {0, 1, 2});
+    CHECK(liar.size() < 250);
+    write_file(g_tmp + "/liar.ply", liar);
+    EXPECT_ERROR(mesh_scene("liar.ply"),
+                 pre + "\"liar.ply\": PLY header: element vertex claims 500000000 entries, at least 6000000000 bytes, "
+                       "but the file has 49 bytes after the header");
+    // A count past any integer type.
+    write_file(g_tmp + "/huge.ply", binary_ply("99999999999999999999", {0, 1, 2}));
+    EXPECT_ERROR(mesh_scene("huge.ply"),
+                 pre + "\"huge.ply\": PLY header: line 4: element count \"99999999999999999999\" is not a count");
+    // A face index past the vertices, and a negative one.
+    write_file(g_tmp + "/index.ply", binary_ply("3", {0, 1, 3}));
+    EXPECT_ERROR(mesh_scene("index.ply"),
+                 pre + "\"index.ply\": PLY body: element face, entry 0: vertex index 3 out of range (3 vertices)");
+    // A face of no vertices (assimp's triangulation aborts on it).
+    write_file(g_tmp + "/empty.ply", binary_ply("3", {}));
+    EXPECT_ERROR(mesh_scene("empty.ply"), pre + "\"empty.ply\": PLY body: element face, entry 0: a face without vertices");
+    write_file(g_tmp + "/neg.ply", binary_ply("3", {0, -1, 2}));
+    EXPECT_ERROR(mesh_scene("neg.ply"),
+                 pre + "\"neg.ply\": PLY body: element face, entry 0: vertex index -1 out of range (3 vertices)");
+    // No end_header: in a short file, and in a header longer than the bound.
+    const std::string open_header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
+    write_file(g_tmp + "/noend.ply", open_header);
+    EXPECT_ERROR(mesh_scene("noend.ply"), pre + "\"noend.ply\": PLY header: no end_header in the file's " +
+                                             std::to_string(open_header.size()) + " bytes");
+    std::string comments = open_header;
+    while (comments.size() < 70000) comments += "comment a header that never ends\n";
+    write_file(g_tmp + "/long.ply", comments + "end_header\n");
+    EXPECT_ERROR(mesh_scene("long.ply"), pre + "\"long.ply\": PLY header: no end_header in the first 65536 bytes");
+    // ASCII: a truncated body, a word for a number, an unknown type, and
+    // a header without a format line.
+    const std::string ascii_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    write_file(g_tmp + "/acut.ply", ascii_head + "0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n");
+    EXPECT_ERROR(mesh_scene("acut.ply"), pre + "\"acut.ply\": PLY body: the file ends in element face, entry 0");
+    // An ASCII entry is one line, as assimp reads it: a line short of
+    // values, one with more, an empty line, a CR inside a line, an integer
+    // written as a real.
+    const std::string v3 = "0 0 0\n1 0 0\n0 1 0\n";
+    const std::pair<std::string, std::string> lines[] = {
+        {v3 + "3 0 1\n", "element face, entry 0: the line ends before its values do"},
+        {v3 + "3 0 1 2 2\n", "element face, entry 0: more values on the line than the header declares"},
+        {"0 0 0\n\n1 0 0\n0 1 0\n3 0 1 2\n", "element vertex, entry 1: an empty line"},
+        {"0 0 0\n1 0\r0\n0 1 0\n3 0 1 2\n", "element vertex, entry 1: a control character (0x0d) in the line"},
+        {v3 + "3.0 0 1 2\n", "element face, entry 0: \"3.0\" is not an integer"},
+        {v3 + "-3 0 1 2\n", "element face, entry 0: \"-3\" is not an integer"},
+        {"0 0 0\n1 0x1 0\n0 1 0\n3 0 1 2\n", "element vertex, entry 1: \"0x1\" is not a number"},
+    };
+    for (const auto &l : lines) {
+        write_file(g_tmp + "/aline.ply", ascii_head + l.first);
+        expect_error(mesh_scene("aline.ply"), pre + "\"aline.ply\": PLY body: " + l.second, __LINE__);
+    }
+    // CR LF line ends, and reals in every decimal form, load.
+    std::string crlf = ascii_head + "0 0 0\n1.5e0 -0 +0.\n.0 1 0E+0\n3 0 1 2\n";
+    for (size_t at = 0; (at = crlf.find('\n', at)) != std::string::npos; at += 2) crlf.insert(at, "\r");
+    write_file(g_tmp + "/crlf.ply", crlf);
+    CHECK_STR(load_text("crlf.json", mesh_scene("crlf.ply"), s), "");
+    CHECK(s.tri_count() == 1 && s.tris[3] == 1.5f);
+    write_file(g_tmp + "/aword.ply", ascii_head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_ERROR(mesh_scene("aword.ply"), pre + "\"aword.ply\": PLY body: element vertex, entry 1: \"zero\" is not a number");
+    write_file(g_tmp + "/atype.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty real x\nend_header\n");
+    EXPECT_ERROR(mesh_scene("atype.ply"), pre + "\"atype.ply\": PLY header: line 4: unknown type \"real\"");
+    // Text from the file in a message is shortened; a control byte in the
+    // header is refused (assimp ends lines at CR, NUL and form feed, so a
+    // comment could hide an element from this check: raw assimp crashes on
+    // this file's second face element).
+    write_file(g_tmp + "/akey.ply", "ply\nformat ascii 1.0\nwipe" + std::string(100, 'x') + " 1\nend_header\n");
+    EXPECT_ERROR(mesh_scene("akey.ply"),
+                 pre + "\"akey.ply\": PLY header: line 3: unknown keyword \"wipexxxxxxxxxxxxxxxxxxxxxxxxxxxx...\"");
+    std::string hidden = good;
+    hidden.insert(hidden.find("end_header"), "comment x\relement face 50000000\nproperty list uchar int vertex_indices\n");
+    write_file(g_tmp + "/hidden.ply", hidden);
+    EXPECT_ERROR(mesh_scene("hidden.ply"), pre + "\"hidden.ply\": PLY header: line 10: a control character (0x0d) in the line");
+    // A property after an obj_info or a comment line: assimp gives it to no
+    // element (and its triangulation then aborts on these files).
+    for (const char *line : {"obj_info made by hand\n", "comment y follows\n"}) {
+        std::string info = good;
+        info.insert(info.find("property float y"), line);
+        write_file(g_tmp + "/info.ply", info);
+        EXPECT_ERROR(mesh_scene("info.ply"),
+                     pre + "\"info.ply\": PLY header: line 7: property after other lines than its element's");
+    }
+    // An element of another name with entries (assimp then reads the faces
+    // as empty and aborts), and a second vertex element.
+    std::string other = good;
+    other.insert(other.find("element vertex"), "element u 1\nproperty float x\n");
+    other.insert(other.find("end_header\n") + 11, std::string(4, '\0'));
+    write_file(g_tmp + "/other.ply", other);
+    EXPECT_ERROR(mesh_scene("other.ply"), pre + "\"other.ply\": PLY header: element u (1 entries): only vertex, "
+                                              "face, edge and material elements are read");
+    std::string twice = good;
+    twice.insert(twice.find("element face"), "element vertex 0\nproperty float x\n");
+    write_file(g_tmp + "/twice.ply", twice);
+    EXPECT_ERROR(mesh_scene("twice.ply"), pre + "\"twice.ply\": PLY header: a second element vertex");
+    // Assimp reads any file beginning with "ply" in any case as PLY, so the
+    // check runs on it too, whatever its name (assimp aborts on this one's
+    // face of no vertices).
+    for (const char *magic : {"ply \n", "PLY\n", "Ply\t\n"}) {
+        std::string named = binary_ply("3", {});
+        named.replace(0, 4, magic);
+        write_file(g_tmp + "/named.bin", named);
+        EXPECT_ERROR(mesh_scene("named.bin"),
+                     pre + "\"named.bin\": PLY header: the file does not begin with the line \"ply\"");
+    }
+    write_file(g_tmp + "/nofmt.ply", "ply\nelement vertex 0\nend_header\n");
+    EXPECT_ERROR(mesh_scene("nofmt.ply"), pre + "\"nofmt.ply\": PLY header: no format line");
+    // The same ASCII file, whole, loads.
+    write_file(g_tmp + "/aok.ply", ascii_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+    CHECK_STR(load_text("aok.json", mesh_scene("aok.ply"), s), "");
+    CHECK_EQ(s.tri_count(), 1);
+
+    // The files a mesh refers to go through the same reads: a glTF whose
+    // buffer is a file beside it loads, and a missing material library of an
+    // OBJ is assimp's to skip.
+    {
+        const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        write_file(g_tmp + "/side.bin", std::string(reinterpret_cast<const char *>(pos), sizeof pos));
+        const std::string gltf =
+            "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 0, \"scenes\": [{\"nodes\": [0]}],"
+            " \"nodes\": [{\"mesh\": 0}], \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0}}]}],"
+            " \"accessors\": [{\"bufferView\": 0, \"componentType\": 5126, \"count\": 3, \"type\": \"VEC3\","
+            " \"min\": [0, 0, 0], \"max\": [1, 1, 0]}],"
+            " \"bufferViews\": [{\"buffer\": 0, \"byteOffset\": 0, \"byteLength\": 36}],"
+            " \"buffers\": [{\"byteLength\": 36, \"uri\": \"side.bin\"}]}";
+        write_file(g_tmp + "/side.gltf", gltf);
+        CHECK_STR(load_text("side.json", mesh_scene("side.gltf"), s), "");
+        CHECK_EQ(s.tri_count(), 1);
+        write_file(g_tmp + "/nomtl.obj", "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        CHECK_STR(load_text("nomtl.json", mesh_scene("nomtl.obj"), s), "");
+        CHECK_EQ(s.tri_count(), 1);
+        // The glTF's buffer as a FIFO.
+        ::unlink((g_tmp + "/side.bin").c_str());
+        CHECK(::mkfifo((g_tmp + "/side.bin").c_str(), 0600) == 0);
+        LoadedScene f = junk_scene();
+        const std::string err = load_text("side.json", mesh_scene("side.gltf"), f);
+        CHECK_STR(err, g_tmp + "/side.json: " + pre + "\"side.gltf\": \"" + g_tmp + "/side.bin\": not a regular file (a FIFO)");
+        CHECK(scene_is_empty(f));
+    }
+
+    // FIFOs and devices, as a mesh, as a file a mesh refers to, and as the scene.
+    const std::string fifo = g_tmp + "/pipe.ply";
+    CHECK(::mkfifo(fifo.c_str(), 0600) == 0);
+    EXPECT_ERROR(mesh_scene("pipe.ply"), pre + "\"pipe.ply\": not a regular file (a FIFO)");
+    EXPECT_ERROR(mesh_scene("/dev/zero"), pre + "\"/dev/zero\": not a regular file (a character device)");
+    const std::string mtl = g_tmp + "/pipe.mtl";
+    CHECK(::mkfifo(mtl.c_str(), 0600) == 0);
+    write_file(g_tmp + "/withmtl.obj", "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_ERROR(mesh_scene("withmtl.obj"), pre + "\"withmtl.obj\": \"" + mtl + "\": not a regular file (a FIFO)");
+    LoadedScene e = junk_scene();
+    CHECK_STR(load_scene(fifo, e), fifo + ": not a regular file (a FIFO)");
+    CHECK(scene_is_empty(e));
+    e = junk_scene();
+    CHECK_STR(load_scene("/dev/zero", e), "/dev/zero: not a regular file (a character device)");
+    CHECK(scene_is_empty(e));
+
+    // Files over the limits (sparse, so nothing is written).
+    const std::string big = g_tmp + "/big.json";
+    write_file(big, "");
+    CHECK(::truncate(big.c_str(), (off_t)(64ull << 20) + 1) == 0);
+    e = junk_scene();
+    CHECK_STR(load_scene(big, e), big + ": larger than the limit of 67108864 bytes (67108865 bytes)");
+    CHECK(scene_is_empty(e));
+    write_file(g_tmp + "/big.obj", "");
+    CHECK(::truncate((g_tmp + "/big.obj").c_str(), (off_t)(1ull << 30) + 1) == 0);
+    EXPECT_ERROR(mesh_scene("big.obj"), pre + "\"big.obj\": larger than the limit of 1073741824 bytes (1073741825 bytes)");
+    ::unlink(big.c_str());
+    ::unlink((g_tmp + "/big.obj").c_str());
+}
+
+// The words of a line, split at spaces.
+static std::vector<std::string> split_words(const std::string &line)
+{
+    std::vector<std::string> t;
+    size_t i = 0;
+    while (i < line.size()) {
+        const size_t j = line.find(' ', i);
+        const size_t end = j == std::string::npos ? line.size() : j;
+        if (end > i) t.push_back(line.substr(i, end - i));
+        i = end + 1;
+    }
+    return t;
+}
+
+// The bunny as an ASCII PLY, from its binary file (whose layout the header
+// gives: float x, y, z per vertex; uchar count, int indices per face).
+static std::string ascii_bunny(const std::string &binary)
+{
+    const size_t body = binary.find("end_header\n") + 11;
+    std::string head = binary.substr(0, body);
+    head.replace(head.find("binary_little_endian"), 20, "ascii");
+    std::string out = head;
+    size_t p = body;
+    char line[128];
+    for (int v = 0; v < 1839; v++, p += 12) {
+        float x[3];
+        std::memcpy(x, binary.data() + p, 12);
+        std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", x[0], x[1], x[2]);
+        out += line;
+    }
+    for (int f = 0; f < 3674 && p < binary.size(); f++) {
+        const unsigned n = (unsigned char)binary[p++];
+        out += std::to_string(n);
+        for (unsigned k = 0; k < n; k++, p += 4) {
+            int32_t i;
+            std::memcpy(&i, binary.data() + p, 4);
+            out += " " + std::to_string(i);
+        }
+        out += "\n";
+    }
+    return out;
+}
+
+// The shipped bunny, as a binary and as an ASCII PLY: cut at 200 points
+// (every cut is refused: each entry must be whole), and 400 times changed
+// by a fixed pseudo-random sequence (a byte flipped, 1 to 8 bytes removed
+// or inserted; half of the changes in the header): each changed file either
+// loads or is refused with one line naming the scene, and none crashes or
+// hangs the reader (a face of no vertices, made by a removal, once did).
+static void test_mutated_ply(const std::string &root)
+{
+    std::string binary;
+    {
+        FILE *f = std::fopen((root + "scenes/meshes/bunny.ply").c_str(), "rb");
+        CHECK(f != nullptr);
+        if (!f) return;
+        char buf[4096];
+        for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) binary.append(buf, n);
+        std::fclose(f);
+    }
+    const std::string scene = g_tmp + "/mut.json", mesh = g_tmp + "/mut.ply";
+    write_file(scene, mesh_scene("mut.ply"));
+    const std::string head = scene + ": /shapes/0/file: cannot read mesh \"mut.ply\": ";
+    uint32_t r = 12345;
+    auto next = [&r]() {
+        r = r * 1664525u + 1013904223u;
+        return r >> 8;
+    };
+    const std::string both[2] = {binary, ascii_bunny(binary)};
+    for (const std::string &bunny : both) {
+        LoadedScene s;
+        write_file(mesh, bunny);
+        CHECK_STR(load_scene(scene, s), "");
+        CHECK_EQ(s.tri_count() + s.dropped_degenerate, 3674);
+        unsigned cut_refused = 0, one_line = 0, loaded = 0;
+        for (unsigned k = 0; k < 200; k++) {
+            write_file(mesh, bunny.substr(0, (size_t)((uint64_t)bunny.size() * k / 200)));
+            const std::string e = load_scene(scene, s);
+            cut_refused += e.rfind(head, 0) == 0 && e.find('\n') == std::string::npos;
+        }
+        for (unsigned k = 0; k < 400; k++) {
+            std::string m = bunny;
+            const size_t at = k % 2 ? next() % 300 : next() % m.size();
+            const unsigned n = 1 + next() % 8;
+            switch (k % 3) {
+            case 0: m[at] = (char)(m[at] ^ (1 + next() % 255)); break;
+            case 1: m.erase(at, n); break;
+            default:
+                for (unsigned j = 0; j < n; j++) m.insert(m.begin() + (long)at, (char)next());
+            }
+            write_file(mesh, m);
+            const std::string e = load_scene(scene, s);
+            loaded += e.empty();
+            one_line += e.empty() || (e.rfind(scene + ": ", 0) == 0 && e.find('\n') == std::string::npos);
+        }
+        std::printf("  mutated bunny (%s): %u of 200 cuts refused, %u of 400 changed files loaded, "
+                    "%u one-line or loaded\n", &bunny == &both[0] ? "binary" : "ascii", cut_refused, loaded,
+                    one_line);
+        // The ASCII file's last cut may fall after the last index's digits:
+        // whole, then, and rightly loaded.
+        CHECK(cut_refused >= 199);
+        CHECK_EQ(one_line, 400);
+        CHECK(loaded > 0 && loaded < 400);
+    }
+}
+
+// 600 PLY headers made by changing a good one (a word replaced by one of
+// the format's words or a number, a line of such words inserted, a line
+// removed or repeated; a fixed pseudo-random sequence), over a body of 4
+// vertices and 2 faces in ASCII or binary: each loads or is refused with one
+// line naming the scene, and none crashes the reader (a comment or an
+// obj_info line among an element's properties once made assimp abort).
+static void test_mutated_ply_headers()
+{
+    static const char *const words[] = {
+        "element", "property", "list", "uchar", "int", "float", "double", "char", "ushort", "uint",
+        "short", "vertex", "face", "tristrips", "edge", "material", "x", "y", "z", "nx",
+        "vertex_indices", "vertex_index", "red", "0", "1", "3", "7", "255", "-1", "comment",
+        "obj_info", "end_header", "format", "ascii", "binary_little_endian", "binary_big_endian", "1.0",
+        "texcoord", "u", "v"};
+    const size_t nwords = sizeof words / sizeof words[0];
+    const std::string scene = g_tmp + "/hdr.json", mesh = g_tmp + "/hdr.ply";
+    write_file(scene, mesh_scene("hdr.ply"));
+    static const char *const formats[] = {"ascii", "binary_little_endian", "binary_big_endian"};
+    uint32_t r = 2024;
+    auto next = [&r]() {
+        r = r * 1664525u + 1013904223u;
+        return r >> 8;
+    };
+    unsigned loaded = 0, one_line = 0;
+    const unsigned n = 600;
+    for (unsigned k = 0; k < n; k++) {
+        const unsigned f = k % 3;
+        std::vector<std::string> lines = {"format " + std::string(formats[f]) + " 1.0", "element vertex 4",
+                                          "property float x", "property float y", "property float z",
+                                          "element face 2", "property list uchar int vertex_indices"};
+        for (unsigned c = 0, changes = 1 + next() % 3; c < changes; c++) {
+            const size_t i = next() % lines.size();
+            switch (next() % 4) {
+            case 0: {
+                std::vector<std::string> t = split_words(lines[i]);
+                if (!t.empty()) t[next() % t.size()] = words[next() % nwords];
+                lines[i].clear();
+                for (const std::string &w : t) lines[i] += (lines[i].empty() ? "" : " ") + w;
+                break;
+            }
+            case 1: {
+                std::string l;
+                for (unsigned w = 0, nw = 1 + next() % 5; w < nw; w++) l += (w ? " " : "") + std::string(words[next() % nwords]);
+                lines.insert(lines.begin() + (long)i, l);
+                break;
+            }
+            case 2:
+                if (lines.size() > 2) lines.erase(lines.begin() + (long)i);
+                break;
+            default: lines.insert(lines.begin() + (long)i, lines[next() % lines.size()]);
+            }
+        }
+        std::string text = "ply\n";
+        for (const std::string &l : lines) text += l + "\n";
+        text += "end_header\n";
+        if (f == 0) {
+            text += "0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n";
+        } else {
+            const float v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+            const int32_t idx[6] = {0, 1, 2, 1, 3, 2};
+            auto put = [&](const void *p4) {
+                char b[4];
+                std::memcpy(b, p4, 4);
+                if (f == 2) std::reverse(b, b + 4);
+                text.append(b, 4);
+            };
+            for (float x : v) put(&x);
+            for (int face = 0; face < 2; face++) {
+                text += (char)3;
+                for (int j = 0; j < 3; j++) put(&idx[3 * face + j]);
+            }
+        }
+        write_file(mesh, text);
+        LoadedScene s;
+        const std::string e = load_scene(scene, s);
+        loaded += e.empty();
+        one_line += e.empty() || (e.rfind(scene + ": ", 0) == 0 && e.find('\n') == std::string::npos);
+    }
+    std::printf("  mutated PLY headers: %u of %u loaded, %u one-line or loaded\n", loaded, n, one_line);
+    CHECK_EQ(one_line, n);
+    CHECK(loaded > 0 && loaded < n);
+}
+
+// A grid of n x n quads as an OBJ file: (n + 1)^2 vertices, 2 n^2 triangles.
+static std::string grid_obj(int n)
+{
+    std::string o;
+    char line[96];
+    for (int i = 0; i <= n; i++)
+        for (int j = 0; j <= n; j++) {
+            std::snprintf(line, sizeof line, "v %d %d %d\n", i, j, (i * j) % 5);
+            o += line;
+        }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            const int a = i * (n + 1) + j + 1;
+            std::snprintf(line, sizeof line, "f %d %d %d\nf %d %d %d\n", a, a + 1, a + n + 2, a, a + n + 2, a + n + 1);
+            o += line;
+        }
+    return o;
+}
+
+// The mesh reader runs in a child process under limits, so a file that
+// makes it allocate without bound or run long ends in one line, whatever
+// the format: an OFF file claiming 3e9 vertices in 30 bytes (36 GB to
+// assimp) under the default limits; a real mesh under a memory limit it
+// does not fit and a CPU limit it cannot meet.
+static void test_mesh_reader_limits()
+{
+    const std::string pre = "/shapes/0/file: cannot read mesh ";
+    write_file(g_tmp + "/liar.off", "OFF\n3000000000 1 0\n0 0 0\n");
+    auto t0 = std::chrono::steady_clock::now();
+    EXPECT_ERROR(mesh_scene("liar.off"), pre + "\"liar.off\": the mesh reader ran out of its memory limit of 8589934592 bytes");
+    const double liar_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  OFF claiming 3e9 vertices: refused in %.3f s\n", liar_s);
+    CHECK(liar_s < 10);
+
+    write_file(g_tmp + "/grid.obj", grid_obj(300));
+    LoadedScene s;
+    CHECK_STR(load_text("grid.json", mesh_scene("grid.obj"), s), "");
+    CHECK_EQ(s.tri_count(), 2 * 300 * 300);
+    rtsim::MeshReaderLimits small;
+    small.memory_bytes = 16u << 20;
+    s = junk_scene();
+    CHECK_STR(load_scene(g_tmp + "/grid.json", s, rtsim::kSceneMaxTris, small),
+              g_tmp + "/grid.json: " + pre + "\"grid.obj\": the mesh reader ran out of its memory limit of 16777216 bytes");
+    CHECK(scene_is_empty(s));
+
+    // 2.9 M triangles take assimp about 4 s of CPU here; 1 s is allowed.
+    write_file(g_tmp + "/grid.obj", grid_obj(1200));
+    rtsim::MeshReaderLimits quick;
+    quick.cpu_seconds = 1;
+    t0 = std::chrono::steady_clock::now();
+    s = junk_scene();
+    CHECK_STR(load_scene(g_tmp + "/grid.json", s, rtsim::kSceneMaxTris, quick),
+              g_tmp + "/grid.json: " + pre + "\"grid.obj\": the mesh reader used up its 1 s of CPU time");
+    const double cpu_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  2.9 M triangles under a 1 s CPU limit: stopped after %.2f s\n", cpu_s);
+    CHECK(cpu_s < 10);
+    CHECK(scene_is_empty(s));
+    ::unlink((g_tmp + "/grid.obj").c_str());
+}
+
 static void test_degenerate()
 {
     // Repeated vertices, exactly collinear points with exact differences,
@@ -1107,6 +1578,8 @@ static int remove_entry(const char *path, const struct stat *, int, struct FTW *
 
 int main(int argc, char **argv)
 {
+    // A read that blocks or a reader that loops ends the suite as a failure.
+    ::alarm(120);
     std::string root = argc > 1 ? std::string(argv[1]) + "/" : "";
     char tmpl[] = "/tmp/test_scene.XXXXXX";
     if (!::mkdtemp(tmpl)) {
@@ -1120,6 +1593,10 @@ int main(int argc, char **argv)
     test_file_errors();
     test_schema_errors();
     test_meshes();
+    test_bad_input();
+    test_mutated_ply(root);
+    test_mutated_ply_headers();
+    test_mesh_reader_limits();
     test_degenerate();
     test_boxes();
     test_spheres();
