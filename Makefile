@@ -291,6 +291,7 @@ TEST_SUITES := \
   "rtl-tri-unit|$(BUILD)/tb_tri_unit 500000" \
   "rtl-ray-setup|$(BUILD)/tb_ray_setup 500000" \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
+  "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \

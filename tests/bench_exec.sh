@@ -6,8 +6,9 @@
 # diffuse bounce (bounce 1) and the shadow rays of NEE: simd efficiency
 # (useful / issued lane slots), interior node fetches per ray and
 # accelerator memory bytes per ray (uncached: every request); for the
-# stencil the enabled fraction of its passes. Then the mimd frame on the RTL
-# engine: cycles per ray and cycles over the throughput bound. Every figure
+# stencil the enabled fraction of its passes. Then the frame on the RTL
+# engine under mimd and the stencil: cycles per ray and cycles over the
+# throughput bound. Every figure
 # comes from the runs' stats.txt (docs/execution-schemes.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,9 +46,15 @@ for x in $schemes; do
       "$(stat "$o" $p.node_fetches_per_ray)" "$(stat "$o" $p.mem_bytes_per_ray)" "$en"
   done
 done
-build/rtsim --scene "$scene" --res 128x128 --spp 2 --engine rtl --out "$tmp/rtl" --quiet
-o=$tmp/rtl
-printf '  mimd on the RTL engine: %.1f cycles/ray, %s cycles over the throughput bound (%s)\n' \
-  "$(awk -v c="$(stat "$o" sim.cycles)" -v r="$(stat "$o" rays.total)" 'BEGIN { print c / r }')" \
-  "$(stat "$o" bound.achieved_over_bound)" \
-  "box $(stat "$o" bound.box_cycles), triangle $(stat "$o" bound.tri_cycles), DRAM $(stat "$o" bound.dram_cycles) cycles"
+for x in mimd stencil; do
+  build/rtsim --scene "$scene" --res 128x128 --spp 2 --engine rtl --exec "$x" --out "$tmp/rtl-$x" --quiet
+  o=$tmp/rtl-$x
+  if [ "$(stat "$o" image.digest)" != "$digest" ]; then
+    echo "bench_exec.sh: --engine rtl --exec $x rendered another image" >&2
+    exit 1
+  fi
+  printf '  %-7s on the RTL engine: %.1f cycles/ray, %s cycles over the throughput bound (%s)\n' "$x" \
+    "$(awk -v c="$(stat "$o" sim.cycles)" -v r="$(stat "$o" rays.total)" 'BEGIN { print c / r }')" \
+    "$(stat "$o" bound.achieved_over_bound)" \
+    "box $(stat "$o" bound.box_cycles), triangle $(stat "$o" bound.tri_cycles), DRAM $(stat "$o" bound.dram_cycles) cycles"
+done

@@ -11,7 +11,8 @@
 // step kind as the C model's step trace holds steps. Corrupt images check
 // that errors are reported with the C model's status and that no slot hangs.
 //
-// usage: tb_trav_core [rays per launch]   (default 700)
+// usage: tb_trav_core [rays per launch [stencil]]   (default 700; "stencil":
+// the correct-image launches under the stencil only)
 #include <cstdio>
 #include <cstdlib>
 #include <algorithm>
@@ -347,6 +348,8 @@ int main(int argc, char **argv)
 {
     Verilated::commandArgs(argc, argv);
     uint32_t n = argc > 1 ? (uint32_t)std::strtoul(argv[1], nullptr, 0) : 700;
+    // "stencil": the correct-image launches under the stencil only
+    const bool only_stencil = argc > 2 && std::strcmp(argv[2], "stencil") == 0;
     rt_suite s;
     rt_suite_begin(&s, "rtl-trav-core");
     rt_rng rng;
@@ -397,8 +400,10 @@ int main(int argc, char **argv)
                                   rt_trav_scheme_name((rt_trav_scheme)scheme),
                                   any ? " any-hit" : "", cfg.short_k);
                     const std::vector<rt_ray> &set = any ? shadow : rays;
-                    compare_launch(&s, tb, cfg, spill_base, set, what, false, &errors);
-                    rays_per_scheme[scheme] += set.size();
+                    if (!only_stencil) {
+                        compare_launch(&s, tb, cfg, spill_base, set, what, false, &errors);
+                        rays_per_scheme[scheme] += set.size();
+                    }
                     // the same launch under the stencil: the same results
                     std::string sw = std::string(what) + " stencil";
                     compare_launch(&s, tb, cfg, spill_base, set, sw.c_str(), false, &errors, true);
@@ -408,7 +413,7 @@ int main(int argc, char **argv)
             std::free(image);
         }
     }
-    for (uint32_t scheme = 0; scheme < 4; scheme++)
+    for (uint32_t scheme = 0; scheme < 4 && !only_stencil; scheme++)
         std::printf("  %-17s %llu rays, RTL == C model\n",
                     rt_trav_scheme_name((rt_trav_scheme)scheme),
                     (unsigned long long)rays_per_scheme[scheme]);
@@ -432,7 +437,7 @@ int main(int argc, char **argv)
         rt_check(&s, g_stencil_passes > 0 && en < g_stencil_passes * kSlots,
                  "stencil: %llu passes, every slot enabled in every pass", (unsigned long long)g_stencil_passes);
     }
-    for (int st = 0; st < 2; st++) {
+    for (int st = only_stencil ? 1 : 0; st < 2; st++) {
         uint64_t all = 0;
         for (int k = 0; k < 7; k++)
             all += g_slot_cycles[st][k];
