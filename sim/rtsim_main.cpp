@@ -353,6 +353,11 @@ int sc_main(int argc, char **argv)
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
     }
+    if (opt.engine == "golden" && params.get_int("sim.max_cycles") != 0) {
+        std::fprintf(stderr, "rtsim: --max-cycles %lld: the golden engine is untimed, there are no "
+                     "cycles to limit (needs --engine rtl)\n", (long long)params.get_int("sim.max_cycles"));
+        return 2;
+    }
     if (!opt.trace.empty() && opt.engine != "rtl") {
         std::fprintf(stderr, "rtsim: --trace: a waveform of the RTL, needs --engine rtl\n");
         return 2;

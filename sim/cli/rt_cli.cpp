@@ -394,6 +394,15 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
             return fail("rtsim: --trace " + o.trace + ": directory " + dir + ": " + errno_text(errno));
         if (!S_ISDIR(st.st_mode))
             return fail("rtsim: --trace " + o.trace + ": " + dir + " is not a directory");
+        if (::access(dir.c_str(), W_OK | X_OK) != 0)
+            return fail("rtsim: --trace " + o.trace + ": directory " + dir + " not writable: " +
+                        errno_text(errno));
+        // an existing path must be a file the run may replace
+        if (::stat(o.trace.c_str(), &st) == 0 &&
+            (!S_ISREG(st.st_mode) || ::access(o.trace.c_str(), W_OK) != 0))
+            return fail("rtsim: --trace " + o.trace + ": " +
+                        (S_ISREG(st.st_mode) ? "not writable: " + errno_text(errno)
+                                             : std::string("not a regular file")));
     }
 
     out = o;

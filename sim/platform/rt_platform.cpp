@@ -70,8 +70,11 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg
         trace_ = new VerilatedFstC;
         m_->trace(trace_, 99);
         trace_->open(cfg.trace_path.c_str());
-        if (!trace_->isOpen())
+        if (!trace_->isOpen()) {
             error_ = "cannot write the trace " + cfg.trace_path;
+            delete trace_;
+            trace_ = nullptr;
+        }
     }
     m_->csr_valid_i = 0;
     m_->mem_req_ready_i = 1;
@@ -81,6 +84,7 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg
     tick();
     m_->rst_ni = 1;
     tick();
+    trace_t0_ = cycle_;   // the reset's cycles stay at the start of the trace
     cycle_ = 0;
     SC_HAS_PROCESS(Accelerator);
     SC_THREAD(run);
@@ -129,7 +133,7 @@ void Accelerator::tick()
     m.mem_req_ready_i = 1;
     m.clk_i = 0;
     m.eval();
-    dump(2 * cycle_);
+    dump(2 * (trace_t0_ + cycle_));
     if (offer && m.mem_rsp_ready_o)
         pending_.pop();
     if (m.mem_req_valid_o) {
@@ -148,7 +152,7 @@ void Accelerator::tick()
     }
     m.clk_i = 1;
     m.eval();
-    dump(2 * cycle_ + 1);
+    dump(2 * (trace_t0_ + cycle_) + 1);
     cycle_++;
 }
 

@@ -160,6 +160,7 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     sc_core::sc_event kick_;
     std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending_;
     uint64_t cycle_ = 0, seq_ = 0, launch_start_ = 0, checked_ = 0;
+    uint64_t trace_t0_ = 0;             // trace time of cycle 0: after the reset's cycles
     uint32_t shadow_[0x100 / 4] = {};   // CSR values written, for --check
     bool irq_prev_ = false, stopped_ = false;
     std::string error_;

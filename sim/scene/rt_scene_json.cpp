@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <unordered_set>
 
 namespace rtsim {
 namespace scene_json {
@@ -95,10 +96,10 @@ std::string closest(const std::string &word, const std::vector<std::string> &can
 void check_keys(const cJSON *obj, const std::string &pointer,
                 const std::vector<std::string> &allowed, const std::string &what)
 {
+    std::unordered_set<std::string> seen;   // linear in the keys: an object may hold many materials
     for (const cJSON *a = obj->child; a; a = a->next) {
         const std::string key = a->string ? a->string : "";
-        for (const cJSON *b = obj->child; b != a; b = b->next)
-            if (b->string && key == b->string) fail(child(pointer, key), "duplicate key");
+        if (a->string && !seen.insert(key).second) fail(child(pointer, key), "duplicate key");
         if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
         std::string near = closest(key, allowed);
         if (!near.empty()) fail(child(pointer, key), "unknown key (did you mean " + near + "?)");

@@ -266,8 +266,8 @@ struct Builder {
         for (const cJSON *a = mats->child; a; a = a->next) {
             const std::string name = a->string ? a->string : "";
             const std::string mp = child(ptr, name);
-            for (const cJSON *b = mats->child; b != a; b = b->next)
-                if (b->string && name == b->string) fail(mp, "duplicate key");
+            // the names before this one are in material_index: linear in the materials
+            if (a->string && material_index.count(name)) fail(mp, "duplicate key");
             if (name.empty()) fail(mp, "empty material name");
             if (name[0] == '/') fail(mp, "material names beginning with / are reserved for lights");
             expect_object(a, mp);

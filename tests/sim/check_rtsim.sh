@@ -200,6 +200,15 @@ expect 2 "cannot open" --scene "$tmp/no-such-scene.json"
 expect 2 "cannot create directory" --scene "$scene" --out "$tmp/ref/image.png/x"
 expect 2 "unknown preset" --scene "$scene" --config sim/configs/presets.json:nope
 expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
+expect 2 "the golden engine is untimed" --scene "$scene" --engine golden --max-cycles 1000
+mkdir -p "$tmp/adir.fst"
+expect 2 "adir.fst: not a regular file" --scene "$scene" --trace "$tmp/adir.fst" --out "$tmp/tdir"
+checks=$((checks + 1))
+[ ! -e "$tmp/tdir/stats.txt" ] || fail "--trace to a directory: the run should not start"
+# a whole trace from cycle 0: the reset's cycles first, no time going back
+run trfull --res 8x8 --trace "$tmp/waves/full.fst"
+ok '[ "$(cat $tmp/trfull.rc)" = 0 ] && [ -s $tmp/waves/full.fst ] && ! grep -q "Warning" $tmp/trfull.log' \
+   "--trace without a window: want a trace and no warnings: $(cat $tmp/trfull.log)"
 expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
   --traversal parent-backtrack
 expect 2 "runs mimd and stencil only so far" --scene "$scene" --exec packet:8
@@ -264,6 +273,15 @@ ok '[ "$(cat $tmp/nonee.rc)" = 0 ] &&
     grep -q "\"render.mis\": {\"value\": false, \"because\": \"render.nee=false\"}" $tmp/nonee/config.json &&
     grep -q "\"effective\": {}" $tmp/ref/config.json' \
    "render.nee=false: want render.mis effective false in config.json (and nothing in the reference's)"
+# a scene with 100,000 materials loads (their names are checked in linear time)
+awk 'NR == 1, /"materials": \{/ { print; if (/"materials": \{/) for (i = 0; i < 100000; i++)
+       printf "    \"extra%d\": { \"type\": \"lambert\", \"albedo\": [0.5, 0.5, 0.5] },\n", i; next } { print }' \
+  "$scene" > "$tmp/many-materials.json"
+"$bin" --scene "$tmp/many-materials.json" --engine golden --res 8x8 --spp 1 --out "$tmp/mm" --quiet \
+  > "$tmp/mm.log" 2>&1
+mm_rc=$?
+ok '[ "$mm_rc" = 0 ] && [ "$(grep -c extra $tmp/many-materials.json)" = 100000 ] && [ -s $tmp/mm/image.png ]' \
+   "a scene with 100,000 materials: $(cat $tmp/mm.log)"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \
