@@ -302,6 +302,7 @@ TEST_SUITES := \
   "sim-scene|$(BUILD)/test_scene" \
   "scenes-spd|$(BUILD)/test_spd $(BUILD)/spd_gen" \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
+  "timing-goldens|tests/sim/check_timing_goldens.sh" \
   "render-physics|$(BUILD)/test_render"
 
 # The self-check `make run` performs until the platform exists: a shorter

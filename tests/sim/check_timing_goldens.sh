@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Cycle counts pinned (issue 18, regression goldens): fixed workloads whose
+# simulated cycles must not move unless the micro-architecture changes on
+# purpose. When one of them changes, the commit that changes it says why
+# (which unit, arbiter or latency changed) and updates the value here and in
+# the docs that quote it; a change nobody explains is a bug this suite caught.
+# Also on each run: the cycles are at least the throughput bound (one box
+# test and one triangle test per cycle, DRAM at its peak bandwidth).
+#
+#   platform launch   test_platform launch: 1,024 camera rays on the
+#                     Cornell-like test room through the HAL, 16 slots,
+#                     quantum 1000 (tests/sim/test_platform.cpp); 16,302
+#                     cycles when this suite was written (after 5f48fd6).
+#   cornell mimd      rtsim on scenes/cornell.json, 128 x 128, 2 spp, RTL
+#                     engine, defaults: 2,413,004 cycles (docs/benchmarks.md;
+#                     unchanged from 74a795d through the execution schemes).
+#   cornell stencil   the same frame with --exec stencil, PASS_SWITCH 2:
+#                     6,031,118 cycles (docs/execution-schemes.md, d2aed66).
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+checks=0
+failures=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+pin() {   # pin NAME GOT WANT
+  checks=$((checks + 1))
+  if [ "$2" != "$3" ]; then
+    echo "FAIL timing-goldens: $1: $2 cycles, pinned $3"
+    failures=$((failures + 1))
+  else
+    echo "  $1: $2 cycles, as pinned"
+  fi
+}
+got=$(build/test_platform launch 1000 2>&1 | sed -n 's/^launch rtl .* cycles \([0-9]*\) digest.*/\1/p')
+pin "platform launch" "$got" 16302
+for x in mimd stencil; do
+  build/rtsim --scene scenes/cornell.json --engine rtl --exec "$x" --out "$tmp/$x" --quiet \
+    > "$tmp/$x.log" 2>&1 || { echo "FAIL timing-goldens: cornell $x: $(cat "$tmp/$x.log")"; failures=$((failures + 1)); }
+  want=2413004
+  [ "$x" = stencil ] && want=6031118
+  pin "cornell $x" "$(stat "$tmp/$x" sim.cycles)" "$want"
+  checks=$((checks + 1))
+  c=$(stat "$tmp/$x" sim.launch_cycles)
+  for b in box_cycles tri_cycles dram_cycles; do
+    v=$(stat "$tmp/$x" bound.$b)
+    if [ -z "$c" ] || [ -z "$v" ] || [ "$c" -lt "$v" ]; then
+      echo "FAIL timing-goldens: cornell $x: $c launch cycles below the bound bound.$b = $v"
+      failures=$((failures + 1))
+    fi
+  done
+done
+status=PASS
+[ "$failures" -eq 0 ] || status=FAIL
+echo "timing-goldens: $checks checks, $failures failed -> $status"
+[ "$failures" -eq 0 ]
