@@ -302,6 +302,61 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "simulated cycles per bound cycle (0 for the untimed golden engine)", "ratio");
 }
 
+// The terminal summary at the end of a run: the figures a user looks at
+// first, aligned, one per line (stats.txt has them all).
+void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
+                   double host_s, const rtsim::MemStats *ms, const std::string &out)
+{
+    const double rays = (double)rs.rays;
+    auto row = [](const char *name, const std::string &v) { std::printf("  %-24s %s\n", name, v.c_str()); };
+    auto fmt = [](const char *f, auto... a) {
+        char b[160];
+        std::snprintf(b, sizeof b, f, a...);
+        return std::string(b);
+    };
+    std::printf("rtsim: done\n");
+    if (cycles)
+        row("simulated cycles", fmt("%llu (%.3f ms at %.0f MHz)", (unsigned long long)cycles,
+                                    cycles / pc.clock_mhz / 1e3, pc.clock_mhz));
+    else
+        row("simulated cycles", "none: the golden engine is untimed");
+    row("rays", fmt("%.0f (extend %llu, shadow %llu)", rays, (unsigned long long)rs.extend_rays,
+                    (unsigned long long)rs.shadow_rays));
+    if (cycles)
+        row("simulated rays/s", fmt("%.2f M", rays / (cycles / (pc.clock_mhz * 1e6)) / 1e6));
+    uint64_t nf = rs.k_node_fetches[0] + rs.k_node_fetches[1];
+    row("nodes per ray", fmt("%.2f visited, %.2f fetched", ratio((double)rs.ctr[0], rays),
+                             ratio((double)nf, rays)));
+    row("triangle tests per ray", fmt("%.2f", ratio((double)rs.ctr[3], rays)));
+    if (cycles)
+        row("unit busy", fmt("box %.1f %%, triangle %.1f %%", 100.0 * rs.box_busy / cycles,
+                             100.0 * rs.tri_busy / cycles));
+    const double bi = (double)(rs.k_box_issues[0] + rs.k_box_issues[1]);
+    const double ti = (double)(rs.k_tri_issues[0] + rs.k_tri_issues[1]);
+    const double useful = (double)(rs.k_box_useful[0] + rs.k_box_useful[1] + rs.k_tri_useful[0] +
+                                   rs.k_tri_useful[1]);
+    row("simd efficiency", fmt("%.3f", ratio(useful, pc.box_lanes * bi + pc.tri_lanes * ti)));
+    const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
+    row("DRAM bytes per ray", fmt("%.1f (stack %.1f)%s", ratio(dram, rays),
+                                  ratio((double)(rs.ctr[8] + rs.ctr[9]), rays),
+                                  ms ? "" : ", no cache model"));
+    if (ms)
+        row("cache hit rate", fmt("%.1f %%", 100.0 * ms->hit_rate()));
+    uint64_t passes = 0, enabled = 0;
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        passes += rs.stencil[k];
+        enabled += rs.stencil[RT_STEP_KINDS + k];
+    }
+    if (passes)
+        row("stencil", fmt("%llu passes, %.1f %% of the slots enabled", (unsigned long long)passes,
+                           100.0 * ratio((double)enabled, (double)passes * pc.slots)));
+    row("host time", fmt("%.2f s", host_s));
+    if (cycles)
+        row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
+    row("rays per host second", fmt("%.0f", host_s > 0 ? rays / host_s : 0.0));
+    row("wrote", out + "/ (image.exr, image.png, stats.txt, stats.json, config.json)");
+}
+
 }  // namespace
 
 // rtsim's own main: SystemC prints its banner as it starts unless
@@ -546,14 +601,18 @@ int sc_main(int argc, char **argv)
     // after its pass: the previous images stay, and rtsim exits 1.
     std::string ckpt_err;
     uint32_t ckpt_pass = 0;
+    const auto t_render = std::chrono::steady_clock::now();
     p.cpu.on_pass = [&](uint32_t passes) {
         if (ckpt && passes % ckpt == 0 && passes < sc.spp && ckpt_err.empty()) {
             ckpt_err = write_image(passes, mean_image(passes));
             ckpt_pass = passes;
         }
-        if (!opt.quiet && isatty(2))
-            std::fprintf(stderr, "\rrtsim: pass %u of %u%s", passes, sc.spp,
-                         passes == sc.spp ? "\n" : "");
+        if (!opt.quiet && isatty(2)) {
+            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count();
+            const double eta = passes ? el / passes * (sc.spp - passes) : 0.0;
+            std::fprintf(stderr, "\rrtsim: pass %u of %u, %.2f M rays/s, ETA %.0f s   %s", passes, sc.spp,
+                         el > 0 ? (double)rs.rays / el / 1e6 : 0.0, eta, passes == sc.spp ? "\n" : "");
+        }
         return g_stop_signal || !ckpt_err.empty() ? 1 : 0;
     };
     std::signal(SIGINT, on_stop_signal);
@@ -736,8 +795,6 @@ int sc_main(int argc, char **argv)
         return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
-        std::printf("rtsim: %llu cycles, %.0f rays in %.2f s (%.0f cycles/s, %.0f rays/s); wrote %s/\n",
-                    (unsigned long long)cycles, rays, host_s, host_s > 0 ? cycles / host_s : 0.0,
-                    host_s > 0 ? rays / host_s : 0.0, opt.out_dir.c_str());
+        print_summary(rs, pc, cycles, host_s, ms, opt.out_dir);
     return exit_code;
 }

@@ -166,6 +166,27 @@ ok 'grep -q "\"dram.latency\": *37" $tmp/cfg/config.json' "--set dram.latency=37
 ok 'grep -q "\"cache.capacity_bytes\": *8192" $tmp/cfg/config.json' "preset small-cache not in config.json"
 ok 'grep -q "preset:small-cache" $tmp/cfg/config.json' "the preset is not named as a source"
 
+# the terminal summary (without --quiet) says what stats.txt says
+"$bin" --scene "$scene" --res 16x16 --spp 1 --out "$tmp/sum" > "$tmp/sum.out" 2> "$tmp/sum.err"
+sum_rc=$?
+ok '[ "$sum_rc" = 0 ] && grep -q "^rtsim: done" $tmp/sum.out &&
+    [ "$(awk "/simulated cycles/ { print \$3 }" $tmp/sum.out)" = "$(stat $tmp/sum sim.cycles)" ] &&
+    [ "$(awk "/^  rays  / { print \$2 }" $tmp/sum.out)" = "$(stat $tmp/sum rays.total)" ] &&
+    grep -q "wrote  *$tmp/sum/" $tmp/sum.out && [ ! -s $tmp/sum.err ] &&
+    [ "$(wc -l < $tmp/sum.out)" -ge 12 ] && [ "$(wc -l < $tmp/sum.out)" -le 24 ]' \
+   "the terminal summary: want 12 to 24 lines matching stats.txt and nothing on stderr (no terminal): $(cat $tmp/sum.out $tmp/sum.err)"
+
+# on a terminal (script(1) gives one): a progress line per pass; none with --quiet
+if command -v script > /dev/null; then
+  script -qc "$bin --scene $scene --res 16x16 --spp 3 --engine golden --out $tmp/pty" /dev/null \
+    > "$tmp/pty.out" 2>&1
+  script -qc "$bin --scene $scene --res 16x16 --spp 3 --engine golden --out $tmp/ptyq --quiet" /dev/null \
+    > "$tmp/ptyq.out" 2>&1
+  ok '[ "$(tr "\r" "\n" < $tmp/pty.out | grep -c "pass [1-3] of 3, .* M rays/s, ETA")" = 3 ] &&
+      ! grep -q "pass" $tmp/ptyq.out' \
+     "progress on a terminal: want 3 pass lines, none with --quiet: $(tr "\r" "\n" < $tmp/pty.out)"
+fi
+
 # no SystemC banner, whatever the environment: a bad flag is exactly one line
 out=$(env -u SYSTEMC_DISABLE_COPYRIGHT_MESSAGE "$bin" --bogus 2>&1)
 ok '[ "$(echo "$out" | wc -l)" = 1 ] && ! echo "$out" | grep -qi copyright' \
