@@ -17,6 +17,7 @@
 
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
+#include "rt_compare.h"
 #include "rt_exec.h"
 #include "rt_image.h"
 #include "rt_params.h"
@@ -364,6 +365,12 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
 // any, stays), then run SystemC, which calls sc_main.
 int main(int argc, char **argv)
 {
+    if (argc > 1 && std::strcmp(argv[1], "compare") == 0) {
+        // runs rtsim itself once per combination (rt_compare.h)
+        char self[4096];
+        ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+        return rtsim::compare_main(argc - 1, argv + 1, n > 0 ? std::string(self, (size_t)n) : argv[0]);
+    }
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
     return sc_core::sc_elab_and_sim(argc, argv);
 }

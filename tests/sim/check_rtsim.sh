@@ -294,6 +294,20 @@ ok '[ "$(cat $tmp/nonee.rc)" = 0 ] &&
     grep -q "\"render.mis\": {\"value\": false, \"because\": \"render.nee=false\"}" $tmp/nonee/config.json &&
     grep -q "\"effective\": {}" $tmp/ref/config.json' \
    "render.nee=false: want render.mis effective false in config.json (and nothing in the reference's)"
+# rtsim compare: every combination a run of its own, the images compared, a table
+"$bin" compare --scene "$scene" --res 16x16 --spp 1 --engine golden --traversal full-stack,short-stack:2,restart-trail \
+  --exec mimd,packet:4 --bvh 2,4 -j 2 --out "$tmp/cmp" > "$tmp/cmp.out" 2> "$tmp/cmp.err"
+cmp_rc=$?
+ok '[ "$cmp_rc" = 0 ] && grep -q "12 runs, the same image" $tmp/cmp.out &&
+    [ "$(wc -l < $tmp/cmp/compare.csv)" = 13 ] && [ -s $tmp/cmp/restart-trail_packet-4_bvh4/stats.txt ] &&
+    [ "$(stat $tmp/cmp/full-stack_mimd_bvh2 image.digest)" = "$(stat $tmp/cmp/restart-trail_packet-4_bvh4 image.digest)" ] &&
+    grep -q "\"images_identical\": true" $tmp/cmp/compare.json' \
+   "rtsim compare: want 12 runs with one image, compare.csv and compare.json: $(cat $tmp/cmp.out $tmp/cmp.err)"
+expect 2 "cannot use --traversal parent-backtrack" compare --scene "$scene" --engine golden \
+  --traversal parent-backtrack --exec packet:8 --out "$tmp/cmp2"
+expect 2 "out DIR is required" compare --scene "$scene"
+expect 2 "expected a count" compare --scene "$scene" -j 0 --out "$tmp/cmp3"
+
 # a scene with 100,000 materials loads (their names are checked in linear time)
 awk 'NR == 1, /"materials": \{/ { print; if (/"materials": \{/) for (i = 0; i < 100000; i++)
        printf "    \"extra%d\": { \"type\": \"lambert\", \"albedo\": [0.5, 0.5, 0.5] },\n", i; next } { print }' \
