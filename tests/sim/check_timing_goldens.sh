@@ -5,7 +5,8 @@
 # (which unit, arbiter or latency changed) and updates the value here and in
 # the docs that quote it; a change nobody explains is a bug this suite caught.
 # Also on each run: the cycles are at least the throughput bound (one box
-# test and one triangle test per cycle, DRAM at its peak bandwidth).
+# test and one triangle test per cycle, DRAM at its peak bandwidth); and the
+# trends below.
 #
 #   platform launch   test_platform launch: 1,024 camera rays on the
 #                     Cornell-like test room through the HAL, 16 slots,
@@ -50,6 +51,34 @@ for x in mimd stencil; do
     fi
   done
 done
+# Trends (48 x 48, 1 spp, RTL): cycles do not grow when DRAM bandwidth or
+# cache ways are added, beyond 0.5% for arbitration effects (a request that
+# returns earlier can reorder the round robin: 16 -> 64 bytes per cycle
+# measured +0.25%, 2 -> 4 ways +0.002%); they grow with every step of DRAM
+# latency.
+trend() {   # trend KEY DIRECTION VALUES...: DIRECTION "down" (within 0.5%) or "up" (strictly)
+  local key=$1 dir=$2 prev="" pv="" v c
+  shift 2
+  for v in "$@"; do
+    build/rtsim --scene scenes/cornell.json --engine rtl --res 48x48 --spp 1 --set "$key=$v" \
+      --out "$tmp/t-$key-$v" --quiet > /dev/null 2>&1
+    c=$(stat "$tmp/t-$key-$v" sim.launch_cycles)
+    checks=$((checks + 1))
+    if [ -z "$c" ]; then
+      echo "FAIL timing-goldens: $key=$v: no cycle count"; failures=$((failures + 1))
+    elif [ -n "$prev" ] && { { [ "$dir" = down ] && [ $((c * 1000)) -gt $((prev * 1005)) ]; } ||
+                             { [ "$dir" = up ] && [ "$c" -le "$prev" ]; }; }; then
+      echo "FAIL timing-goldens: $key $pv -> $v: $prev -> $c cycles (want $dir)"; failures=$((failures + 1))
+    fi
+    prev=$c
+    pv=$v
+  done
+  echo "  $key $*: the cycles go $dir"
+}
+trend dram.bytes_per_cycle down 4 8 16 64
+trend cache.ways down 1 2 4 8
+trend dram.latency up 25 50 100 200 400
+
 status=PASS
 [ "$failures" -eq 0 ] || status=FAIL
 echo "timing-goldens: $checks checks, $failures failed -> $status"
