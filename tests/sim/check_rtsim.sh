@@ -303,6 +303,11 @@ ok '[ "$cmp_rc" = 0 ] && grep -q "12 runs, the same image" $tmp/cmp.out &&
     [ "$(stat $tmp/cmp/full-stack_mimd_bvh2 image.digest)" = "$(stat $tmp/cmp/restart-trail_packet-4_bvh4 image.digest)" ] &&
     grep -q "\"images_identical\": true" $tmp/cmp/compare.json' \
    "rtsim compare: want 12 runs with one image, compare.csv and compare.json: $(cat $tmp/cmp.out $tmp/cmp.err)"
+"$bin" compare --scene "$scene" --res 16x16 --spp 1 --traversal full-stack,restart-trail --max-cycles 200 \
+  --out "$tmp/cmpf" > "$tmp/cmpf.out" 2> "$tmp/cmpf.err"
+cmpf_rc=$?
+ok '[ "$cmpf_rc" = 1 ] && [ "$(grep -c "failed (exit 3): rtsim: accelerator watchdog" $tmp/cmpf.err)" = 2 ]' \
+   "rtsim compare with failing runs: want exit 1 and one line per failed run: $(cat $tmp/cmpf.err)"
 expect 2 "cannot use --traversal parent-backtrack" compare --scene "$scene" --engine golden \
   --traversal parent-backtrack --exec packet:8 --out "$tmp/cmp2"
 expect 2 "out DIR is required" compare --scene "$scene"
