@@ -76,35 +76,54 @@ int scheme_of(const std::string &name)
 // The camera as the firmware takes it: the eye (lens centre), the vector to
 // the top-left image corner on the plane in focus, the steps per pixel on
 // that plane, and the lens disk's half-axes (0 for a pinhole).
-void camera(const rtsim::SceneCamera &c, int w, int h, rt_fw_scene &sc)
+// The camera's basis in double (a far target or a tiny or huge up vector
+// stays exact enough), then the firmware's binary32 vectors; "" or why they
+// do not hold in binary32 (not finite, or a pixel step that rounds to 0).
+std::string camera(const rtsim::SceneCamera &c, int w, int h, rt_fw_scene &sc)
 {
-    float f[3], r[3], u[3];
-    for (int k = 0; k < 3; k++)
-        f[k] = c.target[k] - c.eye[k];
-    float fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    for (float &x : f)
-        x /= fl;
-    r[0] = f[1] * c.up[2] - f[2] * c.up[1];
-    r[1] = f[2] * c.up[0] - f[0] * c.up[2];
-    r[2] = f[0] * c.up[1] - f[1] * c.up[0];
-    float rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    for (float &x : r)
+    double f[3], r[3], u[3], up[3];
+    for (int k = 0; k < 3; k++) {
+        f[k] = (double)c.target[k] - (double)c.eye[k];
+        up[k] = c.up[k];
+    }
+    double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    const double ul = std::max({std::fabs(up[0]), std::fabs(up[1]), std::fabs(up[2])});
+    for (int k = 0; k < 3; k++) {
+        f[k] /= fl;
+        up[k] /= ul;   // scale first: a huge or tiny up vector keeps its direction
+    }
+    r[0] = f[1] * up[2] - f[2] * up[1];
+    r[1] = f[2] * up[0] - f[0] * up[2];
+    r[2] = f[0] * up[1] - f[1] * up[0];
+    double rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    for (double &x : r)
         x /= rl;
     u[0] = r[1] * f[2] - r[2] * f[1];
     u[1] = r[2] * f[0] - r[0] * f[2];
     u[2] = r[0] * f[1] - r[1] * f[0];
-    float th = std::tan(c.fov_y_deg * 3.14159265358979f / 360.0f);
-    float tw = th * (float)w / (float)h;
+    const double th = std::tan(c.fov_y_deg * 3.14159265358979323846 / 360.0);
+    const double tw = th * w / h;
     // A pinhole's plane is at distance 1; a lens's is the focus plane.
-    float d = c.aperture > 0.0f ? c.focus_distance : 1.0f;
+    const double d = c.aperture > 0.0f ? c.focus_distance : 1.0;
+    bool ok = true, du0 = true, dv0 = true;
     for (int k = 0; k < 3; k++) {
         sc.eye[k] = c.eye[k];
-        sc.corner[k] = d * (f[k] - tw * r[k] + th * u[k]);
-        sc.du[k] = d * 2.0f * tw * r[k] / (float)w;
-        sc.dv[k] = -d * 2.0f * th * u[k] / (float)h;
-        sc.lens_u[k] = 0.5f * c.aperture * r[k];
-        sc.lens_v[k] = 0.5f * c.aperture * u[k];
+        sc.corner[k] = (float)(d * (f[k] - tw * r[k] + th * u[k]));
+        sc.du[k] = (float)(d * 2.0 * tw * r[k] / w);
+        sc.dv[k] = (float)(-d * 2.0 * th * u[k] / h);
+        sc.lens_u[k] = (float)(0.5 * c.aperture * r[k]);
+        sc.lens_v[k] = (float)(0.5 * c.aperture * u[k]);
+        for (float v : {sc.corner[k], sc.du[k], sc.dv[k], sc.lens_u[k], sc.lens_v[k]})
+            ok = ok && std::isfinite(v);
+        du0 = du0 && sc.du[k] == 0.0f;
+        dv0 = dv0 && sc.dv[k] == 0.0f;
     }
+    if (!ok || !(rl > 0) || !std::isfinite(fl))
+        return "the camera's view does not hold in binary32 (eye, target and up give no finite view "
+               "basis)";
+    if (du0 || dv0)
+        return "the camera's pixel step rounds to 0 in binary32 (focus_distance too small for the image)";
+    return "";
 }
 
 rt_fw_material fw_material(const rtsim::SceneMaterial &sm)
@@ -535,7 +554,10 @@ int sc_main(int argc, char **argv)
     }
     sc.light_count = (uint32_t)lights.size();
     sc.lights_addr = (uint32_t)lights_at;
-    camera(scene.camera, w, h, sc);
+    if (std::string ce = camera(scene.camera, w, h, sc); !ce.empty()) {
+        std::fprintf(stderr, "rtsim: %s: %s\n", opt.scene.c_str(), ce.c_str());
+        return 1;
+    }
     sc.width = (uint32_t)w;
     sc.height = (uint32_t)h;
     sc.spp = spp;
@@ -697,6 +719,15 @@ int sc_main(int argc, char **argv)
         exit_code = 128 + g_stop_signal;
     }
     std::vector<float> fb = mean_image(rs.passes);
+    // Pixels that are not finite numbers (an overflow in the path tracer's
+    // binary32) would show as black in the PNG: count them and say so.
+    uint64_t nonfinite = 0;
+    for (size_t i = 0; i + 2 < fb.size(); i += 3)
+        nonfinite += !(std::isfinite(fb[i]) && std::isfinite(fb[i + 1]) && std::isfinite(fb[i + 2]));
+    if (nonfinite)
+        std::fprintf(stderr, "rtsim: warning: %llu of %zu pixels are not finite numbers (NaN or "
+                     "infinity; black in image.png): a light or material overflows binary32\n",
+                     (unsigned long long)nonfinite, fb.size() / 3);
     // The output writes that failed, reported together as one line at the end.
     std::string write_err;
     if (!ckpt_err.empty()) {
@@ -735,6 +766,7 @@ int sc_main(int argc, char **argv)
     st.add("image.height", (uint32_t)h, "image height", "pixels");
     st.add("image.spp", spp, "samples per pixel", "count");
     st.add("image.digest", digest, "FNV-1a hash of the image's float bits", "hash");
+    st.add("image.nonfinite_pixels", nonfinite, "pixels with a NaN or infinite channel", "count");
     st.add("image.passes", rs.passes, "passes (samples per pixel) in the image", "count");
     st.add("rays.masked", rs.masked_rays, "masked-off lanes launched under the stencil", "count");
     st.add("scene.lights", sc.light_count, "lights", "count");

@@ -322,6 +322,25 @@ awk 'NR == 1, /"materials": \{/ { print; if (/"materials": \{/) for (i = 0; i < 
 mm_rc=$?
 ok '[ "$mm_rc" = 0 ] && [ "$(grep -c extra $tmp/many-materials.json)" = 100000 ] && [ -s $tmp/mm/image.png ]' \
    "a scene with 100,000 materials: $(cat $tmp/mm.log)"
+# the camera in double: a far target, a tiny or a huge up vector render the
+# default view; an emission that overflows binary32 is counted and warned about
+for v in 'far|s/"target": \[278, 273, 0\]/"target": [278, 273, 1e30]/' \
+         'tinyup|s/"up": \[0, 1, 0\]/"up": [0, 1e-30, 0]/' 'hugeup|s/"up": \[0, 1, 0\]/"up": [0, 1e30, 0]/'; do
+  name=${v%%|*}
+  sed "${v#*|}" "$scene" > "$tmp/$name.json"
+  "$bin" --scene "$tmp/$name.json" --engine golden --res 16x16 --spp 1 --out "$tmp/cam-$name" --quiet > /dev/null 2>&1
+done
+"$bin" --scene "$scene" --engine golden --res 16x16 --spp 1 --out "$tmp/cam-ref" --quiet > /dev/null 2>&1
+ok '! grep -q "e30\|e-30" $scene && grep -q "1e30\]" $tmp/far.json && grep -q "1e-30, 0\]" $tmp/tinyup.json &&
+    d=$(stat $tmp/cam-ref image.digest) && [ -n "$d" ] && [ "$(stat $tmp/cam-far image.digest)" = "$d" ] &&
+    [ "$(stat $tmp/cam-tinyup image.digest)" = "$d" ] && [ "$(stat $tmp/cam-hugeup image.digest)" = "$d" ] &&
+    [ "$(stat $tmp/cam-ref image.nonfinite_pixels)" = 0 ]' \
+   "a far target or a tiny or huge up vector: want the default view's image"
+sed 's/"emission": \[[^]]*\]/"emission": [3e38, 3e38, 3e38]/' "$scene" > "$tmp/hot.json"
+"$bin" --scene "$tmp/hot.json" --engine golden --res 16x16 --spp 1 --out "$tmp/hot" --quiet > "$tmp/hot.log" 2>&1
+ok 'n=$(stat $tmp/hot image.nonfinite_pixels) && [ -n "$n" ] && [ "$n" -gt 0 ] &&
+    [ "$(grep -c "warning: $n of 256 pixels are not finite" $tmp/hot.log)" = 1 ]' \
+   "an overflowing emission: want non-finite pixels counted and one warning: $(cat $tmp/hot.log)"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \
