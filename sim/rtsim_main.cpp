@@ -149,6 +149,37 @@ rt_fw_material fw_material(const rtsim::SceneMaterial &sm)
     return fm;
 }
 
+// A light's power as the firmware's rt_light_power() computes it, in double:
+// pi x mean radiance x area for an emitter, 4 pi x mean intensity for a point.
+double light_power(const rtsim::SceneLight &l)
+{
+    const double pi = 3.14159265358979323846;
+    const float *c = l.type == rtsim::SceneLight::Type::Point ? l.intensity : l.emission;
+    const double m = ((double)c[0] + c[1] + c[2]) / 3.0;
+    switch (l.type) {
+    case rtsim::SceneLight::Type::Point:
+        return 4.0 * pi * m;
+    case rtsim::SceneLight::Type::Sphere:
+        return 4.0 * pi * (double)l.radius * l.radius * pi * m;
+    default: {
+        // quad: corner, u, v; triangle: v0, v1, v2
+        const bool quad = l.type == rtsim::SceneLight::Type::Quad;
+        double e1[3], e2[3];
+        for (int k = 0; k < 3; k++) {
+            e1[k] = quad ? l.p[1][k] : (double)l.p[1][k] - l.p[0][k];
+            e2[k] = quad ? l.p[2][k] : (double)l.p[2][k] - l.p[0][k];
+        }
+        const double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
+                     z = e1[0] * e2[1] - e1[1] * e2[0];
+        return (quad ? 1.0 : 0.5) * std::sqrt(x * x + y * y + z * z) * pi * m;
+    }
+    }
+}
+// The largest light power (and sum of powers) the path tracer takes: binary32
+// holds 3.4e38, and the estimator multiplies a light's share by pdfs and
+// BSDF values; 1e30 leaves it eight orders of magnitude.
+const double kMaxLightPower = 1e30;
+
 rt_fw_light fw_light(const rtsim::SceneLight &l)
 {
     rt_fw_light fl;
@@ -547,7 +578,17 @@ int sc_main(int argc, char **argv)
     sc.tri_light_addr = (uint32_t)tri_light_at;
     std::vector<rt_fw_light> lights;
     std::vector<uint32_t> tri_light(n, RT_NO_LIGHT);
+    double total_power = 0;
     for (const rtsim::SceneLight &l : scene.lights) {
+        const double pw = light_power(l);
+        total_power += pw;
+        if (!(pw <= kMaxLightPower) || !(total_power <= kMaxLightPower)) {
+            std::fprintf(stderr, "rtsim: %s: light %zu: power %.3g W%s above the limit of %.0e W (the "
+                         "path tracer's binary32 must hold the lights' powers and their sum)\n",
+                         opt.scene.c_str(), lights.size(), pw, pw <= kMaxLightPower ? " brings the total" : "",
+                         kMaxLightPower);
+            return 1;
+        }
         for (uint32_t t = l.first_tri; t < l.first_tri + l.tri_count && t < n; t++)
             tri_light[t] = (uint32_t)lights.size();
         lights.push_back(fw_light(l));

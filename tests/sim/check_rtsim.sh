@@ -323,7 +323,7 @@ mm_rc=$?
 ok '[ "$mm_rc" = 0 ] && [ "$(grep -c extra $tmp/many-materials.json)" = 100000 ] && [ -s $tmp/mm/image.png ]' \
    "a scene with 100,000 materials: $(cat $tmp/mm.log)"
 # the camera in double: a far target, a tiny or a huge up vector render the
-# default view; an emission that overflows binary32 is counted and warned about
+# default view; a light whose power overflows binary32 is refused
 for v in 'far|s/"target": \[278, 273, 0\]/"target": [278, 273, 1e30]/' \
          'tinyup|s/"up": \[0, 1, 0\]/"up": [0, 1e-30, 0]/' 'hugeup|s/"up": \[0, 1, 0\]/"up": [0, 1e30, 0]/'; do
   name=${v%%|*}
@@ -337,10 +337,8 @@ ok '! grep -q "e30\|e-30" $scene && grep -q "1e30\]" $tmp/far.json && grep -q "1
     [ "$(stat $tmp/cam-ref image.nonfinite_pixels)" = 0 ]' \
    "a far target or a tiny or huge up vector: want the default view's image"
 sed 's/"emission": \[[^]]*\]/"emission": [3e38, 3e38, 3e38]/' "$scene" > "$tmp/hot.json"
-"$bin" --scene "$tmp/hot.json" --engine golden --res 16x16 --spp 1 --out "$tmp/hot" --quiet > "$tmp/hot.log" 2>&1
-ok 'n=$(stat $tmp/hot image.nonfinite_pixels) && [ -n "$n" ] && [ "$n" -gt 0 ] &&
-    [ "$(grep -c "warning: $n of 256 pixels are not finite" $tmp/hot.log)" = 1 ]' \
-   "an overflowing emission: want non-finite pixels counted and one warning: $(cat $tmp/hot.log)"
+expect 1 "light 0: power 1.29e+43 W above the limit of 1e+30 W" --scene "$tmp/hot.json" --engine golden \
+  --out "$tmp/hot"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \
