@@ -87,7 +87,9 @@ module rt_trav_core #(
   input  logic [1023:0]   mem_rsp_data_i,
 
   input  logic            stat_clear_i,
-  input  logic            stat_count_i,       // a launch cycle: count the slot-cycles
+  /* verilator lint_off UNUSEDSIGNAL */
+  input  logic            stat_count_i,       // a launch cycle: count the slot-cycles (SlotStats)
+  /* verilator lint_on UNUSEDSIGNAL */
   output logic [319:0]    stat_ctr_o,         // sums of res_ctr_o
   output logic [31:0]     stat_rays_o,        // results taken
   output logic [31:0]     stat_errors_o,      // results with a status other than ok
@@ -139,7 +141,9 @@ module rt_trav_core #(
 
   logic [R-1:0]  s_hold, s_step_valid, s_step_fresh;
   logic [1:0]    s_step_kind [R];
-  logic [2:0]    s_activity [R];
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [2:0]    s_activity [R];     // read only when SlotStats != 0
+  /* verilator lint_on UNUSEDSIGNAL */
 
   // ---- ray port: the lowest idle slot not yet promised takes the ray ----
   logic [R-1:0]    reserved_q, free;
@@ -562,11 +566,8 @@ module rt_trav_core #(
       assign stat_slots_o[32*c +: 32] = sc_q[c];
     end
   end else begin : g_no_slot_stats
+    // nothing reads stat_count_i or the slots' activity: both are removed
     assign stat_slots_o = '0;
-    /* verilator lint_off UNUSEDSIGNAL */
-    logic unused;
-    assign unused = ^{stat_count_i, s_activity[0]};   // the slots' activity is synthesized away
-    /* verilator lint_on UNUSEDSIGNAL */
   end
 
   // ---- slots ----
