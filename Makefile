@@ -76,7 +76,7 @@ BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
 SIM_TESTS  := $(BUILD)/test_mem_model $(BUILD)/test_platform $(BUILD)/test_cli $(BUILD)/test_image \
               $(BUILD)/test_scene $(BUILD)/test_spd $(BUILD)/test_render
 
-.PHONY: all deps build run test bench area clean lint FORCE
+.PHONY: all deps build run test bench area clean lint asan-build fuzz FORCE
 all: build
 
 deps:
@@ -243,6 +243,41 @@ $(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard f
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Ifirmware/render $< $(PT_MATH_SRC) $(LDLIBS) -o $@
 
+# The sanitizers suite's programs (tests/check_sanitizers.sh): the C-model,
+# BVH-builder, path-tracer, CLI, scene and image tests and the fuzz corpus
+# runner, under AddressSanitizer and UndefinedBehaviorSanitizer, one object
+# per source in build/asan/obj/ (header dependencies by -MMD).
+ASAN       := $(BUILD)/asan
+ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
+ASAN_CFLAGS := $(filter-out -O2,$(CFLAGS)) $(ASAN_FLAGS) -Ifirmware/render -MMD -MP
+ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP -Isim/cli -Isim/io -Isim/scene \
+                 -Isim/image -Itests/sim $(OIIO_CFLAGS)
+$(ASAN)/obj/%.c.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(ASAN_CFLAGS) -c $< -o $@
+$(ASAN)/obj/%.cpp.o: %.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(ASAN_CXXFLAGS) -c $< -o $@
+asan_obj = $(patsubst %,$(ASAN)/obj/%.o,$(1))
+ASAN_CMODEL := $(call asan_obj,$(CMODEL_SRC) $(FIRMWARE_SRC) $(TESTLIB_SRC))
+ASAN_SCENE  := $(call asan_obj,$(wildcard sim/scene/*.cpp) $(IO_SRC))
+ASAN_C_TESTS := $(addprefix $(ASAN)/,test_isect test_bvh_build test_trav test_exec)
+$(ASAN_C_TESTS): $(ASAN)/%: $(ASAN)/obj/tests/cmodel/%.c.o $(ASAN_CMODEL)
+	$(CC) $(ASAN_FLAGS) $^ $(LDLIBS) -o $@
+$(ASAN)/test_pt_math: $(call asan_obj,tests/firmware/test_pt_math.c $(PT_MATH_SRC))
+	$(CC) $(ASAN_FLAGS) $^ $(LDLIBS) -o $@
+$(ASAN)/test_cli: $(call asan_obj,tests/sim/test_cli.cpp $(CLI_SRC) $(IO_SRC))
+	$(CXX) $(ASAN_FLAGS) $^ -lcjson -o $@
+$(ASAN)/test_scene: $(call asan_obj,tests/sim/test_scene.cpp) $(ASAN_SCENE)
+	$(CXX) $(ASAN_FLAGS) $^ -lcjson -lassimp -o $@
+$(ASAN)/test_image: $(call asan_obj,tests/sim/test_image.cpp sim/image/rt_image.cpp $(IO_SRC))
+	$(CXX) $(ASAN_FLAGS) $^ $(OIIO_LIBS) -o $@
+$(ASAN)/fuzz_corpus: $(call asan_obj,tests/fuzz/fuzz_scene.cpp tests/fuzz/fuzz_main.cpp) $(ASAN_SCENE)
+	$(CXX) $(ASAN_FLAGS) $^ -lcjson -lassimp -o $@
+ASAN_PROGS := $(ASAN_C_TESTS) $(addprefix $(ASAN)/,test_pt_math test_cli test_scene test_image fuzz_corpus)
+asan-build: $(ASAN_PROGS)
+-include $(shell find $(ASAN)/obj -name '*.d' 2>/dev/null)
+
 # One Verilator build per unit; the testbench links the C model.
 $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_fp_$*
@@ -300,6 +335,7 @@ TEST_SUITES := \
   "sim-cli|$(BUILD)/test_cli sim/configs/presets.json" \
   "sim-image|$(BUILD)/test_image" \
   "sim-scene|$(BUILD)/test_scene" \
+  "sanitizers|tests/check_sanitizers.sh" \
   "scenes-spd|$(BUILD)/test_spd $(BUILD)/spd_gen" \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
   "render-physics|$(BUILD)/test_render"

@@ -1264,12 +1264,26 @@ static std::string grid_obj(int n)
 // the format: an OFF file claiming 3e9 vertices in 30 bytes (36 GB to
 // assimp) under the default limits; a real mesh under a memory limit it
 // does not fit and a CPU limit it cannot meet.
+// The loader's message for a mesh reader that ran out of its memory limit.
+// Under AddressSanitizer (the sanitizers suite) a failed allocation is not a
+// std::bad_alloc: ASan's operator new reports it and aborts, so the reader
+// dies of SIGABRT instead.
+static std::string out_of_memory(uint64_t limit)
+{
+#ifdef __SANITIZE_ADDRESS__
+    (void)limit;
+    return "the mesh reader crashed (signal 6, Aborted)";
+#else
+    return "the mesh reader ran out of its memory limit of " + std::to_string(limit) + " bytes";
+#endif
+}
+
 static void test_mesh_reader_limits()
 {
     const std::string pre = "/shapes/0/file: cannot read mesh ";
     write_file(g_tmp + "/liar.off", "OFF\n3000000000 1 0\n0 0 0\n");
     auto t0 = std::chrono::steady_clock::now();
-    EXPECT_ERROR(mesh_scene("liar.off"), pre + "\"liar.off\": the mesh reader ran out of its memory limit of 8589934592 bytes");
+    EXPECT_ERROR(mesh_scene("liar.off"), pre + "\"liar.off\": " + out_of_memory(8589934592ull));
     const double liar_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("  OFF claiming 3e9 vertices: refused in %.3f s\n", liar_s);
     CHECK(liar_s < 10);
@@ -1282,7 +1296,7 @@ static void test_mesh_reader_limits()
     small.memory_bytes = 16u << 20;
     s = junk_scene();
     CHECK_STR(load_scene(g_tmp + "/grid.json", s, rtsim::kSceneMaxTris, small),
-              g_tmp + "/grid.json: " + pre + "\"grid.obj\": the mesh reader ran out of its memory limit of 16777216 bytes");
+              g_tmp + "/grid.json: " + pre + "\"grid.obj\": " + out_of_memory(16u << 20));
     CHECK(scene_is_empty(s));
 
     // 2.9 M triangles take assimp about 4 s of CPU here; 1 s is allowed.
