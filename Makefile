@@ -15,7 +15,7 @@ ROOT  := $(abspath .)
 
 # Everything rtsim builds with or will build with, as Debian package names.
 DEB_PACKAGES := build-essential pkg-config verilator yosys libsystemc-dev \
-                libopenimageio-dev libassimp-dev libcjson-dev \
+                libopenimageio-dev libassimp-dev libcjson-dev clang \
                 gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
 
 CC     := gcc
@@ -369,6 +369,12 @@ bench: deps
 	@$(BUILD)/bench_trav
 	@tests/bench_platform.sh
 	@tests/bench_exec.sh
+
+# The scene-loader fuzzer (libFuzzer, clang) for FUZZ_SECONDS; crashing
+# inputs go to tests/fuzz/corpus/, which the sanitizers suite replays.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run_fuzz.sh
 
 area: deps
 	@tests/area.sh

@@ -6,7 +6,7 @@
 // the mesh bytes to <dir>/mesh.ply, mesh.obj, mesh.gltf, mesh.glb, mesh.mtl
 // and mesh.bin (so a scene naming any of them, an OBJ naming mesh.mtl or a
 // glTF naming mesh.bin reads them), in a directory of its own made once per
-// process, then loads the scene (at most 2^16 triangles, a mesh reader of at
+// process, then loads the scene (at most 2^20 triangles, a mesh reader of at
 // most 10 s of CPU time). Besides a crash, hang or sanitizer report, it
 // aborts when the loader breaks its contract (rt_scene_loader.h): an error
 // must be one non-empty line and leave the scene empty; a loaded scene must
@@ -15,6 +15,7 @@
 //
 // Built by `make fuzz` with clang's libFuzzer, and by the sanitizers suite
 // with gcc and fuzz_main.cpp, which feeds it the regression corpus.
+// FUZZ_SCENE_VERBOSE=1 prints the loader's result for each input.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -89,7 +90,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rtsim::LoadedScene s;
     rtsim::MeshReaderLimits limits;
     limits.cpu_seconds = 10;
-    const std::string err = rtsim::load_scene(g_dir + "/scene.json", s, 1u << 16, limits);
+    const std::string err = rtsim::load_scene(g_dir + "/scene.json", s, 1u << 20, limits);
+    if (std::getenv("FUZZ_SCENE_VERBOSE"))
+        std::fprintf(stderr, "fuzz_scene: %s\n", err.empty() ? ("loaded, " + std::to_string(s.tri_count()) + " triangles").c_str() : err.c_str());
     if (!err.empty()) {
         if (err.find('\n') != std::string::npos) fail("error of more than one line", err);
         if (!s.tris.empty() || !s.materials.empty() || !s.lights.empty()) fail("error left a scene", err);

@@ -600,6 +600,14 @@ static void test_schema_errors()
     EXPECT_ERROR(scene_text("\"shape\": []"), "/shape: unknown key (did you mean shapes?)");
     EXPECT_ERROR("{\"camera\": {\"eye\": [0,0,0], \"target\": [0,0,1], \"up\": [0,1,0], \"fow\": 40}}",
                  "/camera/fow: unknown key (did you mean fov?)");
+    // cJSON takes raw control bytes in a string: a key or a material type
+    // with a newline, a tab or a DEL still gives a one-line message, each
+    // such byte shown as '?' (found by the fuzzer).
+    EXPECT_ERROR("{\"camera\": {\"eye\n\n\": [0,0,0]}}",
+                 "/camera/eye??: unknown key (the camera takes eye, target, up, fov, aperture, focus_distance, comment)");
+    EXPECT_ERROR(scene_text("\"materials\": {\"m\": {\"type\": \"lam\tb\r\x7f\"}}"),
+                 "/materials/m/type: unknown material type \"lam?b??\" (expected lambert, mirror, dielectric, ggx, phong, "
+                 "phong-normalized)");
     EXPECT_ERROR(scene_text("\"materials\": {\"m\": {\"type\": \"lambert\", \"albedo\": [1,1,1], \"ior\": 1.5}}"),
                  "/materials/m/ior: unknown key (a lambert material takes type, albedo, emission, comment)");
     EXPECT_ERROR(scene_text("\"materials\": {\"a/b\": {\"type\": \"lambert\", \"albdo\": [1,1,1]}}"),
