@@ -12,8 +12,10 @@ cd "$(dirname "$0")/.."
 OUT=build/asan
 mkdir -p "$OUT"
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
-# Reports go to files as well as stderr: the mesh reader's child process
-# discards its stderr, and a report there must fail the suite too.
+# ASan reports go to files: the mesh reader's child process discards its
+# stderr, and a report there must fail the suite too. (gcc's UBSan ignores
+# log_path and writes to stderr: in the child it is lost, and only the
+# child's exit shows, as the loader's error.)
 REPORTS="$OUT/reports"
 rm -rf "$REPORTS"
 mkdir -p "$REPORTS"
