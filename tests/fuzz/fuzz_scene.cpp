@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "rt_scene_loader.h"
+#include "rt_scene_ply.h"
 
 namespace {
 
@@ -86,6 +87,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static const char *const mesh_names[] = {"mesh.ply", "mesh.obj", "mesh.gltf", "mesh.glb", "mesh.mtl",
                                              "mesh.bin"};
     for (const char *n : mesh_names) put(n, mesh, mesh_len);
+
+    // The mesh reader runs in a child process, whose crashes the loader turns
+    // into errors and whose coverage libFuzzer does not see: run the
+    // loader's own PLY check on the mesh bytes here too, in this process.
+    if (mesh) {
+        const std::string bytes(reinterpret_cast<const char *>(mesh), mesh_len);
+        rtsim::scene_ply::looks_like_ply(bytes);
+        const std::string bad = rtsim::scene_ply::check_ply(bytes);
+        if (bad.find('\n') != std::string::npos) fail("PLY check message of more than one line", bad);
+    }
 
     rtsim::LoadedScene s;
     rtsim::MeshReaderLimits limits;
