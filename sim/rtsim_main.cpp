@@ -235,22 +235,47 @@ uint32_t enum_index(const rtsim::Params &params, const std::string &name,
 
 double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
+// The frame's execution-scheme totals over both ray kinds and the stencil's
+// pass kinds, for the stats and the terminal summary.
+struct ExecTotals {
+    uint64_t box_issues = 0, box_useful = 0, tri_issues = 0, tri_useful = 0;
+    uint64_t node_fetches = 0, tri_fetches = 0, packets = 0, passes = 0, enabled = 0;
+};
+ExecTotals exec_totals(const rt_render_stats &rs)
+{
+    ExecTotals t;
+    for (int k = 0; k < 2; k++) {
+        t.box_issues += rs.k_box_issues[k];
+        t.box_useful += rs.k_box_useful[k];
+        t.tri_issues += rs.k_tri_issues[k];
+        t.tri_useful += rs.k_tri_useful[k];
+        t.node_fetches += rs.k_node_fetches[k];
+        t.tri_fetches += rs.k_tri_fetches[k];
+        t.packets += rs.k_packets[k];
+    }
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        t.passes += rs.stencil[k];
+        t.enabled += rs.stencil[RT_STEP_KINDS + k];
+    }
+    return t;
+}
+
+// Bytes moved to and from DRAM: the cache model's count, or (golden engine,
+// no cache) every request's bytes.
+uint64_t dram_bytes(const rt_render_stats &rs, const rtsim::MemStats *ms)
+{
+    return ms ? ms->dram_bytes : rs.mem_read_bytes + rs.mem_write_bytes;
+}
+
 // The execution scheme's counters: lane use, node sharing, the stencil's
 // passes, and the throughput bound beside the cycles (docs/execution-schemes.md).
 void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
                     uint64_t cycles, const rtsim::MemStats *ms)
 {
     const double bl = pc.box_lanes, tl = pc.tri_lanes;
-    uint64_t bi = 0, bu = 0, ti = 0, tu = 0, nf = 0, tf = 0, pk = 0;
-    for (int k = 0; k < 2; k++) {
-        bi += rs.k_box_issues[k];
-        bu += rs.k_box_useful[k];
-        ti += rs.k_tri_issues[k];
-        tu += rs.k_tri_useful[k];
-        nf += rs.k_node_fetches[k];
-        tf += rs.k_tri_fetches[k];
-        pk += rs.k_packets[k];
-    }
+    const ExecTotals t = exec_totals(rs);
+    const uint64_t bi = t.box_issues, bu = t.box_useful, ti = t.tri_issues, tu = t.tri_useful;
+    const uint64_t nf = t.node_fetches, tf = t.tri_fetches, pk = t.packets;
     st.add("util.simd_efficiency", ratio((double)(bu + tu), bl * bi + tl * ti),
            "useful lane slots per issued lane slot, box and triangle units", "fraction");
     st.add("util.box_simd_efficiency", ratio((double)bu, bl * bi),
@@ -299,11 +324,7 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
         st.add(p + "mem_bytes_per_ray", ratio((double)rs.b_mem_bytes[b], (double)rs.b_rays[b]),
                "accelerator memory bytes per ray in the extend launches", "bytes/ray");
     }
-    uint64_t passes = 0, enabled = 0;
-    for (int k = 0; k < RT_STEP_KINDS; k++) {
-        passes += rs.stencil[k];
-        enabled += rs.stencil[RT_STEP_KINDS + k];
-    }
+    const uint64_t passes = t.passes, enabled = t.enabled;
     if (passes > 0) {
         st.add("stencil.passes", passes, "passes of the slot array, all kinds", "count");
         st.add("stencil.enabled_fraction", ratio((double)enabled, (double)passes * pc.slots),
@@ -342,7 +363,7 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
     }
     // Throughput bound: each unit takes one issue per cycle, DRAM moves
     // dram.bytes_per_cycle per bank and cycle.
-    const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
+    const double dram = (double)dram_bytes(rs, ms);
     const uint64_t dram_c = (uint64_t)std::ceil(dram / ((double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks));
     const uint64_t bound = std::max(std::max(bi, ti), dram_c);
     st.add("bound.box_cycles", bi, "box unit issues at one per cycle", "cycles");
@@ -375,32 +396,25 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                     (unsigned long long)rs.shadow_rays));
     if (cycles)
         row("simulated rays/s", fmt("%.2f M", rays / (cycles / (pc.clock_mhz * 1e6)) / 1e6));
-    uint64_t nf = rs.k_node_fetches[0] + rs.k_node_fetches[1];
+    const ExecTotals t = exec_totals(rs);
     row("nodes per ray", fmt("%.2f visited, %.2f fetched", ratio((double)rs.ctr[0], rays),
-                             ratio((double)nf, rays)));
+                             ratio((double)t.node_fetches, rays)));
     row("triangle tests per ray", fmt("%.2f", ratio((double)rs.ctr[3], rays)));
     if (cycles)
         row("unit busy", fmt("box %.1f %%, triangle %.1f %%", 100.0 * rs.box_busy / cycles,
                              100.0 * rs.tri_busy / cycles));
-    const double bi = (double)(rs.k_box_issues[0] + rs.k_box_issues[1]);
-    const double ti = (double)(rs.k_tri_issues[0] + rs.k_tri_issues[1]);
-    const double useful = (double)(rs.k_box_useful[0] + rs.k_box_useful[1] + rs.k_tri_useful[0] +
-                                   rs.k_tri_useful[1]);
-    row("simd efficiency", fmt("%.3f", ratio(useful, pc.box_lanes * bi + pc.tri_lanes * ti)));
-    const double dram = ms ? (double)ms->dram_bytes : (double)(rs.mem_read_bytes + rs.mem_write_bytes);
+    row("simd efficiency", fmt("%.3f", ratio((double)(t.box_useful + t.tri_useful),
+                                             (double)pc.box_lanes * t.box_issues +
+                                                 (double)pc.tri_lanes * t.tri_issues)));
+    const double dram = (double)dram_bytes(rs, ms);
     row("DRAM bytes per ray", fmt("%.1f (stack %.1f)%s", ratio(dram, rays),
                                   ratio((double)(rs.ctr[8] + rs.ctr[9]), rays),
                                   ms ? "" : ", no cache model"));
     if (ms)
         row("cache hit rate", fmt("%.1f %%", 100.0 * ms->hit_rate()));
-    uint64_t passes = 0, enabled = 0;
-    for (int k = 0; k < RT_STEP_KINDS; k++) {
-        passes += rs.stencil[k];
-        enabled += rs.stencil[RT_STEP_KINDS + k];
-    }
-    if (passes)
-        row("stencil", fmt("%llu passes, %.1f %% of the slots enabled", (unsigned long long)passes,
-                           100.0 * ratio((double)enabled, (double)passes * pc.slots)));
+    if (t.passes)
+        row("stencil", fmt("%llu passes, %.1f %% of the slots enabled", (unsigned long long)t.passes,
+                           100.0 * ratio((double)t.enabled, (double)t.passes * pc.slots)));
     row("host time", fmt("%.2f s", host_s));
     if (cycles)
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
@@ -851,7 +865,7 @@ int sc_main(int argc, char **argv)
     st.add("mem.requests", rs.mem_reqs, "accelerator memory requests", "count");
     st.add("mem.read_bytes", rs.mem_read_bytes, "bytes the accelerator read", "bytes");
     st.add("mem.write_bytes", rs.mem_write_bytes, "bytes the accelerator wrote", "bytes");
-    st.add("mem.dram_bytes", ms ? ms->dram_bytes : rs.mem_read_bytes + rs.mem_write_bytes,
+    st.add("mem.dram_bytes", dram_bytes(rs, ms),
            "bytes moved to and from DRAM (golden engine: every request, no cache)", "bytes");
     st.add("mem.stack_bytes", rs.ctr[8] + rs.ctr[9], "traversal stack bytes spilled and filled",
            "bytes");
