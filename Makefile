@@ -69,7 +69,8 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 # Verilated testbenches: unit -> testbench source and defines.
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
-              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_accel
+              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_packet_core \
+              $(BUILD)/tb_accel
 C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
               $(BUILD)/test_trav $(BUILD)/test_pt_math
 BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
@@ -295,6 +296,15 @@ $(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_S
 	  > $(BUILD)/vl_rt_$*.log 2>&1 || { cat $(BUILD)/vl_rt_$*.log; exit 1; }
 	cp $(BUILD)/vl/rt_$*/tb $@
 
+# The packet engine with 4 box lanes and 2 triangle lanes (rtsim's
+# accelerator builds it with one of each).
+$(BUILD)/tb_packet_core: tests/rtl/tb_packet_core.cpp tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_packet_core
+	$(VERILATOR) $(VFLAGS) --top-module rt_packet_core -GBoxLanes=4 -GTriLanes=2 -GNumPackets=2 \
+	  -Mdir $(BUILD)/vl/rt_packet_core $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
+	  > $(BUILD)/vl_rt_packet_core.log 2>&1 || { cat $(BUILD)/vl_rt_packet_core.log; exit 1; }
+	cp $(BUILD)/vl/rt_packet_core/tb $@
+
 # The traversal core without clock gating, for tests/check_clock_gate.sh.
 $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_trav_core_ungated
@@ -304,7 +314,7 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
-RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
 	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
@@ -327,6 +337,7 @@ TEST_SUITES := \
   "rtl-ray-setup|$(BUILD)/tb_ray_setup 500000" \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
+  "rtl-packet-core|$(BUILD)/tb_packet_core 400" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \

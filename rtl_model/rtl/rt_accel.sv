@@ -9,7 +9,12 @@
 // hit_base + 32 * id. When every ray has been written (or could not be read),
 // STATUS.done is set and, if enabled, irq_o rises until CTRL.irq_ack.
 //
-// Memory port tags: bit 7 = 0, a core slot (bits 5:0); bit 7 = 1, the launch
+// Under MODE exec 1 (packets) the packet engine (rt_packet_core) takes the
+// launch instead of the core: the launch engine hands it the rays in launch
+// order, each with the last-of-packet flag, and a ray it could not read as a
+// hole, so that a packet holds the rays of its group that were read.
+//
+// Memory port tags: bit 7 = 0, a core slot or packet slot (bits 5:0); bit 7 = 1, the launch
 // engine: bit 6 = 0 a ray fetch, bit 6 = 1 a hit write, bits 5:0 the entry
 // (FetchDepth ray fetches and WriteDepth hit writes in flight).
 // The port is shared by round robin between the core, ray fetches and hit
@@ -20,6 +25,10 @@ module rt_accel #(
   parameter int unsigned NumSlots   = 16,
   parameter int unsigned StackDepth = 8,
   parameter int unsigned SlotStats  = 1,      // 1: the core's slot-cycle counters (LANES bit 24)
+  parameter bit          Packets    = 1'b1,   // build the packet engine (MODE exec 1)
+  parameter int unsigned PacketSlots = 2,     // packets in flight, 2 PacketSlots <= the spill areas
+  parameter int unsigned BoxLanes   = 1,      // the packet engine's box and triangle lanes
+  parameter int unsigned TriLanes   = 1,
   localparam int unsigned FetchDepth = 16,   // ray fetches in flight, <= 16 (rt_pkg::lowest16)
   localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 16
   localparam int unsigned EntW       = $clog2(FetchDepth),
@@ -153,25 +162,137 @@ module rt_accel #(
   );
   /* verilator lint_on PINCONNECTEMPTY */
 
+  // ---- packet engine ----
+  // pk_mode: this launch runs packets; W = 4 << MODE[13:12]
+  logic            pk_mode;
+  logic [4:0]      pk_w;
+  logic [7:0]      pk_entry_bytes;
+  assign pk_mode        = Packets && mode_q[10];
+  assign pk_w           = 5'd4 << mode_q[13:12];
+  assign pk_entry_bytes = (pk_w == 5'd16) ? 8'd10 : 8'd9;
+  localparam int unsigned PkTagW = (PacketSlots > 1) ? $clog2(PacketSlots) : 1;
+  logic            p_ray_valid, p_ray_ready, p_ray_hole, p_ray_last, p_rsp_valid;
+  logic            p_res_valid, p_res_hit, p_req_valid, p_req_we, p_busy;
+  logic [31:0]     p_res_id, p_res_prim, p_res_t, p_res_u, p_res_v, p_req_addr;
+  logic [31:0]     p_stat_rays, p_stat_errors;
+  logic [3:0]      p_res_status;
+  logic [319:0]    p_res_ctr, p_stat_ctr;
+  logic [255:0]    p_stat_exec;
+  logic [7:0]      p_req_size;
+  logic [PkTagW-1:0] p_req_tag;
+  logic [127:0]    p_req_wdata;
+  if (Packets) begin : g_packets
+    /* verilator lint_off PINCONNECTEMPTY */
+    rt_packet_core #(
+      .NumPackets (PacketSlots),
+      .MaxW       (16),
+      .BoxLanes   (BoxLanes),
+      .TriLanes   (TriLanes),
+      .StackDepth (StackDepth)
+    ) u_packets (
+      .clk_i                (clk_i),
+      .rst_ni               (rst_ni),
+      .enable_i             (pk_mode),
+      .cfg_node_base_i      (node_base_q),
+      .cfg_tri_base_i       (tri_base_q),
+      .cfg_node_count_i     (node_count_q),
+      .cfg_tri_count_i      (tri_count_q),
+      .cfg_arity4_i         (mode_q[8]),
+      .cfg_scheme_i         (mode_q[1:0]),
+      .cfg_short_k_i        (mode_q[7:4]),
+      .cfg_stack_onchip_i   (stack_onchip_q[7:0]),
+      .cfg_stack_capacity_i (stack_capacity_q[15:0]),
+      .cfg_spill_base_i     (spill_base_q),
+      .cfg_spill_stride_i   (spill_stride_q),
+      .cfg_any_hit_i        (mode_q[9]),
+      .cfg_max_visits_i     (max_visits_q),
+      .cfg_entry_bytes_i    (pk_entry_bytes),
+      .ray_valid_i          (p_ray_valid),
+      .ray_ready_o          (p_ray_ready),
+      .ray_hole_i           (p_ray_hole),
+      .ray_last_i           (p_ray_last),
+      .ray_id_i             (c_ray_id),
+      .ray_org_i            (c_ray[95:0]),
+      .ray_dir_i            (c_ray[191:96]),
+      .ray_tmin_i           (c_ray[223:192]),
+      .ray_tmax_i           (c_ray[255:224]),
+      .res_valid_o          (p_res_valid),
+      .res_ready_i          (c_res_ready),
+      .res_id_o             (p_res_id),
+      .res_status_o         (p_res_status),
+      .res_hit_o            (p_res_hit),
+      .res_prim_o           (p_res_prim),
+      .res_t_o              (p_res_t),
+      .res_u_o              (p_res_u),
+      .res_v_o              (p_res_v),
+      .res_ctr_o            (p_res_ctr),
+      .mem_req_valid_o      (p_req_valid),
+      .mem_req_ready_i      (c_req_ready),
+      .mem_req_addr_o       (p_req_addr),
+      .mem_req_size_o       (p_req_size),
+      .mem_req_tag_o        (p_req_tag),
+      .mem_req_we_o         (p_req_we),
+      .mem_req_wdata_o      (p_req_wdata),
+      .mem_rsp_valid_i      (p_rsp_valid),
+      .mem_rsp_ready_o      (),
+      .mem_rsp_tag_i        (mem_rsp_tag_i[PkTagW-1:0]),
+      .mem_rsp_err_i        (mem_rsp_err_i),
+      .mem_rsp_data_i       (mem_rsp_data_i),
+      .stat_clear_i         (clear),
+      .stat_ctr_o           (p_stat_ctr),
+      .stat_exec_o          (p_stat_exec),
+      .stat_rays_o          (p_stat_rays),
+      .stat_errors_o        (p_stat_errors),
+      .busy_o               (p_busy)
+    );
+    /* verilator lint_on PINCONNECTEMPTY */
+  end else begin : g_no_packets
+    assign p_ray_ready = 1'b0;
+    assign {p_res_valid, p_res_hit, p_req_valid, p_req_we, p_busy} = '0;
+    assign {p_res_id, p_res_prim, p_res_t, p_res_u, p_res_v, p_req_addr} = '0;
+    assign {p_stat_rays, p_stat_errors, p_res_status, p_res_ctr, p_stat_ctr, p_stat_exec} = '0;
+    assign {p_req_size, p_req_tag, p_req_wdata} = '0;
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic unused_pk;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign unused_pk = ^{pk_entry_bytes, p_ray_hole, p_ray_last, p_rsp_valid};
+  end
+
   // ---- launch engine: ray fetch buffer ----
   // entry state: free, fetch in flight (ent_pend_q), ray ready for the core
   // (ent_ready_q)
   logic [FetchDepth-1:0] ent_pend_q, ent_ready_q;
+  logic [FetchDepth-1:0] ent_fail_q;   // packets: a ray not read, kept as a hole
   logic [31:0]  ent_id_q    [FetchDepth];
   logic [256*FetchDepth-1:0] ent_ray_q;   // entry e at bits 256 e
   logic [31:0]  ent_addr_q  [FetchDepth];
   logic [EntW-1:0] free_ent, ready_ent;
   logic         have_free, have_ready;
   // the lowest free and the lowest ready entry
-  assign have_free  = !(&(ent_pend_q | ent_ready_q));
-  assign have_ready = |ent_ready_q;
-  assign free_ent   = rt_pkg::lowest16(16'(~(ent_pend_q | ent_ready_q)));
-  assign ready_ent  = rt_pkg::lowest16(16'(ent_ready_q));
+  assign have_free  = !(&(ent_pend_q | ent_ready_q | ent_fail_q));
+  assign free_ent   = rt_pkg::lowest16(16'(~(ent_pend_q | ent_ready_q | ent_fail_q)));
+  // Independent slots take the lowest ready entry; the packet engine takes
+  // the rays in launch order (take_idx_q), holes included.
+  logic [31:0]     take_idx_q;
+  logic [FetchDepth-1:0] in_order;
+  always_comb begin
+    for (int e = 0; e < FetchDepth; e++) begin
+      in_order[e] = pk_mode && (ent_ready_q[e] || ent_fail_q[e]) && ent_id_q[e] == take_idx_q;
+    end
+  end
+  assign have_ready = pk_mode ? |in_order : |ent_ready_q;
+  assign ready_ent  = rt_pkg::lowest16(16'(pk_mode ? in_order : ent_ready_q));
   logic fetch_req;
   assign fetch_req   = busy_q && fetch_idx_q < ray_count_q && have_free;
-  assign c_ray_valid = have_ready;
+  assign c_ray_valid = have_ready && !pk_mode;
   assign c_ray_id    = ent_id_q[ready_ent];
   assign c_ray       = ent_ray_q[256*ready_ent +: 256];
+  assign p_ray_valid = have_ready && pk_mode;
+  assign p_ray_hole  = ent_fail_q[ready_ent];
+  assign p_ray_last  = (take_idx_q[3:0] | ~(pk_w[4:1] - 4'd1)) == 4'hf ||
+                       take_idx_q + 32'd1 == ray_count_q;
+  logic ray_taken;
+  assign ray_taken = (c_ray_valid && c_ray_ready) || (p_ray_valid && p_ray_ready);
 
   // ---- launch engine: hit writes ----
   logic         res_buf_q;
@@ -186,12 +307,37 @@ module rt_accel #(
   logic write_req;
   assign write_req   = res_buf_q && have_wr;
   assign c_res_ready = !res_buf_q;
+  // the result being taken: the core's, or the packet engine's
+  logic         r_valid, r_hit;
+  logic [31:0]  r_id, r_prim, r_t, r_u, r_v;
+  logic [3:0]   r_status;
+  logic [319:0] r_ctr;
+  assign r_valid  = pk_mode ? p_res_valid : c_res_valid;
+  assign r_hit    = pk_mode ? p_res_hit : c_res_hit;
+  assign r_id     = pk_mode ? p_res_id : c_res_id;
+  assign r_prim   = pk_mode ? p_res_prim : c_res_prim;
+  assign r_t      = pk_mode ? p_res_t : c_res_t;
+  assign r_u      = pk_mode ? p_res_u : c_res_u;
+  assign r_v      = pk_mode ? p_res_v : c_res_v;
+  assign r_status = pk_mode ? p_res_status : c_res_status;
+  assign r_ctr    = pk_mode ? p_res_ctr : c_res_ctr;
 
   // ---- memory port: round robin over core, hit writes, ray fetches ----
   logic       arb_valid;
   logic [1:0] arb_idx;
+  // the traversal side: the core's slots, or the packet engine's
+  logic        t_req_valid, t_req_we;
+  logic [31:0] t_req_addr;
+  logic [7:0]  t_req_size, t_req_tag;
+  logic [127:0] t_req_wdata;
+  assign t_req_valid = pk_mode ? p_req_valid : c_req_valid;
+  assign t_req_we    = pk_mode ? p_req_we : c_req_we;
+  assign t_req_addr  = pk_mode ? p_req_addr : c_req_addr;
+  assign t_req_size  = pk_mode ? p_req_size : c_req_size;
+  assign t_req_tag   = pk_mode ? 8'(p_req_tag) : 8'(c_req_tag);
+  assign t_req_wdata = pk_mode ? p_req_wdata : {64'b0, c_req_wdata};
   rt_rr_arb #(.N (3)) u_mem_arb (
-    .clk_i (clk_i), .rst_ni (rst_ni), .req_i ({fetch_req, write_req, c_req_valid}),
+    .clk_i (clk_i), .rst_ni (rst_ni), .req_i ({fetch_req, write_req, t_req_valid}),
     .advance_i (mem_req_ready_i), .valid_o (arb_valid), .idx_o (arb_idx)
   );
   logic gnt_core, gnt_write, gnt_fetch;
@@ -202,11 +348,11 @@ module rt_accel #(
 
   always_comb begin
     mem_req_valid_o = arb_valid;
-    mem_req_addr_o  = c_req_addr;
-    mem_req_size_o  = c_req_size;
-    mem_req_tag_o   = 8'(c_req_tag);
-    mem_req_we_o    = c_req_we;
-    mem_req_wdata_o = {192'b0, c_req_wdata};
+    mem_req_addr_o  = t_req_addr;
+    mem_req_size_o  = t_req_size;
+    mem_req_tag_o   = t_req_tag;
+    mem_req_we_o    = t_req_we;
+    mem_req_wdata_o = {128'b0, t_req_wdata};
     if (arb_idx == 2'd1) begin
       mem_req_addr_o  = hit_base_q + {res_id_q[26:0], 5'b0};
       mem_req_size_o  = 8'(rt_regs_pkg::HitBytes);
@@ -223,7 +369,8 @@ module rt_accel #(
   end
 
   assign mem_rsp_ready_o = 1'b1;
-  assign c_rsp_valid = mem_rsp_valid_i && !mem_rsp_tag_i[7];
+  assign c_rsp_valid = mem_rsp_valid_i && !mem_rsp_tag_i[7] && !pk_mode;
+  assign p_rsp_valid = mem_rsp_valid_i && !mem_rsp_tag_i[7] && pk_mode;
   logic rsp_fetch, rsp_write;
   assign rsp_fetch = mem_rsp_valid_i && mem_rsp_tag_i[7:6] == 2'b10;
   assign rsp_write = mem_rsp_valid_i && mem_rsp_tag_i[7:6] == 2'b11;
@@ -231,7 +378,7 @@ module rt_accel #(
   // the address of each core slot's request in flight, for ERR_ADDR
   logic [31:0] core_addr_q [NumSlots];
   always_ff @(posedge clk_i) begin
-    if (gnt_core) core_addr_q[c_req_tag] <= c_req_addr;
+    if (gnt_core) core_addr_q[t_req_tag[CoreTagW-1:0]] <= t_req_addr;
   end
 
   // ---- launch engine and CSR state ----
@@ -248,6 +395,8 @@ module rt_accel #(
       {cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q, fetch_idx_q, retired_q} <= '0;
       ent_pend_q  <= '0;
       ent_ready_q <= '0;
+      ent_fail_q  <= '0;
+      take_idx_q  <= '0;
       res_buf_q <= 1'b0;
       wr_busy_q <= '0;
     end else begin
@@ -255,8 +404,8 @@ module rt_accel #(
       if (csr_write && !busy_q) begin
         unique case (csr_addr_i)
           rt_regs_pkg::RegIrqEnable:     irq_en_q         <= csr_wdata_i[0];
-          // MODE: exec 2 (stencil) is built, exec 1 (packets) not yet: bit 10 reads 0
-          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & 32'h0000_0bf3;
+          // MODE: exec 1 (packets, with the width code) only when the engine is built
+          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & (Packets ? 32'h0000_3ff3 : 32'h0000_0bf3);
           rt_regs_pkg::RegNodeBase:      node_base_q      <= csr_wdata_i;
           rt_regs_pkg::RegNodeCount:     node_count_q     <= csr_wdata_i;
           rt_regs_pkg::RegTriBase:       tri_base_q       <= csr_wdata_i;
@@ -287,6 +436,7 @@ module rt_accel #(
         done_q      <= 1'b0;
         fetch_idx_q <= '0;
         retired_q   <= '0;
+        take_idx_q  <= '0;
       end
 
       if (busy_q) cycles_q <= cycles_q + 32'd1;
@@ -307,20 +457,25 @@ module rt_accel #(
         ent_ray_q[256*mem_rsp_tag_i[EntW-1:0] +: 256] <= mem_rsp_data_i[255:0];
         ent_pend_q[mem_rsp_tag_i[EntW-1:0]]  <= 1'b0;
         ent_ready_q[mem_rsp_tag_i[EntW-1:0]] <= !mem_rsp_err_i;
+        ent_fail_q[mem_rsp_tag_i[EntW-1:0]]  <= mem_rsp_err_i && pk_mode;
       end
-      if (c_ray_valid && c_ray_ready) ent_ready_q[ready_ent] <= 1'b0;
+      if (ray_taken) begin
+        ent_ready_q[ready_ent] <= 1'b0;
+        ent_fail_q[ready_ent]  <= 1'b0;
+        take_idx_q <= take_idx_q + 32'd1;
+      end
 
       // results into hit records
-      if (c_res_valid && c_res_ready) begin
+      if (r_valid && c_res_ready) begin
         res_buf_q <= 1'b1;
-        res_id_q  <= c_res_id;
-        res_rec_q <= {c_res_ctr[127:96], c_res_ctr[63:32], c_res_ctr[31:0],
-                      20'b0, c_res_status, 7'b0, c_res_hit,
-                      c_res_prim, c_res_v, c_res_u, c_res_t};
-        if (c_res_status != 4'd0 && !ray_err_seen_q) begin
+        res_id_q  <= r_id;
+        res_rec_q <= {r_ctr[127:96], r_ctr[63:32], r_ctr[31:0],
+                      20'b0, r_status, 7'b0, r_hit,
+                      r_prim, r_v, r_u, r_t};
+        if (r_status != 4'd0 && !ray_err_seen_q) begin
           ray_err_seen_q <= 1'b1;
-          err_status_q   <= {28'b0, c_res_status};
-          err_ray_q      <= c_res_id;
+          err_status_q   <= {28'b0, r_status};
+          err_ray_q      <= r_id;
           err_q          <= 1'b1;
         end
       end
@@ -399,34 +554,38 @@ module rt_accel #(
         rt_regs_pkg::RegErrAddr:       begin csr_rdata_o = err_addr_q; read_only = 1'b1; end
         rt_regs_pkg::RegErrUnit:       begin csr_rdata_o = err_unit_q; read_only = 1'b1; end
         rt_regs_pkg::RegCycles:        begin csr_rdata_o = cycles_q; read_only = 1'b1; end
-        rt_regs_pkg::RegRays:          begin csr_rdata_o = c_stat_rays; read_only = 1'b1; end
-        rt_regs_pkg::RegErrors:        begin csr_rdata_o = c_stat_errors; read_only = 1'b1; end
-        rt_regs_pkg::RegBoxBusy:       begin csr_rdata_o = c_box_busy; read_only = 1'b1; end
-        rt_regs_pkg::RegTriBusy:       begin csr_rdata_o = c_tri_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegRays:          begin csr_rdata_o = pk_mode ? p_stat_rays : c_stat_rays; read_only = 1'b1; end
+        rt_regs_pkg::RegErrors:        begin csr_rdata_o = pk_mode ? p_stat_errors : c_stat_errors; read_only = 1'b1; end
+        rt_regs_pkg::RegBoxBusy:       begin csr_rdata_o = pk_mode ? p_stat_exec[127:96] : c_box_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegTriBusy:       begin csr_rdata_o = pk_mode ? p_stat_exec[191:160] : c_tri_busy; read_only = 1'b1; end
         rt_regs_pkg::RegMemReqs:       begin csr_rdata_o = mem_reqs_q; read_only = 1'b1; end
         rt_regs_pkg::RegMemReadBytes:  begin csr_rdata_o = rd_bytes_q; read_only = 1'b1; end
         rt_regs_pkg::RegMemWriteBytes: begin csr_rdata_o = wr_bytes_q; read_only = 1'b1; end
-        // The execution-scheme counters of the independent slots: a node
-        // fetch serves one ray, a unit issue carries one test (one lane).
-        rt_regs_pkg::RegExecNodeFetches: begin csr_rdata_o = c_stat_ctr[31:0]; read_only = 1'b1; end
-        rt_regs_pkg::RegExecLeafVisits:  begin csr_rdata_o = c_stat_ctr[63:32]; read_only = 1'b1; end
-        rt_regs_pkg::RegExecTriFetches:  begin csr_rdata_o = c_stat_ctr[127:96]; read_only = 1'b1; end
-        rt_regs_pkg::RegExecBoxIssues:   begin csr_rdata_o = c_box_busy; read_only = 1'b1; end
-        rt_regs_pkg::RegExecBoxUseful:   begin csr_rdata_o = c_stat_ctr[95:64]; read_only = 1'b1; end
-        rt_regs_pkg::RegExecTriIssues:   begin csr_rdata_o = c_tri_busy; read_only = 1'b1; end
-        rt_regs_pkg::RegExecTriUseful:   begin csr_rdata_o = c_stat_ctr[127:96]; read_only = 1'b1; end
-        rt_regs_pkg::RegExecPackets:     begin csr_rdata_o = '0; read_only = 1'b1; end
+        // The execution-scheme counters: the packet engine's own, or those of
+        // the independent slots, where a node fetch serves one ray and a
+        // unit issue carries one test (one lane).
+        rt_regs_pkg::RegExecNodeFetches: begin csr_rdata_o = pk_mode ? p_stat_exec[31:0] : c_stat_ctr[31:0]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecLeafVisits:  begin csr_rdata_o = pk_mode ? p_stat_exec[63:32] : c_stat_ctr[63:32]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriFetches:  begin csr_rdata_o = pk_mode ? p_stat_exec[95:64] : c_stat_ctr[127:96]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecBoxIssues:   begin csr_rdata_o = pk_mode ? p_stat_exec[127:96] : c_box_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegExecBoxUseful:   begin csr_rdata_o = pk_mode ? p_stat_exec[159:128] : c_stat_ctr[95:64]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriIssues:   begin csr_rdata_o = pk_mode ? p_stat_exec[191:160] : c_tri_busy; read_only = 1'b1; end
+        rt_regs_pkg::RegExecTriUseful:   begin csr_rdata_o = pk_mode ? p_stat_exec[223:192] : c_stat_ctr[127:96]; read_only = 1'b1; end
+        rt_regs_pkg::RegExecPackets:     begin csr_rdata_o = pk_mode ? p_stat_exec[255:224] : '0; read_only = 1'b1; end
+        // the lanes of the engine the mode selects (the core's units have one)
         rt_regs_pkg::RegLanes: begin
           csr_rdata_o = 32'(SlotStats != 0) << rt_regs_pkg::LanesSlotStats |
                         32'(NumSlots) << rt_regs_pkg::LanesSlotsShift |
-                        32'd1 << rt_regs_pkg::LanesTriShift | 32'd1 << rt_regs_pkg::LanesBoxShift;
+                        32'(pk_mode ? TriLanes : 1) << rt_regs_pkg::LanesTriShift |
+                        32'(pk_mode ? BoxLanes : 1) << rt_regs_pkg::LanesBoxShift;
           read_only   = 1'b1;
         end
         default: begin
           known = 1'b0;
           if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
               csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
-            csr_rdata_o = c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
+            csr_rdata_o = pk_mode ? p_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32]
+                                  : c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
             known       = 1'b1;
             read_only   = 1'b1;
           end
@@ -454,7 +613,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], c_res_ctr[319:128], c_res_ctr[95:64], mode_q[31:12], mode_q[10], mode_q[3:2], pass_switch_q[31:8],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[319:128], r_ctr[95:64], mode_q[31:14], p_busy, mode_q[3:2], pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

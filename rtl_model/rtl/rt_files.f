@@ -18,4 +18,6 @@ rtl_model/rtl/rt_clk_gate.sv
 rtl_model/rtl/rt_pipe_gate.sv
 rtl_model/rtl/rt_trav_slot.sv
 rtl_model/rtl/rt_trav_core.sv
+rtl_model/rtl/rt_trav_packet.sv
+rtl_model/rtl/rt_packet_core.sv
 rtl_model/rtl/rt_accel.sv
