@@ -422,11 +422,9 @@ std::string exec_conflict(const Params &params, const std::string &engine)
         if (w > 1 && w % l != 0)
             return set + ": does not divide the packet width of --exec " + exec;
         if (engine == "rtl" && l != 1)
-            return set + ": the Verilated core is built with one lane per unit (use --engine golden)";
+            return set + ": the Verilated accelerator is built with one lane per unit "
+                         "(use --engine golden)";
     }
-    if (engine == "rtl" && w > 1)
-        return "rtsim: --exec " + exec +
-               ": the Verilated core runs mimd and stencil only so far (use --engine golden)";
     if (w > 1 && params.get_string("accel.traversal") == "parent-backtrack")
         return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
                "no masks for the climb; use full-stack, short-stack or restart-trail)";

@@ -71,6 +71,24 @@ rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip
     return RT_TRAV_ERR_STACK;
 }
 
+void golden_packet(const rt_mem &mem, const rt_trav_cfg &cfg, uint32_t w, uint32_t box_lanes,
+                   uint32_t tri_lanes, uint32_t ray_base, uint32_t i0, uint32_t g, uint32_t *id,
+                   uint32_t *k, uint32_t *missing, uint32_t *nmissing, rt_hit *hit,
+                   rt_trav_counters *ctr, rt_trav_status *st, rt_exec_counters *ec)
+{
+    rt_ray_prep prep[RT_EXEC_PACKET_MAX];
+    *k = 0;
+    *nmissing = 0;
+    for (uint32_t j = 0; j < g; j++) {
+        if (golden_ray_prep(mem, ray_base + 32u * (i0 + j), &prep[*k]))
+            id[(*k)++] = i0 + j;
+        else
+            missing[(*nmissing)++] = i0 + j;
+    }
+    if (*k > 0)
+        rt_traverse_packet(&mem, &cfg, w, box_lanes, tri_lanes, prep, *k, hit, ctr, st, ec);
+}
+
 void golden_hit_record(const rt_hit &h, const rt_trav_counters &c, rt_trav_status st,
                        uint32_t rec[8])
 {
@@ -264,23 +282,24 @@ void GoldenAccelerator::launch()
         const uint32_t g = n - i0 < group ? n - i0 : group;
         rt_ray_prep prep[RT_EXEC_PACKET_MAX];
         uint32_t id[RT_EXEC_PACKET_MAX], k = 0;
-        for (uint32_t j = 0; j < g; j++) {
-            const uint32_t ra = ray_base + 32u * (i0 + j);
-            reqs++;
-            rd += RT_RAY_BYTES;
-            if (!golden_ray_prep(mem, ra, &prep[k])) {
-                mem_error(ra, RT_UNIT_RAY_FETCH);
-                continue;
-            }
-            id[k++] = i0 + j;
-        }
-        rays += k;
         rt_hit h[RT_EXEC_PACKET_MAX];
         rt_trav_counters c[RT_EXEC_PACKET_MAX];
         rt_trav_status st[RT_EXEC_PACKET_MAX];
-        if (packets && k > 0) {
-            rt_traverse_packet(&mem, &cfg, w, cfg_.box_lanes, cfg_.tri_lanes, prep, k, h, c, st, &ec);
-        } else if (k > 0) {
+        reqs += g;
+        rd += (uint64_t)g * RT_RAY_BYTES;
+        if (packets) {
+            uint32_t missing[RT_EXEC_PACKET_MAX], nm = 0;
+            golden_packet(mem, cfg, w, cfg_.box_lanes, cfg_.tri_lanes, ray_base, i0, g, id, &k,
+                          missing, &nm, h, c, st, &ec);
+            for (uint32_t j = 0; j < nm; j++)
+                mem_error(ray_base + 32u * missing[j], RT_UNIT_RAY_FETCH);
+        } else if (golden_ray_prep(mem, ray_base + 32u * i0, &prep[0])) {
+            id[k++] = i0;
+        } else {
+            mem_error(ray_base + 32u * i0, RT_UNIT_RAY_FETCH);
+        }
+        rays += k;
+        if (!packets && k > 0) {
             if (onchip_too_deep) {
                 std::memset(&c[0], 0, sizeof c[0]);
                 h[0] = {0, 0xffffffffu, prep[0].tmax, 0, 0};

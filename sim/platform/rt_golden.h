@@ -26,6 +26,15 @@ rt_trav_status golden_ray(const rt_mem &mem, const rt_trav_cfg &cfg, bool onchip
                           uint32_t ray_addr, rt_hit *h, rt_trav_counters *c);
 // A ray record's set-up, 0 when it lies outside device memory.
 bool golden_ray_prep(const rt_mem &mem, uint32_t ray_addr, rt_ray_prep *prep);
+// The packet of the rays i0 .. i0 + g - 1 (g <= W) of a launch at ray_base,
+// as the accelerator forms it: the rays whose records can be read, in
+// order (id[0 .. *k)), traced by rt_traverse_packet(); hit, ctr and st are
+// theirs. The others are returned in missing[0 .. *nmissing), the rays a
+// launch reports as unreadable. Adds to ec.
+void golden_packet(const rt_mem &mem, const rt_trav_cfg &cfg, uint32_t w, uint32_t box_lanes,
+                   uint32_t tri_lanes, uint32_t ray_base, uint32_t i0, uint32_t g, uint32_t *id,
+                   uint32_t *k, uint32_t *missing, uint32_t *nmissing, rt_hit *hit,
+                   rt_trav_counters *ctr, rt_trav_status *st, rt_exec_counters *ec);
 // The hit record (registers.md) of a result.
 void golden_hit_record(const rt_hit &h, const rt_trav_counters &c, rt_trav_status st,
                        uint32_t rec[8]);

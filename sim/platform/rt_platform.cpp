@@ -3,6 +3,7 @@
 
 #include "rt_platform.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -209,6 +210,7 @@ void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
         shadow_[addr / 4] = value;
     if (gp.is_write() && addr == RT_REG_CTRL && (value & (1u << RT_CTRL_START))) {
         launch_start_ = cycle_;
+        check_packets_.clear();
         kick_.notify(delay);
     }
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
@@ -251,11 +253,36 @@ void Accelerator::check_hit(const Pending &p)
         return;   // the ray record itself was unreadable: nothing to recompute
     const rt_mem mem = {mem_.bytes.data(), mem_.bytes.size()};
     const rt_trav_cfg cfg = launch_cfg(shadow_);
-    rt_hit h;
-    rt_trav_counters c;
-    rt_trav_status st = golden_ray(mem, cfg, onchip_exceeds_core(cfg), ray_addr, &h, &c);
+    const uint32_t mode = shadow_[RT_REG_MODE / 4];
     uint32_t want[8], got[8];
-    golden_hit_record(h, c, st, want);
+    if ((mode >> 10 & 3u) == RT_MODE_EXEC_PACKET && !onchip_exceeds_core(cfg)) {
+        // the ray's packet, traced once when its first record is checked
+        const uint32_t w = 4u << (mode >> 12 & 3u), i0 = ray / w * w;
+        auto it = check_packets_.find(i0);
+        if (it == check_packets_.end()) {
+            const uint32_t n = shadow_[RT_REG_RAY_COUNT / 4];
+            uint32_t id[RT_EXEC_PACKET_MAX], k, missing[RT_EXEC_PACKET_MAX], nm;
+            rt_hit h[RT_EXEC_PACKET_MAX];
+            rt_trav_counters c[RT_EXEC_PACKET_MAX];
+            rt_trav_status st[RT_EXEC_PACKET_MAX];
+            rt_exec_counters ec = {};
+            golden_packet(mem, cfg, w, 1, 1, ray_base, i0, std::min(w, n - i0), id, &k, missing,
+                          &nm, h, c, st, &ec);
+            CheckPacket &cp = check_packets_[i0];
+            cp.left = k;
+            for (uint32_t j = 0; j < k; j++)
+                golden_hit_record(h[j], c[j], st[j], cp.rec[id[j] - i0]);
+            it = check_packets_.find(i0);
+        }
+        std::memcpy(want, it->second.rec[ray - i0], sizeof want);
+        if (--it->second.left == 0)
+            check_packets_.erase(it);
+    } else {
+        rt_hit h;
+        rt_trav_counters c;
+        rt_trav_status st = golden_ray(mem, cfg, onchip_exceeds_core(cfg), ray_addr, &h, &c);
+        golden_hit_record(h, c, st, want);
+    }
     for (int k = 0; k < 8; k++)
         got[k] = rt_le32(p.wdata + 4 * k);
     checked_++;

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <new>
 #include <queue>
 #include <string>
@@ -162,6 +163,13 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     uint64_t cycle_ = 0, seq_ = 0, launch_start_ = 0, checked_ = 0;
     uint64_t trace_t0_ = 0;             // trace time of cycle 0: after the reset's cycles
     uint32_t shadow_[0x100 / 4] = {};   // CSR values written, for --check
+    // --check under packets: the C model's records of the packets whose
+    // records are being written, by their first ray
+    struct CheckPacket {
+        uint32_t rec[16][8];
+        uint32_t left;   // records not yet compared
+    };
+    std::map<uint32_t, CheckPacket> check_packets_;
     bool irq_prev_ = false, stopped_ = false;
     std::string error_;
 

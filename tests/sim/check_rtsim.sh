@@ -46,7 +46,11 @@ for v in "golden|--engine golden --traversal short-stack:8" \
          "gpacket4|--engine golden --exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4" \
          "gpacket16|--engine golden --exec packet:16 --traversal restart-trail" \
          "gxstencil|--engine golden --exec stencil --traversal parent-backtrack" \
-         "xstencil|--exec stencil --traversal parent-backtrack --check"; do
+         "xstencil|--exec stencil --traversal parent-backtrack --check" \
+         "xpacket8|--exec packet:8 --traversal short-stack:2 --check" \
+         "xpacket4|--exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4 --check" \
+         "gxpacket4|--engine golden --exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4" \
+         "xpacket16|--exec packet:16 --traversal restart-trail"; do
   name=${v%%|*}; args=${v#*|}
   run "$name" $args
   ok '[ "$(cat $tmp/$name.rc)" = 0 ] && [ "$(stat $tmp/$name image.digest)" = "$ref" ]' \
@@ -92,6 +96,16 @@ for k in setup node leaf pop; do
       [ "$(stat $tmp/xstencil stencil.$k.steps)" = "$(stat $tmp/gxstencil stencil.$k.steps)" ]' \
      "stencil $k steps: RTL $(stat $tmp/xstencil stencil.$k.steps), C model $(stat $tmp/gxstencil stencil.$k.steps)"
 done
+# packets on the RTL engine: the C model's node fetches, unit issues and
+# stack traffic (golden engine, same launch), and fewer fetches than mimd
+for k in exec.packets exec.node_fetches exec.box_issues exec.tri_issues exec.tri_fetches \
+         trav.push_bytes trav.spill_bytes trav.fill_bytes trav.restarts; do
+  ok '[ -n "$(stat $tmp/xpacket4 $k)" ] && [ "$(stat $tmp/xpacket4 $k)" = "$(stat $tmp/gxpacket4 $k)" ]' \
+     "packet:4 $k: RTL $(stat $tmp/xpacket4 $k), C model $(stat $tmp/gxpacket4 $k)"
+done
+ok 'lt 0 "$(stat $tmp/xpacket4 trav.spill_bytes)" && lt 0 "$(stat $tmp/xpacket16 trav.restarts)" &&
+    lt "$(stat $tmp/xpacket8 exec.node_fetches_per_ray)" "$(stat $tmp/ref exec.node_fetches_per_ray)"' \
+   "RTL packets: want spills, restarts and fewer node fetches per ray than mimd"
 # slot-cycles (an accelerator built with ACCEL_SLOT_STATS=1): every slot in
 # every launch cycle in one class, held only under the stencil; none from
 # the default build or the golden engine
@@ -232,7 +246,7 @@ ok '[ "$(cat $tmp/trfull.rc)" = 0 ] && [ -s $tmp/waves/full.fst ] && ! grep -q "
    "--trace without a window: want a trace and no warnings: $(cat $tmp/trfull.log)"
 expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
   --traversal parent-backtrack
-expect 2 "runs mimd and stencil only so far" --scene "$scene" --exec packet:8
+expect 2 "built with one lane per unit" --scene "$scene" --exec packet:8 --set accel.box_lanes=8
 expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
   --set accel.tri_lanes=8
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden

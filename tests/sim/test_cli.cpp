@@ -572,10 +572,14 @@ static void test_cli_good()
         {{"--exec", "packet:8", "--traversal", "restart-trail"}, "golden", ""},
         {{"--exec", "stencil", "--traversal", "parent-backtrack"}, "golden", ""},
         {{"--exec", "stencil"}, "rtl", ""},
-        {{"--exec", "packet:4"}, "rtl",
-         "rtsim: --exec packet:4: the Verilated core runs mimd and stencil only so far (use --engine golden)"},
+        {{"--exec", "packet:4"}, "rtl", ""},
+        {{"--exec", "packet:16", "--traversal", "restart-trail"}, "rtl", ""},
+        {{"--exec", "packet:8", "--traversal", "parent-backtrack"}, "rtl",
+         "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (a packet keeps no masks for "
+         "the climb; use full-stack, short-stack or restart-trail)"},
         {{"--set", "accel.box_lanes=2"}, "rtl",
-         "rtsim: --set accel.box_lanes=2: the Verilated core is built with one lane per unit (use --engine golden)"},
+         "rtsim: --set accel.box_lanes=2: the Verilated accelerator is built with one lane per unit "
+         "(use --engine golden)"},
     };
     for (const Conflict &c : conflicts) {
         Run rc = run(c.args);
