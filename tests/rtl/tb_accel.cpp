@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "Vrt_accel.h"
+#include "rt_exec.h"
 #include "rt_regs.h"
 #include "rt_scenes.h"
 #include "rt_trav.h"
@@ -231,6 +232,85 @@ void check_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const Layout 
     *errors += errs;
 }
 
+// A packet launch (MODE exec 1, W = 4 << wcode) of rays plus `unread`
+// more whose records lie past the end of device memory: the packet engine
+// gets them as holes. Every hit record, the counters and the execution
+// counters against rt_traverse_packet() on the packets the accelerator forms.
+void check_packet_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const uint8_t *image,
+                         size_t bytes, const std::vector<rt_ray> &rays, uint32_t wcode,
+                         uint32_t unread, const char *what)
+{
+    const uint32_t w = 4u << wcode, n = (uint32_t)rays.size() + unread;
+    Layout l;
+    l.hits = (kImageAddr + (uint32_t)bytes + 63u) & ~63u;
+    l.spill = (l.hits + 32u * n + 63u) & ~63u;
+    l.rays = l.spill + kSlots * kSpillStride;
+    l.end = l.rays + 32u * (uint32_t)rays.size();
+    acc.mem.bytes.assign(l.end, 0);
+    std::memcpy(acc.mem.bytes.data() + kImageAddr, image, bytes);
+    for (size_t i = 0; i < rays.size(); i++)
+        rt_ray_record_put(acc.mem.bytes.data() + l.rays + 32 * i, &rays[i]);
+    program(acc, cfg, l, n);
+    acc.wr(RT_REG_MODE, RT_MODE(cfg.scheme, cfg.short_k, cfg.arity == 4, cfg.any_hit) |
+                            RT_MODE_EXEC(RT_MODE_EXEC_PACKET, wcode));
+    if (!rt_check(s, acc.run(), "%s: no completion interrupt within %llu cycles", what,
+                  (unsigned long long)kLaunchBound))
+        std::exit(rt_suite_end(s));
+    rt_check(s, (acc.rd(RT_REG_STATUS) >> RT_STATUS_ERROR & 1u) == (unread > 0) &&
+                    (unread == 0 || acc.rd(RT_REG_ERR_UNIT) == RT_UNIT_RAY_FETCH),
+             "%s: STATUS %x, ERR_UNIT %u with %u rays unread", what, acc.rd(RT_REG_STATUS),
+             acc.rd(RT_REG_ERR_UNIT), unread);
+    rt_mem mem = {acc.mem.bytes.data(), acc.mem.bytes.size()};
+    rt_exec_counters ec = {};
+    uint64_t sum[4] = {0};
+    for (uint32_t i0 = 0; i0 < rays.size(); i0 += w) {
+        const uint32_t k = std::min<uint32_t>(w, (uint32_t)rays.size() - i0);
+        rt_ray_prep prep[RT_EXEC_PACKET_MAX];
+        rt_hit h[RT_EXEC_PACKET_MAX];
+        rt_trav_counters c[RT_EXEC_PACKET_MAX];
+        rt_trav_status st[RT_EXEC_PACKET_MAX];
+        for (uint32_t j = 0; j < k; j++)
+            prep[j] = rt_ray_setup(&rays[i0 + j]);
+        rt_traverse_packet(&mem, &cfg, w, 1, 1, prep, k, h, c, st, &ec);
+        for (uint32_t j = 0; j < k; j++) {
+            const uint32_t a = l.hits + 32u * (i0 + j);
+            const uint32_t want[8] = {h[j].t, h[j].u, h[j].v, h[j].prim,
+                                      h[j].hit | (uint32_t)st[j] << 8, c[j].nodes, c[j].leaves,
+                                      c[j].tri_tests};
+            bool ok = true;
+            for (int q = 0; q < 8; q++)
+                ok = ok && le32(acc.mem.bytes, a + 4 * q) == want[q];
+            rt_check(s, ok, "%s ray %u: hit record t %08x prim %u flags %x nodes %u, C model "
+                     "%08x %u %x %u", what, i0 + j, le32(acc.mem.bytes, a), le32(acc.mem.bytes, a + 12),
+                     le32(acc.mem.bytes, a + 16), le32(acc.mem.bytes, a + 20), want[0], want[3],
+                     want[4], want[5]);
+            for (unsigned q = 0; q < 4; q++)
+                sum[q] += (&c[j].nodes)[q];
+        }
+    }
+    const uint64_t want_ctr[RT_TRAV_COUNTER_FIELDS] = {sum[0], sum[1], sum[2], sum[3], ec.restarts,
+                                                       ec.max_depth, ec.push_bytes, ec.pop_bytes,
+                                                       ec.spill_bytes, ec.fill_bytes};
+    for (unsigned k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
+        rt_check(s, acc.rd(RT_REG_CTR_BASE + 4 * k) == (uint32_t)want_ctr[k],
+                 "%s: counter %u is %u, C model %llu", what, k, acc.rd(RT_REG_CTR_BASE + 4 * k),
+                 (unsigned long long)want_ctr[k]);
+    const struct { uint32_t reg; uint64_t want; } ex[] = {
+        {RT_REG_EXEC_NODE_FETCHES, ec.node_fetches}, {RT_REG_EXEC_LEAF_VISITS, ec.leaf_visits},
+        {RT_REG_EXEC_TRI_FETCHES, ec.tri_fetches},   {RT_REG_EXEC_BOX_ISSUES, ec.box_issues},
+        {RT_REG_EXEC_BOX_USEFUL, ec.box_useful},     {RT_REG_EXEC_TRI_ISSUES, ec.tri_issues},
+        {RT_REG_EXEC_TRI_USEFUL, ec.tri_useful},     {RT_REG_EXEC_PACKETS, ec.packets},
+        {RT_REG_BOX_BUSY, ec.box_issues},            {RT_REG_TRI_BUSY, ec.tri_issues},
+        {RT_REG_RAYS, rays.size()}};
+    for (const auto &e : ex)
+        rt_check(s, acc.rd(e.reg) == (uint32_t)e.want, "%s: CSR 0x%03x is %u, C model %llu", what,
+                 e.reg, acc.rd(e.reg), (unsigned long long)e.want);
+    const uint32_t lanes = acc.rd(RT_REG_LANES);
+    rt_check(s, (lanes >> RT_LANES_BOX_SHIFT & 0xffu) == 1 && (lanes >> RT_LANES_TRI_SHIFT & 0xffu) == 1,
+             "%s: LANES %08x, want one box and one triangle lane", what, lanes);
+    acc.wr(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
+}
+
 void test_csrs(rt_suite *s, Accel &acc)
 {
     uint32_t v0;
@@ -248,7 +328,7 @@ void test_csrs(rt_suite *s, Accel &acc)
     }
     acc.wr(RT_REG_MODE, 0xffffffffu);
     // every field but exec bit 10 (packets, not built in RTL) and the packet width
-    const uint32_t mode_built = RT_MODE_MASK & ~(RT_MODE_EXEC(1u, 3u));
+    const uint32_t mode_built = RT_MODE_MASK;   // packets and the stencil are built
     rt_check(s, acc.rd(RT_REG_MODE) == mode_built, "MODE keeps only its fields: %08x, want %08x",
              acc.rd(RT_REG_MODE), mode_built);
     rt_check(s, acc.rd(RT_REG_PASS_SWITCH) == 2, "PASS_SWITCH resets to %u, want 2",
@@ -333,6 +413,42 @@ int main(int argc, char **argv)
              (unsigned long long)errors);
     std::printf("  %llu launches of %u rays: every hit record and counter == C model\n",
                 (unsigned long long)launched, n);
+
+    // ---- packet launches: whole groups, a short last group, unread rays ----
+    {
+        std::vector<rt_ray> rays(n);
+        rt_camera cam;
+        rt_camera_default(&scenes[0], &cam);
+        uint32_t side = 1;
+        while ((side + 1) * (side + 1) <= n)
+            side++;
+        rt_rays_primary(&cam, side, side, rays.data());
+        rt_rays_random(&scenes[0], &rng, n - side * side, rays.data() + side * side);
+        unsigned packet_launches = 0;
+        for (uint32_t arity : {2u, 4u}) {
+            uint8_t *image;
+            size_t bytes;
+            if (rt_scene_build_image(&scenes[0], arity, 4, 16, &image, &bytes) != 0)
+                return 1;
+            for (uint32_t wcode = 0; wcode < 3; wcode++)
+                for (uint32_t scheme = 0; scheme < 3; scheme++) {
+                    rt_trav_cfg cfg = cfg_for(image);
+                    cfg.scheme = scheme;
+                    cfg.short_k = 2 + wcode;
+                    cfg.any_hit = scheme == 1;
+                    const uint32_t unread = (wcode + scheme) % 3 == 0 ? 0 : 1 + (wcode + scheme) % 5;
+                    char what[96];
+                    std::snprintf(what, sizeof what, "packet:%u bvh%u %s%s, %u rays unread", 4u << wcode,
+                                  arity, rt_trav_scheme_name((rt_trav_scheme)scheme),
+                                  cfg.any_hit ? " any-hit" : "", unread);
+                    check_packet_launch(&s, acc, cfg, image, bytes, rays, wcode, unread, what);
+                    packet_launches++;
+                }
+            std::free(image);
+        }
+        std::printf("  %u packet launches of %u rays (some with unread rays): every hit record, "
+                    "counter and execution counter == C model\n", packet_launches, n);
+    }
 
     // ---- launches that go wrong ----
     {
