@@ -276,8 +276,11 @@ module rt_accel #(
   logic [31:0]     take_idx_q;
   logic [FetchDepth-1:0] in_order;
   always_comb begin
-    for (int e = 0; e < FetchDepth; e++) begin
-      in_order[e] = pk_mode && (ent_ready_q[e] || ent_fail_q[e]) && ent_id_q[e] == take_idx_q;
+    in_order = '0;
+    if (pk_mode) begin
+      for (int e = 0; e < FetchDepth; e++) begin
+        in_order[e] = (ent_ready_q[e] || ent_fail_q[e]) && ent_id_q[e] == take_idx_q;
+      end
     end
   end
   assign have_ready = pk_mode ? |in_order : |ent_ready_q;

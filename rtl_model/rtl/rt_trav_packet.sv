@@ -302,7 +302,10 @@ module rt_trav_packet #(
   /* verilator tracing_off */
   always_comb begin
     dec_start = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
-    for (int p = 0; p < 4; p++) hp[p] = (3'(p) < cnt_q) && (cm_q[ord_q[2*p +: 2]] != '0);
+    hp = '0;
+    if (state_q == PDecide || state_q == PPush) begin
+      for (int p = 0; p < 4; p++) hp[p] = (3'(p) < cnt_q) && (cm_q[ord_q[2*p +: 2]] != '0);
+    end
     dec_found = 1'b0;
     dec_q     = '0;
     dec_lastp = '0;
@@ -443,8 +446,10 @@ module rt_trav_packet #(
   /* verilator tracing_off */
   always_comb begin
     mul_lane = '0;
-    for (int r = W - 1; r >= 0; r--) begin
-      if (mul_pend_q[r]) mul_lane = LaneW'(r);
+    if (state_q == PTmax) begin
+      for (int r = W - 1; r >= 0; r--) begin
+        if (mul_pend_q[r]) mul_lane = LaneW'(r);
+      end
     end
   end
   /* verilator tracing_on */
