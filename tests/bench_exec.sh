@@ -46,7 +46,7 @@ for x in $schemes; do
       "$(stat "$o" $p.node_fetches_per_ray)" "$(stat "$o" $p.mem_bytes_per_ray)" "$en"
   done
 done
-for x in mimd stencil; do
+for x in mimd packet:4 packet:8 packet:16 stencil; do
   build/rtsim --scene "$scene" --res 128x128 --spp 2 --engine rtl --exec "$x" --out "$tmp/rtl-$x" --quiet
   o=$tmp/rtl-$x
   if [ "$(stat "$o" image.digest)" != "$digest" ]; then

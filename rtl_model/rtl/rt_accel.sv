@@ -292,7 +292,9 @@ module rt_accel #(
   assign c_ray       = ent_ray_q[256*ready_ent +: 256];
   assign p_ray_valid = have_ready && pk_mode;
   assign p_ray_hole  = ent_fail_q[ready_ent];
-  assign p_ray_last  = (take_idx_q[3:0] | ~4'(pk_w - 5'd1)) == 4'hf ||
+  logic [3:0] pk_wmask;   // W - 1
+  assign pk_wmask    = pk_w[3:0] - 4'd1;
+  assign p_ray_last  = (take_idx_q[3:0] | ~pk_wmask) == 4'hf ||
                        take_idx_q + 32'd1 == ray_count_q;
   logic ray_taken;
   assign ray_taken = (c_ray_valid && c_ray_ready) || (p_ray_valid && p_ray_ready);

@@ -372,7 +372,7 @@ module rt_trav_packet #(
         mem_kind_o  = rt_pkg::MemStack;
         mem_index_o = {16'b0, sp_q};
         mem_we_o    = 1'b1;
-        mem_wdata_o = {(64 - W)'(0), stk_mask_q[bot], stk_tnear_q[bot], stk_ref_q[bot]};
+        mem_wdata_o = 128'({stk_mask_q[bot], stk_tnear_q[bot], stk_ref_q[bot]});
       end
       PFillReq: begin
         mem_req_o   = 1'b1;
