@@ -349,6 +349,7 @@ TEST_SUITES := \
   "sanitizers|tests/check_sanitizers.sh" \
   "scenes-spd|$(BUILD)/test_spd $(BUILD)/spd_gen" \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
+  "rtsim-sweep|tests/sim/check_sweep.sh" \
   "timing-goldens|tests/sim/check_timing_goldens.sh" \
   "render-physics|$(BUILD)/test_render"
 

@@ -18,6 +18,7 @@
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_compare.h"
+#include "rt_sweep.h"
 #include "rt_exec.h"
 #include "rt_image.h"
 #include "rt_params.h"
@@ -429,11 +430,13 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
 // any, stays), then run SystemC, which calls sc_main.
 int main(int argc, char **argv)
 {
-    if (argc > 1 && std::strcmp(argv[1], "compare") == 0) {
-        // runs rtsim itself once per combination (rt_compare.h)
+    if (argc > 1 && (std::strcmp(argv[1], "compare") == 0 || std::strcmp(argv[1], "sweep") == 0)) {
+        // run rtsim itself once per combination or point (rt_compare.h, rt_sweep.h)
         char self[4096];
         ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-        return rtsim::compare_main(argc - 1, argv + 1, n > 0 ? std::string(self, (size_t)n) : argv[0]);
+        const std::string me = n > 0 ? std::string(self, (size_t)n) : argv[0];
+        return std::strcmp(argv[1], "compare") == 0 ? rtsim::compare_main(argc - 1, argv + 1, me)
+                                                    : rtsim::sweep_main(argc - 1, argv + 1, me);
     }
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
     return sc_core::sc_elab_and_sim(argc, argv);

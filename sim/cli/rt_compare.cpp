@@ -1,23 +1,20 @@
 // rt_compare.cpp - see rt_compare.h.
 #include "rt_compare.h"
 
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_params.h"
+#include "rt_runs.h"
 
 namespace rtsim {
 
@@ -30,51 +27,15 @@ const char *const kUsage =
     "BVH2), each in DIR/<combination>/, checks that the images are bit-identical and prints the\n"
     "figures side by side (also DIR/compare.csv and DIR/compare.json).\n";
 
-std::vector<std::string> split(const std::string &s)
-{
-    std::vector<std::string> v;
-    std::string cur;
-    for (char c : s) {
-        if (c == ',') {
-            v.push_back(cur);
-            cur.clear();
-        } else {
-            cur += c;
-        }
-    }
-    v.push_back(cur);
-    return v;
-}
-
-// stats.txt: name -> value
-std::map<std::string, std::string> read_stats(const std::string &path)
-{
-    std::map<std::string, std::string> m;
-    std::ifstream f(path);
-    std::string line;
-    while (std::getline(f, line)) {
-        std::istringstream is(line);
-        std::string k, v;
-        if (is >> k >> v && k[0] != '#')
-            m[k] = v;
-    }
-    return m;
-}
-
-double num(const std::map<std::string, std::string> &m, const std::string &k)
-{
-    auto it = m.find(k);
-    return it == m.end() ? 0.0 : std::strtod(it->second.c_str(), nullptr);
-}
-
 struct Run {
     std::string name, traversal, exec, bvh, dir;
     std::vector<std::string> args;
     double clock_mhz = 1000;
-    pid_t pid = -1;
     int status = -1;                       // exit code, -1 not run
     std::map<std::string, std::string> stats;
 };
+
+double num(const std::map<std::string, std::string> &m, const std::string &k) { return stat_num(m, k); }
 
 // The scheme-specific traversal state of a slot in bits (docs/traversal.md,
 // State per ray): the stack or trail a scheme keeps on chip; "-" for packets.
@@ -131,11 +92,11 @@ int compare_main(int argc, char **argv, const std::string &self)
             std::fputs(kUsage, stdout);
             return 0;
         } else if (value("--traversal")) {
-            traversals = split(v);
+            traversals = split_list(v);
         } else if (value("--exec")) {
-            execs = split(v);
+            execs = split_list(v);
         } else if (value("--bvh")) {
-            bvhs = split(v);
+            bvhs = split_list(v);
         } else if (value("--out")) {
             out = v;
         } else if (value("-j") || value("--jobs")) {
@@ -190,50 +151,26 @@ int compare_main(int argc, char **argv, const std::string &self)
             }
 
     // Run them, up to `jobs` at once.
-    size_t next = 0, done = 0, running = 0;
-    while (done < runs.size()) {
-        while (running < (size_t)jobs && next < runs.size()) {
-            Run &r = runs[next++];
-            const std::string log = r.dir + "/rtsim.log";
-            pid_t pid = fork();
-            if (pid == 0) {
-                int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-                if (fd >= 0) {
-                    dup2(fd, 1);
-                    dup2(fd, 2);
-                    close(fd);
-                }
-                std::vector<char *> av;
-                for (std::string &s : r.args)
-                    av.push_back(&s[0]);
-                av.push_back(nullptr);
-                execv(self.c_str(), av.data());
-                std::fprintf(stderr, "rtsim compare: cannot run %s: %s\n", self.c_str(), std::strerror(errno));
-                _exit(127);
-            }
-            if (pid < 0) {
-                std::fprintf(stderr, "rtsim compare: cannot start a run: %s\n", std::strerror(errno));
-                return 1;
-            }
-            r.pid = pid;
-            running++;
-        }
-        int st = 0;
-        pid_t pid = wait(&st);
-        if (pid < 0)
-            break;
-        for (Run &r : runs)
-            if (r.pid == pid) {
-                r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-                std::map<std::string, std::string> s = read_stats(r.dir + "/stats.txt");
-                s["state_bits"] = r.stats["state_bits"];
-                r.stats = s;
-            }
-        running--;
+    std::vector<ChildRun> kids(runs.size());
+    for (size_t i = 0; i < runs.size(); i++) {
+        kids[i].argv = runs[i].args;
+        kids[i].log = runs[i].dir + "/rtsim.log";
+    }
+    size_t done = 0;
+    std::string err = run_children(kids, jobs, [&](size_t i) {
+        Run &r = runs[i];
+        r.status = kids[i].status;
+        std::map<std::string, std::string> st = read_stats(r.dir + "/stats.txt");
+        st["state_bits"] = r.stats["state_bits"];
+        r.stats = st;
         done++;
         if (!quiet && isatty(2))
             std::fprintf(stderr, "\rrtsim compare: %zu of %zu runs done%s", done, runs.size(),
                          done == runs.size() ? "\n" : "");
+    });
+    if (!err.empty()) {
+        std::fprintf(stderr, "rtsim compare: %s\n", err.c_str());
+        return 1;
     }
 
     // Results: the table, the files, the image check.
@@ -241,14 +178,8 @@ int compare_main(int argc, char **argv, const std::string &self)
     const Run *ref = nullptr;
     for (const Run &r : runs) {
         if (r.status != 0) {
-            std::string why;
-            std::ifstream f(r.dir + "/rtsim.log");
-            std::string line;
-            while (std::getline(f, line))
-                if (line.rfind("rtsim: ", 0) == 0)
-                    why = line;
             std::fprintf(stderr, "rtsim compare: %s failed (exit %d): %s\n", r.name.c_str(), r.status,
-                         why.empty() ? ("see " + r.dir + "/rtsim.log").c_str() : why.c_str());
+                         run_error(r.dir + "/rtsim.log").c_str());
             rc = 1;
         } else if (!ref) {
             ref = &r;

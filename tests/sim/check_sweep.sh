@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Suite rtsim-sweep: `rtsim sweep` (sim/cli/rt_sweep.h) on the local cores.
+# A 2 x 2 grid over two scenes on the RTL engine: one run per point in its
+# own directory, sweep.csv and sweep.json with a row per point, each row's
+# figures those of the point's stats.txt, cycles that grow with DRAM latency
+# and one image per scene whatever the traversal; a rerun keeps every point
+# (and writes the same files), a point whose record is removed runs again,
+# a failing point is reported with its error while the others finish, and
+# bad grids are refused with one line.
+set -u
+cd "$(dirname "$0")/../.."
+bin=build/rtsim
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+checks=0
+failures=0
+fail() { echo "FAIL rtsim-sweep: $*"; failures=$((failures + 1)); }
+ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
+stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+col() {   # col CSV POINT COLUMN: the value in the point's row
+  awk -F, -v p="$2" -v c="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) n = i; next }
+    $1 == p { print $n }' "$1"
+}
+
+cp scenes/cornell.json "$tmp/room.json"
+sweep() { "$bin" sweep --scene scenes/cornell.json --scene "$tmp/room.json" \
+  --grid accel.traversal=full-stack,restart-trail --grid dram.latency=40,160 \
+  --res 16x16 --spp 1 --engine rtl -j 2 --out "$tmp/sw" "$@"; }
+sweep > "$tmp/a.out" 2> "$tmp/a.err"
+rc=$?
+csv=$tmp/sw/sweep.csv
+ok '[ "$rc" = 0 ] && [ "$(wc -l < $csv)" = 9 ] && grep -q "8 points (8 run, 0 kept" $tmp/a.out' \
+   "sweep: want exit 0 and 8 rows: rc $rc, $(cat $tmp/a.out $tmp/a.err)"
+p1=cornell_accel.traversal=full-stack_dram.latency=40
+p2=cornell_accel.traversal=full-stack_dram.latency=160
+p3=cornell_accel.traversal=restart-trail_dram.latency=40
+p4=room_accel.traversal=full-stack_dram.latency=40
+for p in $p1 $p2 $p3 $p4; do
+  ok '[ -s $tmp/sw/$p/stats.txt ] && [ "$(col $csv $p cycles)" = "$(stat $tmp/sw/$p sim.cycles)" ] &&
+      [ "$(col $csv $p image_digest)" = "$(stat $tmp/sw/$p image.digest)" ] && [ "$(col $csv $p exit)" = 0 ]' \
+     "sweep: point $p: want its stats.txt and its row to agree"
+done
+ok 'awk "BEGIN { exit !($(col $csv $p1 cycles) < $(col $csv $p2 cycles)) }"' \
+   "sweep: want more cycles at DRAM latency 160 than 40 ($(col $csv $p1 cycles), $(col $csv $p2 cycles))"
+ok '[ "$(col $csv $p1 image_digest)" = "$(col $csv $p3 image_digest)" ] &&
+    [ "$(col $csv $p1 image_digest)" = "$(col $csv $p4 image_digest)" ] &&
+    [ "$(col $csv $p1 cycles)" != "$(col $csv $p3 cycles)" ]' \
+   "sweep: want one image for every traversal and scene copy, and cycles that differ by traversal"
+ok 'grep -q "\"dram.latency\": \[\"40\", \"160\"\]" $tmp/sw/sweep.json &&
+    [ "$(grep -c "\"point\": " $tmp/sw/sweep.json)" = 8 ] &&
+    grep -q "\"point\": \"$p2\", \"scene\": \"scenes/cornell.json\", \"params\": {\"accel.traversal\": \"full-stack\", \"dram.latency\": \"160\"}, \"exit\": 0, \"cycles\": $(col $csv $p2 cycles)," $tmp/sw/sweep.json' \
+   "sweep.json: want the grid, 8 points and each point's parameters and figures"
+
+# resumable: a rerun keeps every point and writes the same table
+cp "$csv" "$tmp/first.csv"
+sweep > "$tmp/b.out" 2> "$tmp/b.err"
+rc=$?
+ok '[ "$rc" = 0 ] && grep -q "8 points (0 run, 8 kept" $tmp/b.out && cmp -s $csv $tmp/first.csv' \
+   "sweep rerun: want every point kept and the same sweep.csv: $(cat $tmp/b.out $tmp/b.err)"
+rm "$tmp/sw/$p3/sweep-point.txt"
+sweep > "$tmp/c.out" 2> "$tmp/c.err"
+nohost() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "host_seconds") h = i }
+  { $h = ""; print }' "$1"; }
+ok 'grep -q "8 points (1 run, 7 kept" $tmp/c.out && [ "$(nohost $csv)" = "$(nohost $tmp/first.csv)" ]' \
+   "sweep: a point without its record runs again (the same figures but host time), the rest are kept: $(cat $tmp/c.out)"
+
+# a failing point is reported with its error; the others finish
+"$bin" sweep --scene scenes/cornell.json --grid accel.slots=16,8 --res 16x16 --spp 1 --engine rtl \
+  --out "$tmp/sf" > "$tmp/f.out" 2> "$tmp/f.err"
+rc=$?
+ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
+    grep -q "rtsim sweep: point cornell_accel.slots=8 failed (exit 2): rtsim: --set accel.slots=8" $tmp/f.err &&
+    [ "$(col $tmp/sf/sweep.csv cornell_accel.slots=16 exit)" = 0 ] &&
+    [ "$(col $tmp/sf/sweep.csv cornell_accel.slots=8 exit)" = 2 ] &&
+    grep -q "\"exit\": 2, \"error\": \"rtsim: --set accel.slots=8" $tmp/sf/sweep.json' \
+   "sweep with a failing point: want exit 1, one line naming it, the other point done: $(cat $tmp/f.err)"
+
+# bad command lines: one line, exit 2, nothing run
+expect() {   # expect PATTERN ARGS...
+  local pat=$1; shift
+  local out rc
+  out=$("$bin" sweep "$@" 2>&1 >/dev/null)
+  rc=$?
+  checks=$((checks + 1))
+  if [ "$rc" != 2 ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
+    fail "rtsim sweep $*: exit $rc (want 2), message: $out"
+  fi
+}
+expect "unknown parameter (did you mean accel.slots?) (in rtsim sweep's point cornell_accel.slotz=4)" \
+  --scene scenes/cornell.json --grid accel.slotz=4 --out "$tmp/bad"
+expect "expected KEY=V1,V2" --scene scenes/cornell.json --grid accel.slots --out "$tmp/bad"
+expect "an empty value" --scene scenes/cornell.json --grid accel.slots=4,,8 --out "$tmp/bad"
+expect "given twice" --scene scenes/cornell.json --grid accel.slots=4 --grid accel.slots=8 --out "$tmp/bad"
+expect "at least one --grid" --scene scenes/cornell.json --out "$tmp/bad"
+expect "out DIR is required" --scene scenes/cornell.json --grid accel.slots=4
+expect "cannot use --traversal parent-backtrack" --scene scenes/cornell.json --engine golden \
+  --grid accel.exec=mimd,packet:8 --traversal parent-backtrack --out "$tmp/bad"
+ok '[ ! -e $tmp/bad ]' "a refused sweep created its output directory"
+
+echo "rtsim-sweep: $checks checks, $failures failed -> $([ "$failures" = 0 ] && [ "$checks" -gt 0 ] && echo PASS || echo FAIL)"
+[ "$failures" = 0 ] && [ "$checks" -gt 0 ]
