@@ -69,7 +69,8 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 # Verilated testbenches: unit -> testbench source and defines.
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
-              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_accel
+              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_trav_latency \
+              $(BUILD)/tb_accel
 C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
               $(BUILD)/test_trav $(BUILD)/test_pt_math
 BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
@@ -303,6 +304,16 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
 
+# The traversal core's single-ray latencies (docs/timing.md), with the
+# platform's memory timing model behind its port.
+$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_trav_latency
+	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -Mdir $(BUILD)/vl/rt_trav_latency \
+	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \
+	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_trav_latency.log 2>&1 || \
+	  { cat $(BUILD)/vl_rt_trav_latency.log; exit 1; }
+	cp $(BUILD)/vl/rt_trav_latency/tb $@
+
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
 RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
 lint:
@@ -328,6 +339,7 @@ TEST_SUITES := \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \
+  "rtl-trav-latency|$(BUILD)/tb_trav_latency 64" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \
   "sim-mem-model|$(BUILD)/test_mem_model --no-speed" \
