@@ -102,6 +102,7 @@ struct Access {
     uint64_t cycle, ready;
     uint32_t addr, size;
     bool we;
+    bool dram;   // it waits on DRAM: a read or write went there, or it merged into a fill
 };
 
 struct RayResult {
@@ -150,6 +151,56 @@ class Bench {
         m.cfg_spill_stride_i = kSpillStride;
         m.cfg_any_hit_i = cfg.any_hit;
         m.cfg_max_visits_i = cfg.max_visits;
+    }
+
+    // A launch with at most in_flight rays in the core at once (set-up
+    // included): the cycles from the first ray's handshake to the last
+    // result's; false on a hang. log gets every memory request.
+    bool launch(const std::vector<rt_ray> &rays, unsigned in_flight, rtsim::MemModel &model,
+                uint64_t *cycles, std::vector<Access> *log)
+    {
+        Vrt_trav_core &m = *m_;
+        model_ = &model;
+        log_ = log;
+        log->clear();
+        m.res_ready_i = 1;
+        size_t next = 0, done = 0, inside = 0;
+        uint64_t first = 0, last = 0, idle = 0;
+        while (done < rays.size() && idle < 200000) {
+            m.ray_valid_i = next < rays.size() && inside < in_flight;
+            if (m.ray_valid_i) {
+                const rt_ray &r = rays[next];
+                for (int a = 0; a < 3; a++) {
+                    m.ray_org_i[a] = r.org[a];
+                    m.ray_dir_i[a] = r.dir[a];
+                }
+                m.ray_id_i = (uint32_t)next;
+                m.ray_tmin_i = r.tmin;
+                m.ray_tmax_i = r.tmax;
+            }
+            idle++;
+            tick([&] {
+                if (m.ray_valid_i && m.ray_ready_o) {
+                    if (next == 0)
+                        first = cycle_;
+                    next++;
+                    inside++;
+                }
+                if (m.res_valid_o) {
+                    done++;
+                    inside--;
+                    last = cycle_;
+                    idle = 0;
+                }
+            });
+        }
+        m.ray_valid_i = 0;
+        m.res_ready_i = 0;
+        for (int i = 0; i < 4; i++)
+            tick(nullptr);
+        model_ = nullptr;
+        *cycles = last - first;
+        return done == rays.size() && pending_.empty();
     }
 
     // One ray through the core; false when no result comes within limit cycles.
@@ -251,9 +302,12 @@ class Bench {
             p.we = m.mem_req_we_o;
             for (uint32_t b = 0; p.we && b < p.size && b < 8; b++)
                 p.wdata.push_back((uint8_t)(m.mem_req_wdata_o >> (8 * b)));
+            const rtsim::MemStats &ms = model_->stats();
+            const uint64_t before = ms.dram_reads + ms.dram_writes + ms.merged_misses;
             p.ready = model_->access(cycle_, p.addr, p.size, p.we);
             p.seq = seq_++;
-            log_->push_back({cycle_, p.ready, p.addr, p.size, p.we});
+            log_->push_back({cycle_, p.ready, p.addr, p.size, p.we,
+                             ms.dram_reads + ms.dram_writes + ms.merged_misses != before});
             pending_.push(p);
         }
         m.clk_i = 1;
@@ -581,6 +635,84 @@ void steps(Predict &p, uint32_t depth, const rt_trav_cfg &cfg)
     }
 }
 
+// ---- Little's law: the cycles a launch gains from a longer DRAM latency ----
+// Each request that waits on DRAM waits dL cycles longer, D of them: D * dL
+// more cycles of waiting in all. With one ray in flight they add up one after
+// another: exactly D * dL more cycles (the same requests miss at either
+// latency). With S rays in flight, each waiting on its own requests while
+// the others run, a latency-bound launch (S rays always inside, none waiting
+// on a unit) overlaps them S at a time: D * dL / S (Little's law: S requests
+// in flight, each dL longer). Less overlap (the launch's tail with fewer rays
+// inside, rays that wait on the box or triangle unit instead) makes it more;
+// docs/timing.md states the tolerance.
+void little(rt_suite *s, Bench &tb)
+{
+    rt_scene sc;
+    uint8_t *image;
+    size_t bytes;
+    if (rt_scene_cornell(&sc) || rt_scene_build_image(&sc, 2, 4, 16, &image, &bytes)) {
+        rt_check(s, 0, "Little's law: scene or BVH build failed");
+        return;
+    }
+    rt_rng rng;
+    rt_rng_seed(&rng, 1818);
+    const uint32_t n = 96;
+    std::vector<rt_ray> rays(n);
+    rt_rays_random(&sc, &rng, n, rays.data());
+    uint32_t end = kImageAddr + (uint32_t)bytes;
+    uint32_t spill_base = (end + 63u) & ~63u;
+    tb.mem.assign(spill_base + 4 * kSpillStride, 0);
+    std::memcpy(tb.mem.data() + kImageAddr, image, bytes);
+    rt_bvh_header hdr;
+    std::memcpy(&hdr, image, sizeof hdr);
+    rt_trav_cfg cfg;
+    rt_trav_cfg_from_header(&cfg, &hdr, kImageAddr);
+    cfg.scheme = RT_TRAV_FULL_STACK;
+    cfg.short_k = 8;
+    cfg.stack_onchip = 2;   // spills and fills
+    cfg.stack_capacity = 64;
+    cfg.any_hit = 0;
+    cfg.max_visits = 1u << 20;
+    tb.configure(cfg, spill_base);
+    const uint32_t lat[2] = {100, 200};
+    for (int cached = 1; cached >= 0; cached--) {
+        for (unsigned S : {1u, 2u, 4u}) {
+            uint64_t cyc[2], d[2];
+            for (int i = 0; i < 2; i++) {
+                rtsim::MemConfig mc;
+                mc.cache.enabled = cached != 0;
+                mc.dram.latency = lat[i];
+                rtsim::MemModel model(mc);
+                std::vector<Access> log;
+                if (!rt_check(s, tb.launch(rays, S, model, &cyc[i], &log), "Little's law: launch hangs"))
+                    return;
+                d[i] = 0;
+                for (const Access &a : log)
+                    d[i] += a.dram;
+            }
+            const uint64_t dl = lat[1] - lat[0], grew = cyc[1] - cyc[0];
+            const double want = (double)d[0] * (double)dl / S, ratio = grew / want;
+            std::printf("  Little's law, %s, %u in flight: %llu -> %llu cycles for DRAM %u -> %u: +%llu, "
+                        "predicted %llu DRAM waits x %llu / %u = %.0f (ratio %.3f)\n",
+                        cached ? "cache" : "no cache", S, (unsigned long long)cyc[0],
+                        (unsigned long long)cyc[1], lat[0], lat[1], (unsigned long long)grew,
+                        (unsigned long long)d[0], (unsigned long long)dl, S, want, ratio);
+            if (S == 1)
+                rt_check(s, d[0] == d[1] && grew == d[0] * dl,
+                         "Little's law, %s, one ray in flight: +%llu cycles for %llu -> %llu DRAM waits, "
+                         "predicted exactly %llu", cached ? "cache" : "no cache", (unsigned long long)grew,
+                         (unsigned long long)d[0], (unsigned long long)d[1], (unsigned long long)(d[0] * dl));
+            else
+                rt_check(s, ratio >= 0.95 && ratio <= 1.05,
+                         "Little's law, %s, %u rays in flight: +%llu cycles, predicted %.0f (ratio %.3f, "
+                         "tolerance 5%%)", cached ? "cache" : "no cache", S, (unsigned long long)grew, want,
+                         ratio);
+        }
+    }
+    std::free(image);
+    rt_scene_free(&sc);
+}
+
 struct MemSetup {
     const char *name;
     rtsim::MemConfig cfg;
@@ -765,6 +897,7 @@ int main(int argc, char **argv)
         std::free(image);
         rt_scene_free(&sc);
     }
+    little(&s, tb);
     std::printf("  %u single-ray cases, %u of them measured = predicted\n", cases, agree);
     return rt_suite_end(&s);
 }
