@@ -374,6 +374,43 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "simulated cycles per bound cycle (0 for the untimed golden engine)", "ratio");
 }
 
+// The memory port by request kind (rtsim::MemKind: what the platform names
+// from each request's tag, write flag and size) and the latency histogram;
+// each field sums over the kinds to its total (tests/sim/check_timing_goldens.sh).
+void add_mem_kind_stats(rtsim::Stats &st, const rtsim::MemStats &ms)
+{
+    static const char *const what[rtsim::kMemKinds] = {
+        "BVH node reads", "triangle record reads", "stack entries spilled", "stack entries filled",
+        "ray record reads (launch engine)", "hit record writes (launch engine)", "other requests"};
+    for (unsigned k = 0; k < rtsim::kMemKinds; k++) {
+        const rtsim::MemKindStats &m = ms.kind[k];
+        const std::string p = std::string("mem.") + rtsim::mem_kind_name((rtsim::MemKind)k) + ".";
+        st.add(p + "requests", m.requests, what[k], "count");
+        st.add(p + "bytes", m.bytes, std::string("bytes of the ") + what[k], "bytes");
+        st.add(p + "line_accesses", m.line_accesses, std::string("cache line pieces of the ") + what[k],
+               "count");
+        st.add(p + "misses", m.misses, std::string("cache line misses of the ") + what[k], "count");
+        st.add(p + "latency_cycles", m.latency_cycles,
+               std::string("request to response, summed over the ") + what[k], "cycles");
+        st.add(p + "mean_latency", ratio((double)m.latency_cycles, (double)m.requests),
+               std::string("request to response, mean over the ") + what[k], "cycles");
+    }
+    st.add("mem.latency.samples", ms.accesses, "requests timed (all kinds)", "count");
+    st.add("mem.latency.total_cycles", ms.latency_cycles, "request to response, summed", "cycles");
+    st.add("mem.latency.mean", ratio((double)ms.latency_cycles, (double)ms.accesses),
+           "request to response, mean", "cycles");
+    st.add("mem.latency.max", ms.latency_max, "request to response, longest", "cycles");
+    for (unsigned b = 0; b < rtsim::kMemLatencyBins; b++) {
+        const uint64_t lo = b == 0 ? 1 : uint64_t(1) << b, hi = (uint64_t(2) << b) - 1;
+        const bool last = b + 1 == rtsim::kMemLatencyBins;
+        const std::string range = std::to_string(lo) + (last ? "_up" : "_" + std::to_string(hi));
+        st.add("mem.latency.hist." + range, ms.latency_hist[b],
+               "requests answered after " + std::to_string(lo) +
+                   (last ? " cycles or more" : lo == hi ? " cycle" : " to " + std::to_string(hi) + " cycles"),
+               "count");
+    }
+}
+
 // The terminal summary at the end of a run: the figures a user looks at
 // first, aligned, one per line (stats.txt has them all).
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
@@ -874,6 +911,7 @@ int sc_main(int argc, char **argv)
         st.add("mem.cache_hits", ms->hits, "cache line hits", "count");
         st.add("mem.cache_misses", ms->misses, "cache line misses", "count");
         st.add("mem.dram_busy_cycles", ms->dram_busy_cycles, "DRAM busy cycles, all banks", "cycles");
+        add_mem_kind_stats(st, *ms);
     }
     std::string werr = st.write_txt(opt.out_dir + "/stats.txt");
     if (werr.empty())

@@ -53,6 +53,19 @@ std::string validate(const MemConfig &cfg)
     return std::string();
 }
 
+const char *mem_kind_name(MemKind k)
+{
+    static const char *const names[kMemKinds] = {"node", "tri", "spill", "fill", "ray", "hit", "other"};
+    return names[unsigned(k) < kMemKinds ? unsigned(k) : kMemKinds - 1];
+}
+
+unsigned mem_latency_bin(uint64_t latency)
+{
+    unsigned b = 0;
+    while (b + 1 < kMemLatencyBins && (uint64_t(2) << b) <= latency) ++b;
+    return b;
+}
+
 double MemStats::hit_rate() const
 {
     return line_accesses ? double(hits) / double(line_accesses) : 0.0;
@@ -193,11 +206,15 @@ inline void MemModel::write_lookup(uint64_t line)
     }
 }
 
-uint64_t MemModel::access(uint64_t now, uint32_t addr, uint32_t size, bool write)
+uint64_t MemModel::access(uint64_t now, uint32_t addr, uint32_t size, bool write, MemKind kind)
 {
     if (now < last_now_) now = last_now_;
     last_now_ = now;
     if (size == 0) size = 1;
+    MemKindStats &ks = st_.kind[unsigned(kind) < kMemKinds ? unsigned(kind) : kMemKinds - 1];
+    const uint64_t lines0 = st_.line_accesses, misses0 = st_.misses;
+    ++ks.requests;
+    ks.bytes += size;
     ++st_.accesses;
     st_.bytes_requested += size;
     if (write) {
@@ -233,6 +250,13 @@ uint64_t MemModel::access(uint64_t now, uint32_t addr, uint32_t size, bool write
         }
         if (r > ready) ready = r;
     }
+    const uint64_t latency = ready - now;
+    ks.line_accesses += st_.line_accesses - lines0;
+    ks.misses += st_.misses - misses0;
+    ks.latency_cycles += latency;
+    st_.latency_cycles += latency;
+    if (latency > st_.latency_max) st_.latency_max = latency;
+    ++st_.latency_hist[mem_latency_bin(latency)];
     return ready;
 }
 

@@ -120,6 +120,35 @@ struct MemConfig {
 // key, e.g. "cache.line_bytes must be a power of two, got 48".
 std::string validate(const MemConfig &cfg);
 
+// What a request is for. The model only counts by it; the platform names
+// each request's kind from the port's tag, write flag and size
+// (docs/registers.md, "Memory port tags"; docs/memory-formats.md).
+enum class MemKind : uint8_t {
+    Node,    // a BVH node (traversal slot, 64 or 128 bytes)
+    Tri,     // a triangle record (traversal slot, 48 bytes)
+    Spill,   // a stack entry written (traversal slot, 8 bytes)
+    Fill,    // a stack entry read back (traversal slot, 8 bytes)
+    Ray,     // a ray record read (launch engine)
+    Hit,     // a hit record written (launch engine)
+    Other    // anything else (a caller that does not say)
+};
+constexpr unsigned kMemKinds = 7;
+// "node", "tri", "spill", "fill", "ray", "hit", "other": the stat names' segment.
+const char *mem_kind_name(MemKind k);
+
+// Latency histogram: bin 0 holds latency 1, bin b >= 1 latencies
+// [2^b, 2^(b+1)), the last bin everything from 2^(kMemLatencyBins-1) up.
+constexpr unsigned kMemLatencyBins = 16;
+unsigned mem_latency_bin(uint64_t latency);
+
+struct MemKindStats {
+    uint64_t requests = 0;        // calls to access() of this kind
+    uint64_t bytes = 0;           // their sizes (size 0 counted as 1)
+    uint64_t line_accesses = 0;   // their line pieces
+    uint64_t misses = 0;          // pieces that missed (merged ones included)
+    uint64_t latency_cycles = 0;  // sum of ready - now
+};
+
 struct MemStats {
     // Requests.
     uint64_t accesses = 0;        // calls to access()
@@ -148,6 +177,12 @@ struct MemStats {
     uint64_t dram_bytes = 0;        // dram_read_bytes + dram_write_bytes
     uint64_t dram_busy_cycles = 0;  // transfer cycles, summed over banks
     std::vector<uint64_t> bank_busy_cycles; // transfer cycles per bank
+    // By kind; each field sums over the kinds to the total above
+    // (accesses, bytes_requested, line_accesses, misses, latency_cycles).
+    MemKindStats kind[kMemKinds];
+    uint64_t latency_cycles = 0;    // sum over accesses of ready - now
+    uint64_t latency_max = 0;
+    uint64_t latency_hist[kMemLatencyBins] = {};  // accesses per latency bin
 
     // hits / line_accesses over reads and writes (0 when there are none).
     double hit_rate() const;
@@ -161,7 +196,9 @@ public:
     explicit MemModel(const MemConfig &cfg = MemConfig());
 
     // One request: returns the cycle its response is ready, >= now + 1.
-    uint64_t access(uint64_t now, uint32_t addr, uint32_t size, bool write);
+    // kind only selects the counters of MemStats::kind it adds to.
+    uint64_t access(uint64_t now, uint32_t addr, uint32_t size, bool write,
+                    MemKind kind = MemKind::Other);
 
     const MemStats &stats() const { return st_; }
     // Zero the counters; the cache contents, fills in flight, bank and MSHR

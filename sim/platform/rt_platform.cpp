@@ -19,6 +19,26 @@ namespace rtsim {
 using sc_core::sc_time;
 using sc_core::SC_NS;
 
+// What a memory port request is for, from its tag (docs/registers.md,
+// "Memory port tags": bit 7 the launch engine, bit 6 its hit writes), write
+// flag and size (docs/memory-formats.md, "Memory port": a traversal slot
+// reads 64- or 128-byte nodes, 48-byte triangle records and 8-byte stack
+// entries, and writes only stack entries).
+MemKind port_kind(uint32_t tag, bool we, uint32_t size)
+{
+    if (tag & 0x80u)
+        return (tag & 0x40u) ? MemKind::Hit : MemKind::Ray;
+    if (we)
+        return size == 8 ? MemKind::Spill : MemKind::Other;
+    switch (size) {
+    case 64:
+    case 128: return MemKind::Node;
+    case RT_BVH_TRI_BYTES: return MemKind::Tri;
+    case 8: return MemKind::Fill;
+    default: return MemKind::Other;
+    }
+}
+
 // ---- device memory ----
 
 DeviceMemory::DeviceMemory(sc_core::sc_module_name name, uint32_t size)
@@ -144,7 +164,7 @@ void Accelerator::tick()
         p.we = m.mem_req_we_o;
         for (unsigned w = 0; w < 8; w++)
             rt_put_le32(p.wdata + 4 * w, m.mem_req_wdata_o[w]);
-        p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we);
+        p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we, port_kind(p.tag, p.we, p.size));
         p.seq = seq_++;
         pending_.push(p);
         if (cfg_.check && p.we && (p.tag & 0xc0u) == 0xc0u)

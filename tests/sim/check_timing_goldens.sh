@@ -5,8 +5,10 @@
 # (which unit, arbiter or latency changed) and updates the value here and in
 # the docs that quote it; a change nobody explains is a bug this suite caught.
 # Also on each run: the cycles are at least the throughput bound (one box
-# test and one triangle test per cycle, DRAM at its peak bandwidth); and the
-# trends below.
+# test and one triangle test per cycle, DRAM at its peak bandwidth); the
+# memory port's requests by kind add up to the totals; and the trends below.
+# The single-ray latencies derived by hand and Little's law are in
+# tests/rtl/tb_trav_latency.cpp (suite rtl-trav-latency, docs/timing.md).
 #
 #   platform launch   test_platform launch: 1,024 camera rays on the
 #                     Cornell-like test room through the HAL, 16 slots,
@@ -35,12 +37,54 @@ pin() {   # pin NAME GOT WANT
 }
 got=$(build/test_platform launch 1000 2>&1 | sed -n 's/^launch rtl .* cycles \([0-9]*\) digest.*/\1/p')
 pin "platform launch" "$got" 16302
+# The memory port by kind (issue 18 section 3): each field summed over the
+# kinds is its total, the histogram counts every request, and each kind
+# matches what the traversal and the launch engine counted on their side.
+kinds() {   # kinds DIR NAME
+  local d=$1 what=$2 k f sum want failed=$failures
+  for f in requests bytes line_accesses misses latency_cycles; do
+    sum=0
+    for k in node tri spill fill ray hit other; do
+      sum=$((sum + $(stat "$d" "mem.$k.$f")))
+    done
+    case $f in
+      requests) want=$(stat "$d" mem.requests) ;;
+      bytes) want=$(($(stat "$d" mem.read_bytes) + $(stat "$d" mem.write_bytes))) ;;
+      line_accesses) want=$(($(stat "$d" mem.cache_hits) + $(stat "$d" mem.cache_misses))) ;;
+      misses) want=$(stat "$d" mem.cache_misses) ;;
+      latency_cycles) want=$(stat "$d" mem.latency.total_cycles) ;;
+    esac
+    checks=$((checks + 1))
+    if [ "$sum" != "$want" ]; then
+      echo "FAIL timing-goldens: $what: mem.*.$f sum to $sum, the total is $want"
+      failures=$((failures + 1))
+    fi
+  done
+  sum=$(awk '$1 ~ /^mem\.latency\.hist\./ { s += $2 } END { print s + 0 }' "$d/stats.txt")
+  for pair in "latency histogram:$sum:$(stat "$d" mem.requests)" \
+              "node requests:$(stat "$d" mem.node.requests):$(stat "$d" trav.nodes)" \
+              "triangle requests:$(stat "$d" mem.tri.requests):$(stat "$d" trav.tri_tests)" \
+              "spill bytes:$(stat "$d" mem.spill.bytes):$(stat "$d" trav.spill_bytes)" \
+              "fill bytes:$(stat "$d" mem.fill.bytes):$(stat "$d" trav.fill_bytes)" \
+              "ray record reads:$(stat "$d" mem.ray.requests):$(stat "$d" rays.total)" \
+              "hit record writes:$(stat "$d" mem.hit.requests):$(stat "$d" rays.total)" \
+              "other requests:$(stat "$d" mem.other.requests):0"; do
+    IFS=: read -r name got want <<< "$pair"
+    checks=$((checks + 1))
+    if [ -z "$got" ] || [ "$got" != "$want" ]; then
+      echo "FAIL timing-goldens: $what: $name $got, expected $want"
+      failures=$((failures + 1))
+    fi
+  done
+  [ "$failures" -eq "$failed" ] && echo "  $what: memory requests by kind add up to the totals"
+}
 for x in mimd stencil; do
   build/rtsim --scene scenes/cornell.json --engine rtl --exec "$x" --out "$tmp/$x" --quiet \
     > "$tmp/$x.log" 2>&1 || { echo "FAIL timing-goldens: cornell $x: $(cat "$tmp/$x.log")"; failures=$((failures + 1)); }
   want=2413004
   [ "$x" = stencil ] && want=6031118
   pin "cornell $x" "$(stat "$tmp/$x" sim.cycles)" "$want"
+  kinds "$tmp/$x" "cornell $x"
   checks=$((checks + 1))
   c=$(stat "$tmp/$x" sim.launch_cycles)
   for b in box_cycles tri_cycles dram_cycles; do

@@ -22,6 +22,11 @@
 using rtsim::MemConfig;
 using rtsim::MemModel;
 using rtsim::MemStats;
+using rtsim::kMemKinds;
+using rtsim::kMemLatencyBins;
+using rtsim::mem_kind_name;
+using rtsim::MemKind;
+using rtsim::MemKindStats;
 
 #include "sim_check.h"
 
@@ -58,6 +63,23 @@ static void check_consistent(const MemStats &s, const MemConfig &c, int line)
     check_eq(s.dram_write_bytes, s.write_bytes, "DRAM write bytes vs written bytes", line);
     check_eq(s.dram_read_bytes + s.dram_write_bytes, s.dram_bytes, "dram_bytes", line);
     check_eq(bank_sum(s), s.dram_busy_cycles, "sum of bank busy vs dram busy", line);
+    // by kind: each field sums to its total; the histogram counts every access
+    MemKindStats sum;
+    for (const MemKindStats &k : s.kind) {
+        sum.requests += k.requests;
+        sum.bytes += k.bytes;
+        sum.line_accesses += k.line_accesses;
+        sum.misses += k.misses;
+        sum.latency_cycles += k.latency_cycles;
+    }
+    check_eq(sum.requests, s.accesses, "requests by kind vs accesses", line);
+    check_eq(sum.bytes, s.bytes_requested, "bytes by kind vs bytes_requested", line);
+    check_eq(sum.line_accesses, s.line_accesses, "line pieces by kind vs line_accesses", line);
+    check_eq(sum.misses, s.misses, "misses by kind vs misses", line);
+    check_eq(sum.latency_cycles, s.latency_cycles, "latency by kind vs latency_cycles", line);
+    uint64_t hist = 0;
+    for (uint64_t h : s.latency_hist) hist += h;
+    check_eq(hist, s.accesses, "latency histogram vs accesses", line);
     check_eq(s.bank_busy_cycles.size(), c.dram.banks, "bank_busy_cycles size", line);
     if (c.cache.enabled) {
         check_eq(s.line_fills, s.misses - s.write_misses - s.merged_misses,
@@ -520,6 +542,10 @@ static void random_vs_reference(const char *name, const MemConfig &c, uint32_t s
     static const uint32_t sizes[] = {8, 48, 64, 128};
     uint64_t now = 0;
     unsigned bad_ready = 0, bad_count = 0, early = 0;
+    // what the counters by kind and the histogram must hold, from the calls
+    uint64_t want_req[kMemKinds] = {}, want_bytes[kMemKinds] = {}, want_lat[kMemKinds] = {};
+    uint64_t want_miss[kMemKinds] = {};
+    uint64_t want_hist[kMemLatencyBins] = {}, want_max = 0;
     for (unsigned i = 0; i < n; ++i) {
         now += rng.below(max_step + 1);
         if (rng.below(1000) == 0) now += 2000; // let everything drain now and then
@@ -531,8 +557,19 @@ static void random_vs_reference(const char *name, const MemConfig &c, uint32_t s
         if (rng.below(64) == 0) addr = 0xFFFFFF00u + rng.below(256); // top of the space
         bool write = rng.below(100) < 15;
         uint64_t want = ref.access(now, addr, size, write);
-        uint64_t got = m.access(now, addr, size, write);
+        const unsigned kind = rng.below(kMemKinds);
+        const uint64_t before = m.stats().misses;
+        uint64_t got = m.access(now, addr, size, write, MemKind(kind));
         if (got < now + 1) ++early;
+        want_req[kind]++;
+        want_bytes[kind] += size ? size : 1;
+        want_lat[kind] += got - now;
+        if (got - now > want_max) want_max = got - now;
+        uint64_t lo = 1;   // the bin: [1, 2), [2, 4), ... the last one open
+        unsigned bin = 0;
+        while (bin + 1 < kMemLatencyBins && 2 * lo <= got - now) lo *= 2, bin++;
+        want_hist[bin]++;
+        want_miss[kind] += m.stats().misses - before;
         if (got != want && bad_ready++ < 3)
             std::printf("  %s: access %u (now %llu addr 0x%x size %u %s): ready %llu, reference %llu\n", name,
                         i, (unsigned long long)now, addr, size, write ? "W" : "R", (unsigned long long)got,
@@ -551,6 +588,16 @@ static void random_vs_reference(const char *name, const MemConfig &c, uint32_t s
     check_eq(bad_count, 0, (std::string(name) + ": counters differing from the reference").c_str(), __LINE__);
     check_eq(early, 0, (std::string(name) + ": responses earlier than now + 1").c_str(), __LINE__);
     check_eq(s.accesses, n, (std::string(name) + ": accesses").c_str(), __LINE__);
+    for (unsigned k = 0; k < kMemKinds; ++k) {
+        const std::string what = std::string(name) + ": " + mem_kind_name(MemKind(k));
+        check_eq(s.kind[k].requests, want_req[k], (what + " requests").c_str(), __LINE__);
+        check_eq(s.kind[k].bytes, want_bytes[k], (what + " bytes").c_str(), __LINE__);
+        check_eq(s.kind[k].latency_cycles, want_lat[k], (what + " latency cycles").c_str(), __LINE__);
+        check_eq(s.kind[k].misses, want_miss[k], (what + " misses").c_str(), __LINE__);
+    }
+    for (unsigned b = 0; b < kMemLatencyBins; ++b)
+        check_eq(s.latency_hist[b], want_hist[b], (std::string(name) + ": latency bin").c_str(), __LINE__);
+    check_eq(s.latency_max, want_max, (std::string(name) + ": longest latency").c_str(), __LINE__);
     check_consistent(s, c, __LINE__);
     std::printf("  random %-12s %u accesses: hit rate %.3f, merged %llu, fills %llu, mshr stalls %llu\n", name, n,
                 s.hit_rate(), (unsigned long long)s.merged_misses, (unsigned long long)s.line_fills,
