@@ -738,7 +738,7 @@ int main(int argc, char **argv)
     mems[0].name = "cache";
     mems[1].name = "no cache";
     mems[1].cfg.cache.enabled = false;
-    mems[2].name = "cache, DRAM 37";
+    mems[2].name = "cache, DRAM 37 at 8 B";
     mems[2].cfg.dram.latency = 37;
     mems[2].cfg.dram.bytes_per_cycle = 8;
 

@@ -122,6 +122,42 @@ trend() {   # trend KEY DIRECTION VALUES...: DIRECTION "down" (within 0.5%) or "
 trend dram.bytes_per_cycle down 4 8 16 64
 trend cache.ways down 1 2 4 8
 trend dram.latency up 25 50 100 200 400
+# Little's law on the same runs: requests in flight = throughput x latency,
+# and the port holds at most FetchDepth ray fetches, WriteDepth hit writes
+# and one request per slot (rtl_model/rtl/rt_accel.sv), so the launch
+# cycles are at least each kind's summed latency over its limit. At DRAM
+# latency 400 the hit writes (write-through, each ~402 cycles) bind: the
+# cycles come within 25% of their bound (measured 1.147: 247,821 against
+# 215,973); docs/timing.md.
+depth() { sed -n "s/.*int unsigned $1 *= *\([0-9]*\).*/\1/p" rtl_model/rtl/rt_accel.sv | head -1; }
+fetch=$(depth FetchDepth)
+writes=$(depth WriteDepth)
+slots=$(depth NumSlots)
+for v in 25 50 100 200 400; do
+  d="$tmp/t-dram.latency-$v"
+  c=$(stat "$d" sim.launch_cycles)
+  slot_lat=$(($(stat "$d" mem.node.latency_cycles) + $(stat "$d" mem.tri.latency_cycles) +
+              $(stat "$d" mem.spill.latency_cycles) + $(stat "$d" mem.fill.latency_cycles)))
+  for pair in "ray fetches:$(stat "$d" mem.ray.latency_cycles):$fetch" \
+              "hit writes:$(stat "$d" mem.hit.latency_cycles):$writes" "slot requests:$slot_lat:$slots"; do
+    IFS=: read -r name lat limit <<< "$pair"
+    checks=$((checks + 1))
+    if [ -z "$c" ] || [ -z "$limit" ] || [ $((c * limit)) -lt "$lat" ]; then
+      echo "FAIL timing-goldens: dram.latency=$v: $c launch cycles below Little's bound for $name ($lat cycles / $limit in flight)"
+      failures=$((failures + 1))
+    fi
+  done
+  if [ "$v" = 400 ]; then
+    checks=$((checks + 1))
+    lat=$(stat "$d" mem.hit.latency_cycles)
+    if [ $((c * writes * 100)) -gt $((lat * 125)) ]; then
+      echo "FAIL timing-goldens: dram.latency=400: $c launch cycles, more than 1.25 x the hit writes' Little bound $((lat / writes))"
+      failures=$((failures + 1))
+    else
+      echo "  dram.latency=400: $c launch cycles, $(awk -v c="$c" -v b="$lat" -v w="$writes" 'BEGIN { printf "%.3f", c * w / b }') x the hit writes' Little bound"
+    fi
+  fi
+done
 
 status=PASS
 [ "$failures" -eq 0 ] || status=FAIL
