@@ -289,7 +289,7 @@ $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMO
 	cp $(BUILD)/vl/rt_fp_$*/tb $@
 
 # Testbench tests/rtl/tb_X.cpp drives the unit rt_X.
-$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_$*
 	$(VERILATOR) $(VFLAGS) --top-module rt_$* -Mdir $(BUILD)/vl/rt_$* \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
@@ -297,7 +297,7 @@ $(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_S
 	cp $(BUILD)/vl/rt_$*/tb $@
 
 # The traversal core without clock gating, for tests/check_clock_gate.sh.
-$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_trav_core_ungated
 	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GClockGate=0 -Mdir $(BUILD)/vl/rt_trav_core_ungated \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
@@ -306,7 +306,7 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 
 # The traversal core's single-ray latencies (docs/timing.md), with the
 # platform's memory timing model behind its port.
-$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp tests/rtl/tb_core.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_trav_latency
 	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -Mdir $(BUILD)/vl/rt_trav_latency \
 	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "Vrt_trav_core.h"
+#include "tb_core.h"
 #include "tb_mem.h"
 #include "verilated.h"
 
@@ -86,19 +87,7 @@ class Bench {
         Vrt_trav_core &m = *model_;
         m.cfg_stencil_i = stencil;
         m.cfg_pass_switch_i = 2;
-        m.cfg_node_base_i = cfg.node_base;
-        m.cfg_tri_base_i = cfg.tri_base;
-        m.cfg_node_count_i = cfg.node_count;
-        m.cfg_tri_count_i = cfg.tri_count;
-        m.cfg_arity4_i = cfg.arity == 4;
-        m.cfg_scheme_i = cfg.scheme;
-        m.cfg_short_k_i = cfg.short_k;
-        m.cfg_stack_onchip_i = cfg.stack_onchip;
-        m.cfg_stack_capacity_i = cfg.stack_capacity;
-        m.cfg_spill_base_i = spill_base;
-        m.cfg_spill_stride_i = kSpillStride;
-        m.cfg_any_hit_i = cfg.any_hit;
-        m.cfg_max_visits_i = cfg.max_visits;
+        tb_core_configure(m, cfg, spill_base, kSpillStride);
         m.stat_clear_i = 1;
         tick();
         m.stat_clear_i = 0;

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "Vrt_trav_core.h"
+#include "tb_core.h"
 #include "verilated.h"
 
 #include "rt_bvh.h"
@@ -137,20 +138,7 @@ class Bench {
 
     void configure(const rt_trav_cfg &cfg, uint32_t spill_base)
     {
-        Vrt_trav_core &m = *m_;
-        m.cfg_node_base_i = cfg.node_base;
-        m.cfg_tri_base_i = cfg.tri_base;
-        m.cfg_node_count_i = cfg.node_count;
-        m.cfg_tri_count_i = cfg.tri_count;
-        m.cfg_arity4_i = cfg.arity == 4;
-        m.cfg_scheme_i = cfg.scheme;
-        m.cfg_short_k_i = cfg.short_k;
-        m.cfg_stack_onchip_i = cfg.stack_onchip;
-        m.cfg_stack_capacity_i = cfg.stack_capacity;
-        m.cfg_spill_base_i = spill_base;
-        m.cfg_spill_stride_i = kSpillStride;
-        m.cfg_any_hit_i = cfg.any_hit;
-        m.cfg_max_visits_i = cfg.max_visits;
+        tb_core_configure(*m_, cfg, spill_base, kSpillStride);
     }
 
     // A launch with at most in_flight rays in the core at once (set-up
@@ -315,6 +303,27 @@ class Bench {
         cycle_++;
     }
 };
+
+// Put image at kImageAddr with the spill areas after it; *cfg from its
+// header, with 2 stack entries on chip (so full stacks spill), 64 in all,
+// short stacks of 8, closest hit. Returns the spill base.
+uint32_t load(Bench &tb, const uint8_t *image, size_t bytes, rt_trav_cfg *cfg)
+{
+    uint32_t end = kImageAddr + (uint32_t)bytes;
+    uint32_t spill_base = (end + 63u) & ~63u;
+    tb.mem.assign(spill_base + 4 * kSpillStride, 0);
+    std::memcpy(tb.mem.data() + kImageAddr, image, bytes);
+    rt_bvh_header hdr;
+    std::memcpy(&hdr, image, sizeof hdr);
+    rt_trav_cfg_from_header(cfg, &hdr, kImageAddr);
+    cfg->scheme = RT_TRAV_FULL_STACK;
+    cfg->short_k = 8;
+    cfg->stack_onchip = 2;
+    cfg->stack_capacity = 64;
+    cfg->any_hit = 0;
+    cfg->max_visits = 1u << 20;
+    return spill_base;
+}
 
 // ---- hand-built BVH2 images (docs/memory-formats.md) ----
 struct Box {
@@ -659,21 +668,8 @@ void little(rt_suite *s, Bench &tb)
     const uint32_t n = 96;
     std::vector<rt_ray> rays(n);
     rt_rays_random(&sc, &rng, n, rays.data());
-    uint32_t end = kImageAddr + (uint32_t)bytes;
-    uint32_t spill_base = (end + 63u) & ~63u;
-    tb.mem.assign(spill_base + 4 * kSpillStride, 0);
-    std::memcpy(tb.mem.data() + kImageAddr, image, bytes);
-    rt_bvh_header hdr;
-    std::memcpy(&hdr, image, sizeof hdr);
-    rt_trav_cfg cfg;
-    rt_trav_cfg_from_header(&cfg, &hdr, kImageAddr);
-    cfg.scheme = RT_TRAV_FULL_STACK;
-    cfg.short_k = 8;
-    cfg.stack_onchip = 2;   // spills and fills
-    cfg.stack_capacity = 64;
-    cfg.any_hit = 0;
-    cfg.max_visits = 1u << 20;
-    tb.configure(cfg, spill_base);
+    rt_trav_cfg cfg;   // full stack, 2 entries on chip: spills and fills
+    tb.configure(cfg, load(tb, image, bytes, &cfg));
     const uint32_t lat[2] = {100, 200};
     for (int cached = 1; cached >= 0; cached--) {
         for (unsigned S : {1u, 2u, 4u}) {
@@ -757,26 +753,18 @@ int main(int argc, char **argv)
     std::vector<std::pair<std::string, uint64_t>> table[2];
     uint64_t table_total[2] = {0, 0};
     for (Bvh &b : bvhs) {
-        uint32_t end = kImageAddr + (uint32_t)b.im.bytes.size();
-        uint32_t spill_base = (end + 63u) & ~63u;
-        tb.mem.assign(spill_base + 4 * kSpillStride, 0);
-        std::memcpy(tb.mem.data() + kImageAddr, b.im.bytes.data(), b.im.bytes.size());
+        rt_trav_cfg base;
+        const uint32_t spill_base = load(tb, b.im.bytes.data(), b.im.bytes.size(), &base);
         for (uint32_t scheme = 0; scheme < 4; scheme++) {
             for (uint32_t k : {2u, 8u}) {
                 if (k == 8 && scheme != RT_TRAV_SHORT_STACK)
                     continue;
                 for (uint32_t any = 0; any < 2; any++) {
                     for (const MemSetup &ms : mems) {
-                        rt_trav_cfg cfg;
-                        rt_bvh_header hdr;
-                        std::memcpy(&hdr, b.im.bytes.data(), sizeof hdr);
-                        rt_trav_cfg_from_header(&cfg, &hdr, kImageAddr);
+                        rt_trav_cfg cfg = base;
                         cfg.scheme = scheme;
                         cfg.short_k = k;
-                        cfg.stack_onchip = 2;
-                        cfg.stack_capacity = 64;
                         cfg.any_hit = any;
-                        cfg.max_visits = 1u << 20;
                         char what[128];
                         std::snprintf(what, sizeof what, "%s, %s%s%s, %s", b.name,
                                       rt_trav_scheme_name((rt_trav_scheme)scheme),
@@ -838,20 +826,10 @@ int main(int argc, char **argv)
         std::vector<rt_ray> rays(launch_rays);
         rt_rays_shadow(&sc, &rng, launch_rays / 2, rays.data());
         rt_rays_random(&sc, &rng, launch_rays - launch_rays / 2, rays.data() + launch_rays / 2);
-        uint32_t end = kImageAddr + (uint32_t)bytes;
-        uint32_t spill_base = (end + 63u) & ~63u;
-        tb.mem.assign(spill_base + 4 * kSpillStride, 0);
-        std::memcpy(tb.mem.data() + kImageAddr, image, bytes);
-        rt_bvh_header hdr;
-        std::memcpy(&hdr, image, sizeof hdr);
         rt_trav_cfg cfg;
-        rt_trav_cfg_from_header(&cfg, &hdr, kImageAddr);
+        uint32_t spill_base = load(tb, image, bytes, &cfg);
         cfg.scheme = RT_TRAV_RESTART_TRAIL;
-        cfg.short_k = 1;
-        cfg.stack_onchip = 2;
-        cfg.stack_capacity = 64;
         cfg.any_hit = 1;
-        cfg.max_visits = 1u << 20;
         tb.configure(cfg, spill_base);
         rtsim::MemModel model;   // the default cache and DRAM, warm after the first rays
         uint64_t sum = 0, mem_sum = 0, hits = 0, restarts = 0;
