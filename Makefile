@@ -306,7 +306,7 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 
 # The traversal core's single-ray latencies (docs/timing.md), with the
 # platform's memory timing model behind its port.
-$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp tests/rtl/tb_core.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp tests/rtl/tb_core.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_trav_latency
 	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -Mdir $(BUILD)/vl/rt_trav_latency \
 	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \

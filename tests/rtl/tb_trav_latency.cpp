@@ -26,23 +26,16 @@
 // (nodes, box tests, leaves, triangle tests, restarts) and the latencies the
 // memory model gave its requests.
 //
-// usage: tb_trav_latency [rays of the real launch [path of rt_pkg.sv]]
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <map>
-#include <queue>
-#include <regex>
-#include <set>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "Vrt_trav_core.h"
 #include "tb_core.h"
+#include "tb_latency.h"
 #include "verilated.h"
 
 #include "rt_bvh.h"
@@ -51,60 +44,14 @@
 #include "rt_testgen.h"
 #include "rt_trav.h"
 
+using namespace tblat;
+
 namespace {
-
-// ---- stage latencies, from rt_pkg.sv ----
-struct Stages {
-    unsigned fp_add = 0, fp_mul = 0, fp_det2 = 0, fp_cmp = 0, div_bits = 0, div_quot = 0;
-    unsigned fp_div = 0, setup = 0, box = 0, tri = 0;
-};
-
-// The six base latencies as rt_pkg.sv states them; the composite ones as it
-// computes them (RaySetupLatency, BoxLatency, TriLatency).
-bool read_stages(const char *path, Stages *st, std::string *err)
-{
-    std::ifstream f(path);
-    if (!f) {
-        *err = std::string("cannot read ") + path;
-        return false;
-    }
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const std::string text = ss.str();
-    struct Want {
-        const char *name;
-        unsigned *v;
-    } want[] = {{"FpAddLatency", &st->fp_add}, {"FpMulLatency", &st->fp_mul},
-                {"FpDet2Latency", &st->fp_det2}, {"FpCmpLatency", &st->fp_cmp},
-                {"FpDivBitsPerStage", &st->div_bits}, {"FpDivQuotBits", &st->div_quot}};
-    for (const Want &w : want) {
-        std::smatch m;
-        std::regex re(std::string("localparam int unsigned ") + w.name + R"(\s*=\s*([0-9]+)\s*;)");
-        if (!std::regex_search(text, m, re)) {
-            *err = std::string(path) + ": no integer localparam " + w.name;
-            return false;
-        }
-        *w.v = (unsigned)std::stoul(m[1]);
-    }
-    st->fp_div = st->div_quot / st->div_bits + 2;
-    st->setup = st->fp_div;
-    st->box = st->fp_add + (3 * st->fp_cmp + st->fp_mul + st->fp_add) + st->fp_mul + 5 * st->fp_cmp +
-              st->fp_mul;
-    st->tri = 2 * st->fp_add + st->fp_mul + st->fp_det2 + 2 * st->fp_add + st->fp_div + st->fp_mul +
-              st->fp_cmp;
-    return true;
-}
 
 const uint32_t kImageAddr = 0x1000;
 const uint32_t kSpillStride = 4096;
 
 // ---- the core, one ray at a time, behind the memory timing model ----
-struct Access {
-    uint64_t cycle, ready;
-    uint32_t addr, size;
-    bool we;
-    bool dram;   // it waits on DRAM: a read or write went there, or it merged into a fill
-};
 
 struct RayResult {
     uint64_t cycles;      // ray handshake to result handshake
@@ -115,9 +62,15 @@ struct RayResult {
 
 class Bench {
   public:
-    Bench() : m_(new Vrt_trav_core) {}
+    Bench() : m_(new Vrt_trav_core), mem(mem_.bytes) {}
     ~Bench() { m_->final(); delete m_; }
-    std::vector<uint8_t> mem;
+
+  private:
+    Vrt_trav_core *m_;
+    TbTimedMemory mem_;
+
+  public:
+    std::vector<uint8_t> &mem;
 
     void reset()
     {
@@ -148,8 +101,8 @@ class Bench {
                 uint64_t *cycles, std::vector<Access> *log)
     {
         Vrt_trav_core &m = *m_;
-        model_ = &model;
-        log_ = log;
+        mem_.model = &model;
+        mem_.log = log;
         log->clear();
         m.res_ready_i = 1;
         size_t next = 0, done = 0, inside = 0;
@@ -186,17 +139,17 @@ class Bench {
         m.res_ready_i = 0;
         for (int i = 0; i < 4; i++)
             tick(nullptr);
-        model_ = nullptr;
+        mem_.model = nullptr;
         *cycles = last - first;
-        return done == rays.size() && pending_.empty();
+        return done == rays.size() && mem_.idle();
     }
 
     // One ray through the core; false when no result comes within limit cycles.
     bool run(const rt_ray &r, rtsim::MemModel &model, RayResult *out, uint64_t limit = 200000)
     {
         Vrt_trav_core &m = *m_;
-        model_ = &model;
-        log_ = &out->log;
+        mem_.model = &model;
+        mem_.log = &out->log;
         out->log.clear();
         m.res_ready_i = 1;
         for (int a = 0; a < 3; a++) {
@@ -233,26 +186,12 @@ class Bench {
         // the port idle again: no response left over
         for (int i = 0; i < 4; i++)
             tick(nullptr);
-        model_ = nullptr;
-        return done && pending_.empty();
+        mem_.model = nullptr;
+        return done && mem_.idle();
     }
 
   private:
-    struct Pending {
-        uint64_t ready, seq;
-        uint32_t tag, addr, size;
-        bool we;
-        std::vector<uint8_t> wdata;
-        bool operator>(const Pending &o) const
-        {
-            return ready != o.ready ? ready > o.ready : seq > o.seq;
-        }
-    };
-    Vrt_trav_core *m_;
-    rtsim::MemModel *model_ = nullptr;
-    std::vector<Access> *log_ = nullptr;
-    std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending_;
-    uint64_t cycle_ = 0, seq_ = 0;
+    uint64_t cycle_ = 0;
 
     // One cycle, as the platform's Accelerator::tick: offer the oldest due
     // response, evaluate, take the request (its ready cycle from the model),
@@ -260,44 +199,12 @@ class Bench {
     template <class F> void tick(F at_edge)
     {
         Vrt_trav_core &m = *m_;
-        bool offer = !pending_.empty() && pending_.top().ready <= cycle_;
-        m.mem_rsp_valid_i = offer;
-        m.mem_rsp_err_i = 0;
-        for (unsigned w = 0; w < 32; w++)
-            m.mem_rsp_data_i[w] = 0;
-        if (offer) {
-            const Pending &p = pending_.top();
-            m.mem_rsp_tag_i = p.tag;
-            bool ok = (uint64_t)p.addr + p.size <= mem.size();
-            m.mem_rsp_err_i = !ok;
-            if (ok && p.we)
-                std::memcpy(mem.data() + p.addr, p.wdata.data(), p.wdata.size());
-            for (uint32_t b = 0; ok && !p.we && b < p.size; b++)
-                m.mem_rsp_data_i[b / 4] |= (uint32_t)mem[p.addr + b] << (8 * (b % 4));
-        }
-        m.mem_req_ready_i = 1;
+        mem_.drive(m);
         m.clk_i = 0;
         m.eval();
         if constexpr (!std::is_same<F, std::nullptr_t>::value)
             at_edge();
-        if (offer && m.mem_rsp_ready_o)
-            pending_.pop();
-        if (m.mem_req_valid_o && model_) {
-            Pending p;
-            p.tag = m.mem_req_tag_o;
-            p.addr = m.mem_req_addr_o;
-            p.size = m.mem_req_size_o;
-            p.we = m.mem_req_we_o;
-            for (uint32_t b = 0; p.we && b < p.size && b < 8; b++)
-                p.wdata.push_back((uint8_t)(m.mem_req_wdata_o >> (8 * b)));
-            const rtsim::MemStats &ms = model_->stats();
-            const uint64_t before = ms.dram_reads + ms.dram_writes + ms.merged_misses;
-            p.ready = model_->access(cycle_, p.addr, p.size, p.we);
-            p.seq = seq_++;
-            log_->push_back({cycle_, p.ready, p.addr, p.size, p.we,
-                             ms.dram_reads + ms.dram_writes + ms.merged_misses != before});
-            pending_.push(p);
-        }
+        mem_.accept(m);
         m.clk_i = 1;
         m.eval();
         cycle_++;
@@ -323,325 +230,6 @@ uint32_t load(Bench &tb, const uint8_t *image, size_t bytes, rt_trav_cfg *cfg)
     cfg->any_hit = 0;
     cfg->max_visits = 1u << 20;
     return spill_base;
-}
-
-// ---- hand-built BVH2 images (docs/memory-formats.md) ----
-struct Box {
-    float lo[3], hi[3];
-};
-const Box kInterior = {{-4, -4, -2.5f}, {8, 8, 0.5f}};   // encloses a chain's rest
-const Box kNearLeaf = {{-4, -4, -0.5f}, {8, 8, 0.5f}};   // the triangle at z = 0
-const Box kSideLeaf = {{-4, -4, -2.5f}, {8, 8, -1.5f}};  // behind it, at z = -2
-
-struct Child {
-    Box box;
-    uint32_t ref;
-};
-
-class Image {
-  public:
-    std::vector<uint8_t> bytes;
-    uint32_t nodes = 0, tris = 0, tri_offset = 0;
-
-    // node i: children in slots 0, 1 (slot 1 the near side for a ray along
-    // -z: split axis z, so the parent scheme visits slot 1 first as well)
-    void node(uint32_t parent, std::vector<Child> c) { nodes_.push_back({parent, c}); }
-    void tri(float z, uint32_t prim) { tris_.push_back({z, prim}); }
-
-    void finish()
-    {
-        nodes = (uint32_t)nodes_.size();
-        tris = (uint32_t)tris_.size();
-        tri_offset = RT_BVH_HEADER_BYTES + 64 * nodes;
-        bytes.assign(tri_offset + RT_BVH_TRI_BYTES * tris, 0);
-        uint8_t *h = bytes.data();
-        rt_put_le32(h + 0, RT_BVH_MAGIC);
-        rt_put_le32(h + 4, RT_BVH_VERSION);
-        rt_put_le32(h + 8, 2);
-        rt_put_le32(h + 12, nodes);
-        rt_put_le32(h + 16, tris);
-        rt_put_le32(h + 20, RT_BVH_HEADER_BYTES);
-        rt_put_le32(h + 24, tri_offset);
-        rt_put_le32(h + 28, (uint32_t)bytes.size());
-        rt_put_le32(h + 32, nodes);
-        for (uint32_t i = 0; i < nodes; i++) {
-            uint8_t *p = h + RT_BVH_HEADER_BYTES + 64 * i;
-            const NodeDef &d = nodes_[i];
-            for (uint32_t k = 0; k < 2; k++) {
-                for (int a = 0; a < 3; a++) {
-                    float lo = k < d.c.size() ? d.c[k].box.lo[a] : INFINITY;
-                    float hi = k < d.c.size() ? d.c[k].box.hi[a] : -INFINITY;
-                    rt_put_le32(p + RT_BVH_BOX_OFF(2, k) + 4 * a, rt_float_to_bits(lo));
-                    rt_put_le32(p + RT_BVH_BOX_OFF(2, k) + 12 + 4 * a, rt_float_to_bits(hi));
-                }
-                rt_put_le32(p + RT_BVH_REF_OFF(2, k), k < d.c.size() ? d.c[k].ref : 0);
-            }
-            rt_put_le32(p + RT_BVH_PARENT_OFF(2), d.parent);
-            rt_put_le32(p + RT_BVH_META_OFF(2), (uint32_t)d.c.size() | (2u << 4));
-        }
-        for (uint32_t i = 0; i < tris; i++) {
-            uint8_t *p = h + tri_offset + RT_BVH_TRI_BYTES * i;
-            const float v[9] = {-4, -4, tris_[i].z, 8, -4, tris_[i].z, -4, 8, tris_[i].z};
-            for (int k = 0; k < 9; k++)
-                rt_put_le32(p + 4 * k, rt_float_to_bits(v[k]));
-            rt_put_le32(p + 36, tris_[i].prim);
-        }
-    }
-
-  private:
-    struct NodeDef {
-        uint32_t parent;
-        std::vector<Child> c;
-    };
-    struct TriDef {
-        float z;
-        uint32_t prim;
-    };
-    std::vector<NodeDef> nodes_;
-    std::vector<TriDef> tris_;
-};
-
-uint32_t leaf(uint32_t tri) { return rt_bvh_leaf_ref(tri, 1); }
-
-// one leaf: the root's only child holds triangle 0
-Image one_leaf()
-{
-    Image im;
-    im.node(RT_BVH_NO_PARENT, {{kNearLeaf, leaf(0)}});
-    im.tri(0.0f, 0);
-    im.finish();
-    return im;
-}
-
-// two leaves: slot 0 the far one (triangle 1, z = -2), slot 1 the near one
-Image two_leaves()
-{
-    Image im;
-    im.node(RT_BVH_NO_PARENT, {{kSideLeaf, leaf(1)}, {kNearLeaf, leaf(0)}});
-    im.tri(0.0f, 0);
-    im.tri(-2.0f, 1);
-    im.finish();
-    return im;
-}
-
-// path of depth: node i (level i) has node i + 1 in slot 1 and a side leaf
-// (triangle i + 1) in slot 0; the last node's slot 1 is the near leaf
-Image path(uint32_t depth)
-{
-    Image im;
-    for (uint32_t i = 0; i < depth; i++) {
-        uint32_t near = i + 1 < depth ? i + 1 : leaf(0);
-        im.node(i == 0 ? RT_BVH_NO_PARENT : i - 1,
-                {{kSideLeaf, leaf(i + 1)}, {i + 1 < depth ? kInterior : kNearLeaf, near}});
-    }
-    im.tri(0.0f, 0);
-    for (uint32_t i = 0; i < depth; i++)
-        im.tri(-2.0f, i + 1);
-    im.finish();
-    return im;
-}
-
-// ---- the prediction: named stages, summed step by step ----
-class Predict {
-  public:
-    Predict(const Stages &st, const rtsim::MemConfig &mc, const rt_trav_cfg &cfg, uint32_t spill_base)
-        : st_(st), mc_(mc), cfg_(cfg), spill_base_(spill_base)
-    {
-    }
-    uint64_t cycles = 0;
-    // the table of docs/timing.md: cycles by stage, in the order first met
-    std::vector<std::pair<std::string, uint64_t>> by_stage;
-
-    // ray port to the slot's first step: set-up, then the first tmax product
-    void setup()
-    {
-        add("ray set-up (RaySetupLatency + 1)", st_.setup + 1);
-        add("tmax product (FpMulLatency)", st_.fp_mul);
-        add("check", 1);
-    }
-    // request (granted in its cycle), memory, box phase: one test per cycle,
-    // the last result BoxLatency later, the wake-up a cycle after it
-    void node(uint32_t index, unsigned boxes)
-    {
-        add("node request", 1);
-        add("node memory", read(cfg_.node_base + 64 * index, 64));
-        add("box phase (boxes + BoxLatency + 1)", boxes + st_.box + 1);
-    }
-    void decide() { add("decide", 1); }
-    // push scan: one cycle per position after the chosen one, one to leave
-    void push_scan(unsigned cnt, unsigned q) { add("push scan", cnt - q); }
-    // a spill: the scan's cycle that finds the on-chip part full, the
-    // request, the write's latency
-    void spill(uint32_t entry)
-    {
-        add("spill", 2);
-        add("spill memory", write(spill_base_ + 8 * entry, 8));
-    }
-    void child() { add("child", 1); }
-    // a leaf: fetch and issue each triangle, the last result TriLatency
-    // later, a cycle to see it; a closer hit waits for its tmax product
-    void leaf(uint32_t first, unsigned count, bool closer)
-    {
-        add("leaf", 1);
-        for (unsigned i = 0; i < count; i++) {
-            add("triangle request", 1);
-            add("triangle memory", read(cfg_.tri_base + RT_BVH_TRI_BYTES * (first + i), RT_BVH_TRI_BYTES));
-            add("triangle issue", 1);
-        }
-        add("triangle drain (TriLatency + 1)", st_.tri + 1);
-        add("leaf end", 1);
-        if (closer)
-            add("tmax product (FpMulLatency)", st_.fp_mul);
-    }
-    void pop() { add("pop / restart / done", 1); }
-    // a fill: the pop that finds the on-chip part empty, the request, the read
-    void fill(uint32_t entry)
-    {
-        add("pop / restart / done", 1);
-        add("fill", 1);
-        add("fill memory", read(spill_base_ + 8 * entry, 8));
-    }
-    void scan() { add("parent scan / climb", 1); }
-
-  private:
-    const Stages &st_;
-    const rtsim::MemConfig &mc_;
-    const rt_trav_cfg &cfg_;
-    uint32_t spill_base_;
-    std::set<uint64_t> lines_;   // lines the cache holds (it holds them all)
-
-    void add(const std::string &stage, uint64_t c)
-    {
-        cycles += c;
-        for (auto &kv : by_stage)
-            if (kv.first == stage) {
-                kv.second += c;
-                return;
-            }
-        by_stage.push_back({stage, c});
-    }
-    // rt_mem_model.h for one request at a time: pieces per line in address
-    // order; a held line answers after hit_latency; a missed one after the
-    // DRAM latency and its transfer, the bank's transfers one after another
-    uint64_t access(uint32_t addr, uint32_t size, bool write)
-    {
-        const uint64_t lb = mc_.cache.line_bytes, bpc = mc_.dram.bytes_per_cycle;
-        std::map<uint64_t, uint64_t> bank_free;
-        uint64_t ready = 1;
-        for (uint64_t line = addr / lb; line <= (addr + size - 1) / lb; line++) {
-            uint64_t lo = std::max<uint64_t>(line * lb, addr), hi = std::min<uint64_t>(line * lb + lb, addr + size);
-            uint64_t r;
-            if (!write && mc_.cache.enabled && lines_.count(line)) {
-                r = mc_.cache.hit_latency;
-            } else {
-                uint64_t bytes = (!write && mc_.cache.enabled) ? lb : hi - lo;
-                uint64_t &free = bank_free[line % mc_.dram.banks];
-                r = std::max<uint64_t>(mc_.dram.latency, free) + (bytes + bpc - 1) / bpc;
-                free = r;
-                if (!write && mc_.cache.enabled)
-                    lines_.insert(line);
-            }
-            ready = std::max(ready, r);
-        }
-        return ready;
-    }
-    uint64_t read(uint32_t addr, uint32_t size) { return access(addr, size, false); }
-    uint64_t write(uint32_t addr, uint32_t size) { return access(addr, size, true); }
-};
-
-// The steps of the ray (org (0.1, 0.2, 10), direction -z, hits triangle 0
-// at t = 10) on each BVH under each scheme, as docs/timing.md derives them.
-// depth: 0 for one leaf, 1 for two leaves, else the path's depth.
-void steps(Predict &p, uint32_t depth, const rt_trav_cfg &cfg)
-{
-    const bool any = cfg.any_hit != 0;
-    const unsigned cnt = depth == 0 ? 1 : 2;
-    const uint32_t levels = depth == 0 ? 1 : depth;   // interior nodes on the way down
-    p.setup();
-    // down: every node's boxes hit (tmax still the ray's); the near child
-    // (slot 1, or the only one) is first
-    uint32_t pushed = 0;
-    for (uint32_t l = 0; l < levels; l++) {
-        p.node(l, cnt);
-        if (cfg.scheme == RT_TRAV_PARENT_BACKTRACK) {
-            p.scan();
-        } else {
-            p.decide();
-            if (cfg.scheme == RT_TRAV_FULL_STACK || cfg.scheme == RT_TRAV_SHORT_STACK) {
-                if (cnt == 2 && cfg.scheme == RT_TRAV_FULL_STACK && pushed >= cfg.stack_onchip)
-                    p.spill(pushed - cfg.stack_onchip);
-                p.push_scan(cnt, 0);
-                pushed += cnt - 1;
-            }
-            p.child();
-        }
-    }
-    p.leaf(0, 1, true);
-    if (any)
-        return;   // the first hit ends a shadow ray
-    if (cnt == 1) {
-        // nothing left: an empty stack, a last trail entry, no parent
-        if (cfg.scheme == RT_TRAV_PARENT_BACKTRACK) {
-            p.scan();
-            p.scan();
-        } else {
-            p.pop();
-        }
-        return;
-    }
-    switch (cfg.scheme) {
-    case RT_TRAV_FULL_STACK: {
-        // the side leaves, behind the hit: culled as they are popped; the
-        // spilled ones read back first
-        uint32_t onchip = std::min<uint32_t>(pushed, cfg.stack_onchip);
-        for (uint32_t i = 0; i < onchip; i++)
-            p.pop();
-        for (uint32_t e = pushed - onchip; e-- > 0;)
-            p.fill(e);
-        p.pop();   // empty: done
-        break;
-    }
-    case RT_TRAV_SHORT_STACK:
-    case RT_TRAV_RESTART_TRAIL: {
-        // the short stack pops (and culls) its last k entries; the trail
-        // then restarts at the deepest level left with a child to visit and
-        // comes down again (the side boxes now miss: each level is its
-        // last), to find nothing more there
-        uint32_t popped = cfg.scheme == RT_TRAV_SHORT_STACK ? std::min(cfg.short_k, levels) : 0;
-        for (uint32_t i = 0; i < popped; i++)
-            p.pop();
-        if (popped == levels) {
-            p.pop();
-            break;
-        }
-        uint32_t restart_level = levels - 1 - popped;
-        p.pop();   // restart
-        for (uint32_t l = 0; l <= restart_level; l++) {
-            p.node(l, cnt);
-            p.decide();
-            if (l == restart_level)
-                break;
-            if (cfg.scheme == RT_TRAV_SHORT_STACK)
-                p.push_scan(cnt, 0);
-            p.child();
-        }
-        p.pop();   // nothing found at the restart level: done
-        break;
-    }
-    default: {
-        // parent: the side leaf is not worth a visit; climb to the root,
-        // each node fetched again, its side box missing now
-        p.scan();
-        p.scan();
-        for (uint32_t l = levels - 1; l-- > 0;) {
-            p.node(l, cnt);
-            p.scan();   // find the child climbed from
-            p.scan();   // nothing after it
-            p.scan();   // climb
-        }
-        break;
-    }
-    }
 }
 
 // ---- Little's law: the cycles a launch gains from a longer DRAM latency ----
@@ -709,11 +297,6 @@ void little(rt_suite *s, Bench &tb)
     rt_scene_free(&sc);
 }
 
-struct MemSetup {
-    const char *name;
-    rtsim::MemConfig cfg;
-};
-
 }  // namespace
 
 int main(int argc, char **argv)
@@ -730,22 +313,9 @@ int main(int argc, char **argv)
     std::printf("  stages from %s: ray set-up %u, FP multiply %u, box %u, triangle %u cycles\n", pkg,
                 st.setup, st.fp_mul, st.box, st.tri);
 
-    std::vector<MemSetup> mems(3);
-    mems[0].name = "cache";
-    mems[1].name = "no cache";
-    mems[1].cfg.cache.enabled = false;
-    mems[2].name = "cache, DRAM 37 at 8 B";
-    mems[2].cfg.dram.latency = 37;
-    mems[2].cfg.dram.bytes_per_cycle = 8;
-
-    struct Bvh {
-        const char *name;
-        uint32_t depth;
-        Image im;
-    } bvhs[] = {{"one leaf", 0, one_leaf()}, {"two leaves", 1, two_leaves()}, {"path of 8", 8, path(8)}};
-
-    const float org[3] = {0.1f, 0.2f, 10.0f}, dir[3] = {0, 0, -1};
-    const rt_ray ray = rt_make_ray(org, dir, 100.0f);
+    const std::vector<MemSetup> mems = latency_mems();
+    std::vector<Bvh> bvhs = latency_bvhs();
+    const rt_ray ray = latency_ray();
     Bench tb;
     tb.reset();
     unsigned cases = 0, agree = 0;
@@ -755,54 +325,32 @@ int main(int argc, char **argv)
     for (Bvh &b : bvhs) {
         rt_trav_cfg base;
         const uint32_t spill_base = load(tb, b.im.bytes.data(), b.im.bytes.size(), &base);
-        for (uint32_t scheme = 0; scheme < 4; scheme++) {
-            for (uint32_t k : {2u, 8u}) {
-                if (k == 8 && scheme != RT_TRAV_SHORT_STACK)
-                    continue;
-                for (uint32_t any = 0; any < 2; any++) {
-                    for (const MemSetup &ms : mems) {
-                        rt_trav_cfg cfg = base;
-                        cfg.scheme = scheme;
-                        cfg.short_k = k;
-                        cfg.any_hit = any;
-                        char what[128];
-                        std::snprintf(what, sizeof what, "%s, %s%s%s, %s", b.name,
-                                      rt_trav_scheme_name((rt_trav_scheme)scheme),
-                                      scheme == RT_TRAV_SHORT_STACK ? (k == 2 ? " k=2" : " k=8") : "",
-                                      any ? " any-hit" : "", ms.name);
-                        // the C model: the image is well formed and the ray hits triangle 0
-                        rt_mem cm = {tb.mem.data(), tb.mem.size()};
-                        rt_ray_prep prep = rt_ray_setup(&ray);
-                        rt_hit h;
-                        rt_trav_counters c;
-                        rt_trav_status cst = rt_traverse(&cm, &cfg, &prep, &h, &c);
-                        rt_check(&s, cst == RT_TRAV_OK && h.hit && h.prim == 0 &&
-                                         h.t == rt_float_to_bits(10.0f),
-                                 "%s: C model status %s hit %u prim %u", what,
-                                 rt_trav_status_name(cst), h.hit, h.prim);
-                        tb.configure(cfg, spill_base);
-                        rtsim::MemModel model(ms.cfg);
-                        RayResult r;
-                        if (!rt_check(&s, tb.run(ray, model, &r), "%s: no result, or a response left over",
-                                      what))
-                            return rt_suite_end(&s);
-                        Predict p(st, ms.cfg, cfg, spill_base);
-                        steps(p, b.depth, cfg);
-                        rt_check(&s, r.status == 0 && r.hit == 1 && r.prim == 0,
-                                 "%s: RTL status %u hit %u prim %u", what, r.status, r.hit, r.prim);
-                        agree += rt_check(&s, r.cycles == p.cycles, "%s: %llu cycles, predicted %llu",
-                                          what, (unsigned long long)r.cycles, (unsigned long long)p.cycles);
-                        std::printf("  %-44s %5llu cycles, predicted %5llu\n", what,
-                                    (unsigned long long)r.cycles, (unsigned long long)p.cycles);
-                        cases++;
-                        if (b.depth != 1 && scheme == RT_TRAV_FULL_STACK && !any && &ms == &mems[0]) {
-                            table[b.depth != 0] = p.by_stage;
-                            table_total[b.depth != 0] = p.cycles;
-                        }
-                    }
+        for_each_variant(base, [&](const rt_trav_cfg &cfg, const std::string &variant) {
+            rt_check(&s, latency_cmodel_ok(tb.mem, cfg), "%s, %s: the C model does not hit triangle 0 at t = 10",
+                     b.name, variant.c_str());
+            for (const MemSetup &ms : mems) {
+                const std::string what = std::string(b.name) + ", " + variant + ", " + ms.name;
+                tb.configure(cfg, spill_base);
+                rtsim::MemModel model(ms.cfg);
+                RayResult r;
+                if (!rt_check(&s, tb.run(ray, model, &r), "%s: no result, or a response left over",
+                              what.c_str()))
+                    std::exit(rt_suite_end(&s));
+                Predict p(st, ms.cfg, cfg, spill_base);
+                steps(p, b.depth, cfg);
+                rt_check(&s, r.status == 0 && r.hit == 1 && r.prim == 0, "%s: RTL status %u hit %u prim %u",
+                         what.c_str(), r.status, r.hit, r.prim);
+                agree += rt_check(&s, r.cycles == p.cycles, "%s: %llu cycles, predicted %llu", what.c_str(),
+                                  (unsigned long long)r.cycles, (unsigned long long)p.cycles);
+                std::printf("  %-48s %5llu cycles, predicted %5llu\n", what.c_str(),
+                            (unsigned long long)r.cycles, (unsigned long long)p.cycles);
+                cases++;
+                if (b.depth != 1 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
+                    table[b.depth != 0] = p.by_stage;
+                    table_total[b.depth != 0] = p.cycles;
                 }
             }
-        }
+        });
     }
     for (int t = 0; t < 2; t++) {
         std::printf("  %s, full stack, default cache, by stage (docs/timing.md):\n",
