@@ -314,6 +314,16 @@ $(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp tests/rtl/tb_core.h test
 	  { cat $(BUILD)/vl_rt_trav_latency.log; exit 1; }
 	cp $(BUILD)/vl/rt_trav_latency/tb $@
 
+# The accelerator top, with the platform's memory timing model for its
+# single-ray latencies (docs/timing.md).
+$(BUILD)/tb_accel: tests/rtl/tb_accel.cpp tests/rtl/tb_mem.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_accel
+	$(VERILATOR) $(VFLAGS) --top-module rt_accel -Mdir $(BUILD)/vl/rt_accel \
+	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \
+	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_accel.log 2>&1 || \
+	  { cat $(BUILD)/vl_rt_accel.log; exit 1; }
+	cp $(BUILD)/vl/rt_accel/tb $@
+
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
 RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
 lint:

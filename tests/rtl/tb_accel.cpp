@@ -10,8 +10,13 @@
 // empty launch, and the error registers for a ray buffer, a hit buffer and a
 // BVH outside device memory and for a corrupt BVH.
 //
-// usage: tb_accel [rays per launch]   (default 300)
+// And the latency of one ray from its record in to its hit record out,
+// predicted stage by stage (tb_latency.h, docs/timing.md).
+//
+// usage: tb_accel [rays per launch [path of rt_pkg.sv]]   (default 300)
 #include <algorithm>
+#include <string>
+#include <utility>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +26,7 @@
 #include "rt_regs.h"
 #include "rt_scenes.h"
 #include "rt_trav.h"
+#include "tb_latency.h"
 #include "tb_mem.h"
 #include "verilated.h"
 
@@ -31,13 +37,15 @@ const uint32_t kSpillStride = 4096;
 const uint32_t kSlots = 16;               // rt_accel's default NumSlots: one spill area each
 const uint64_t kLaunchBound = 20000000;   // cycles before a launch counts as hung
 
-class Accel {
+// The top behind a memory: TbMemory (random latency and order) or
+// tblat::TbTimedMemory (the platform's timing model, for the latencies).
+template <class Mem> class AccelT {
   public:
-    Accel() : mem(0xacce1) {}
-    ~Accel() { m.final(); }
+    template <class... A> explicit AccelT(A... a) : mem(a...) {}
+    ~AccelT() { m.final(); }
 
     Vrt_accel m;
-    TbMemory mem;
+    Mem mem;
 
     void cycle()
     {
@@ -99,6 +107,10 @@ class Accel {
     }
 };
 
+struct Accel : AccelT<TbMemory> {
+    Accel() : AccelT<TbMemory>(0xacce1u) {}
+};
+
 uint32_t le32(const std::vector<uint8_t> &b, uint32_t a)
 {
     return rt_le32(b.data() + a);
@@ -109,7 +121,8 @@ struct Layout {
 };
 
 // BVH image at kImageAddr, then the ray buffer, the hit buffer, the spill area.
-Layout place(Accel &acc, const uint8_t *image, size_t bytes, const std::vector<rt_ray> &rays)
+template <class A>
+Layout place(A &acc, const uint8_t *image, size_t bytes, const std::vector<rt_ray> &rays)
 {
     Layout l;
     l.rays = (kImageAddr + (uint32_t)bytes + 63u) & ~63u;
@@ -123,7 +136,7 @@ Layout place(Accel &acc, const uint8_t *image, size_t bytes, const std::vector<r
     return l;
 }
 
-void program(Accel &acc, const rt_trav_cfg &cfg, const Layout &l, uint32_t n)
+template <class A> void program(A &acc, const rt_trav_cfg &cfg, const Layout &l, uint32_t n)
 {
     acc.wr(RT_REG_MODE, RT_MODE(cfg.scheme, cfg.short_k, cfg.arity == 4, cfg.any_hit));
     acc.wr(RT_REG_NODE_BASE, cfg.node_base);
@@ -231,6 +244,65 @@ void check_launch(rt_suite *s, Accel &acc, const rt_trav_cfg &cfg, const Layout 
     *errors += errs;
 }
 
+// Ray record in, hit record out: launches of one ray on the hand-built BVHs
+// of tb_latency.h (docs/timing.md), every scheme, closest and any hit, three
+// memory set-ups; CYCLES must equal the launch engine's stages around the
+// core's, summed from rt_pkg.sv's latencies and the memory model's rules.
+void test_latency(rt_suite *s, const char *pkg)
+{
+    tblat::Stages st;
+    std::string err;
+    if (!rt_check(s, tblat::read_stages(pkg, &st, &err), "%s", err.c_str()))
+        return;
+    AccelT<tblat::TbTimedMemory> acc;
+    acc.reset();
+    const std::vector<tblat::MemSetup> mems = tblat::latency_mems();
+    const std::vector<rt_ray> ray(1, tblat::latency_ray());
+    unsigned cases = 0, agree = 0;
+    std::vector<std::pair<std::string, uint64_t>> table;
+    uint64_t total = 0;
+    for (const tblat::Bvh &b : tblat::latency_bvhs()) {
+        const Layout l = place(acc, b.im.bytes.data(), b.im.bytes.size(), ray);
+        rt_trav_cfg base = cfg_for(b.im.bytes.data());
+        base.stack_capacity = 64;
+        base.max_visits = 1u << 20;
+        tblat::for_each_variant(base, [&](const rt_trav_cfg &cfg, const std::string &variant) {
+            for (const tblat::MemSetup &ms : mems) {
+                const std::string what = std::string(b.name) + ", " + variant + ", " + ms.name;
+                rtsim::MemModel model(ms.cfg);
+                acc.mem.model = &model;
+                program(acc, cfg, l, 1);
+                bool done = acc.run();
+                acc.mem.model = nullptr;
+                if (!rt_check(s, done && acc.mem.idle(), "%s: no completion, or a response left over",
+                              what.c_str()))
+                    return;
+                const uint32_t cycles = acc.rd(RT_REG_CYCLES);
+                tblat::Predict p(st, ms.cfg, cfg, l.spill);
+                p.ray_fetch(l.rays);
+                tblat::steps(p, b.depth, cfg);
+                p.hit_write(l.hits);
+                const uint32_t flags = acc.mem.bytes[l.hits + 16] | acc.mem.bytes[l.hits + 17] << 8;
+                rt_check(s, flags == 1 && le32(acc.mem.bytes, l.hits + 12) == 0,
+                         "%s: hit record flags %x prim %u", what.c_str(), flags, le32(acc.mem.bytes, l.hits + 12));
+                agree += rt_check(s, cycles == p.cycles, "%s: CYCLES %u, predicted %llu", what.c_str(), cycles,
+                                  (unsigned long long)p.cycles);
+                cases++;
+                if (b.depth == 0 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
+                    table = p.by_stage;
+                    total = p.cycles;
+                }
+                acc.wr(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
+            }
+        });
+    }
+    std::printf("  ray record in, hit record out: one leaf, full stack, default cache, by stage:\n");
+    for (const auto &kv : table)
+        std::printf("    %-40s %5llu\n", kv.first.c_str(), (unsigned long long)kv.second);
+    std::printf("    %-40s %5llu\n", "total (CYCLES)", (unsigned long long)total);
+    std::printf("  %u one-ray launches, %u of them CYCLES = predicted\n", cases, agree);
+}
+
 void test_csrs(rt_suite *s, Accel &acc)
 {
     uint32_t v0;
@@ -291,6 +363,7 @@ int main(int argc, char **argv)
     Accel acc;
     acc.reset();
     test_csrs(&s, acc);
+    test_latency(&s, argc > 2 ? argv[2] : "rtl_model/rtl/rt_pkg.sv");
 
     rt_scene scenes[2];
     const float lo[3] = {-4, -4, -4}, hi[3] = {4, 4, 4};

@@ -332,6 +332,29 @@ class Predict {
     }
     void scan() { add("parent scan / climb", 1); }
 
+    // The accelerator top's launch engine around the core (rt_accel.sv), for
+    // a launch of one ray: the ray fetch, granted in the first busy cycle;
+    // its record ready for the core the cycle after the response; the core
+    // from its ray port to its result port (the cycles before); the result
+    // into the write buffer in the result's cycle, the hit write requested
+    // the cycle after; the write's response retiring the ray, done at that
+    // edge. Its cycles are what CYCLES counts.
+    void ray_fetch(uint32_t addr)
+    {
+        add("ray fetch request", 1);
+        add("ray record memory", read(addr, 32u));   // RT_RAY_BYTES
+    }
+    void hit_write(uint32_t addr)
+    {
+        add("result into the write buffer", 1);
+        add("hit write request", 1);
+        add("hit record memory", write(addr, 32u));  // RT_HIT_BYTES
+        add("retire, done", 1);
+    }
+
+    uint64_t read(uint32_t addr, uint32_t size) { return access(addr, size, false); }
+    uint64_t write(uint32_t addr, uint32_t size) { return access(addr, size, true); }
+
   private:
     const Stages &st_;
     const rtsim::MemConfig &mc_;
@@ -374,8 +397,7 @@ class Predict {
         }
         return ready;
     }
-    uint64_t read(uint32_t addr, uint32_t size) { return access(addr, size, false); }
-    uint64_t write(uint32_t addr, uint32_t size) { return access(addr, size, true); }
+
 };
 
 // The steps of the ray (org (0.1, 0.2, 10), direction -z, hits triangle 0
