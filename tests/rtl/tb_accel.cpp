@@ -267,6 +267,7 @@ void test_latency(rt_suite *s, const char *pkg)
         base.stack_capacity = 64;
         base.max_visits = 1u << 20;
         tblat::for_each_variant(base, [&](const rt_trav_cfg &cfg, const std::string &variant) {
+            std::string line = std::string(b.name) + ", " + variant + ":";
             for (const tblat::MemSetup &ms : mems) {
                 const std::string what = std::string(b.name) + ", " + variant + ", " + ms.name;
                 rtsim::MemModel model(ms.cfg);
@@ -288,12 +289,14 @@ void test_latency(rt_suite *s, const char *pkg)
                 agree += rt_check(s, cycles == p.cycles, "%s: CYCLES %u, predicted %llu", what.c_str(), cycles,
                                   (unsigned long long)p.cycles);
                 cases++;
+                line += " " + std::to_string(cycles);
                 if (b.depth == 0 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
                     table = p.by_stage;
                     total = p.cycles;
                 }
                 acc.wr(RT_REG_CTRL, 1u << RT_CTRL_IRQ_ACK);
             }
+            std::printf("  %s CYCLES (cache, no cache, DRAM 37)\n", line.c_str());
         });
     }
     std::printf("  ray record in, hit record out: one leaf, full stack, default cache, by stage:\n");
