@@ -290,7 +290,7 @@ void test_latency(rt_suite *s, const char *pkg)
                                   (unsigned long long)p.cycles);
                 cases++;
                 line += " " + std::to_string(cycles);
-                if (b.depth == 0 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
+                if (b.arity == 2 && b.depth == 0 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
                     table = p.by_stage;
                     total = p.cycles;
                 }

@@ -153,7 +153,7 @@ class TbTimedMemory {
     bool offer_ = false;
 };
 
-// ---- hand-built BVH2 images (docs/memory-formats.md) ----
+// ---- hand-built BVH2 and BVH4 images (docs/memory-formats.md) ----
 struct Box {
     float lo[3], hi[3];
 };
@@ -176,16 +176,19 @@ class Image {
     void node(uint32_t parent, std::vector<Child> c) { nodes_.push_back({parent, c}); }
     void tri(float z, uint32_t prim) { tris_.push_back({z, prim}); }
 
-    void finish()
+    // arity 2 or 4 (unused BVH4 slots empty; every order byte names slot 1,
+    // then slot 0: the -z octant's order, and the others' too)
+    void finish(uint32_t arity)
     {
+        const uint32_t nb = RT_BVH_NODE_BYTES(arity);
         nodes = (uint32_t)nodes_.size();
         tris = (uint32_t)tris_.size();
-        tri_offset = RT_BVH_HEADER_BYTES + 64 * nodes;
+        tri_offset = RT_BVH_HEADER_BYTES + nb * nodes;
         bytes.assign(tri_offset + RT_BVH_TRI_BYTES * tris, 0);
         uint8_t *h = bytes.data();
         rt_put_le32(h + 0, RT_BVH_MAGIC);
         rt_put_le32(h + 4, RT_BVH_VERSION);
-        rt_put_le32(h + 8, 2);
+        rt_put_le32(h + 8, arity);
         rt_put_le32(h + 12, nodes);
         rt_put_le32(h + 16, tris);
         rt_put_le32(h + 20, RT_BVH_HEADER_BYTES);
@@ -193,19 +196,21 @@ class Image {
         rt_put_le32(h + 28, (uint32_t)bytes.size());
         rt_put_le32(h + 32, nodes);
         for (uint32_t i = 0; i < nodes; i++) {
-            uint8_t *p = h + RT_BVH_HEADER_BYTES + 64 * i;
+            uint8_t *p = h + RT_BVH_HEADER_BYTES + nb * i;
             const NodeDef &d = nodes_[i];
-            for (uint32_t k = 0; k < 2; k++) {
+            for (uint32_t k = 0; k < arity; k++) {
                 for (int a = 0; a < 3; a++) {
                     float lo = k < d.c.size() ? d.c[k].box.lo[a] : INFINITY;
                     float hi = k < d.c.size() ? d.c[k].box.hi[a] : -INFINITY;
-                    rt_put_le32(p + RT_BVH_BOX_OFF(2, k) + 4 * a, rt_float_to_bits(lo));
-                    rt_put_le32(p + RT_BVH_BOX_OFF(2, k) + 12 + 4 * a, rt_float_to_bits(hi));
+                    rt_put_le32(p + RT_BVH_BOX_OFF(arity, k) + 4 * a, rt_float_to_bits(lo));
+                    rt_put_le32(p + RT_BVH_BOX_OFF(arity, k) + 12 + 4 * a, rt_float_to_bits(hi));
                 }
-                rt_put_le32(p + RT_BVH_REF_OFF(2, k), k < d.c.size() ? d.c[k].ref : 0);
+                rt_put_le32(p + RT_BVH_REF_OFF(arity, k), k < d.c.size() ? d.c[k].ref : 0);
             }
-            rt_put_le32(p + RT_BVH_PARENT_OFF(2), d.parent);
-            rt_put_le32(p + RT_BVH_META_OFF(2), (uint32_t)d.c.size() | (2u << 4));
+            rt_put_le32(p + RT_BVH_PARENT_OFF(arity), d.parent);
+            rt_put_le32(p + RT_BVH_META_OFF(arity), (uint32_t)d.c.size() | (arity == 2 ? 2u << 4 : 0u));
+            for (uint32_t o = 0; arity == 4 && o < 8; o++)
+                p[RT_BVH4_ORDER_OFF + o] = d.c.size() == 2 ? 1 : 0;   // slots 1, 0 (or 0 alone)
         }
         for (uint32_t i = 0; i < tris; i++) {
             uint8_t *p = h + tri_offset + RT_BVH_TRI_BYTES * i;
@@ -232,29 +237,29 @@ class Image {
 inline uint32_t leaf_ref(uint32_t tri) { return rt_bvh_leaf_ref(tri, 1); }
 
 // one leaf: the root's only child holds triangle 0
-inline Image one_leaf()
+inline Image one_leaf(uint32_t arity)
 {
     Image im;
     im.node(RT_BVH_NO_PARENT, {{kNearLeaf, leaf_ref(0)}});
     im.tri(0.0f, 0);
-    im.finish();
+    im.finish(arity);
     return im;
 }
 
 // two leaves: slot 0 the far one (triangle 1, z = -2), slot 1 the near one
-inline Image two_leaves()
+inline Image two_leaves(uint32_t arity)
 {
     Image im;
     im.node(RT_BVH_NO_PARENT, {{kSideLeaf, leaf_ref(1)}, {kNearLeaf, leaf_ref(0)}});
     im.tri(0.0f, 0);
     im.tri(-2.0f, 1);
-    im.finish();
+    im.finish(arity);
     return im;
 }
 
 // path of depth: node i (level i) has node i + 1 in slot 1 and a side leaf
 // (triangle i + 1) in slot 0; the last node's slot 1 is the near leaf
-inline Image path(uint32_t depth)
+inline Image path(uint32_t depth, uint32_t arity)
 {
     Image im;
     for (uint32_t i = 0; i < depth; i++) {
@@ -265,7 +270,7 @@ inline Image path(uint32_t depth)
     im.tri(0.0f, 0);
     for (uint32_t i = 0; i < depth; i++)
         im.tri(-2.0f, i + 1);
-    im.finish();
+    im.finish(arity);
     return im;
 }
 
@@ -293,7 +298,8 @@ class Predict {
     void node(uint32_t index, unsigned boxes)
     {
         add("node request", 1);
-        add("node memory", read(cfg_.node_base + 64 * index, 64));
+        const uint32_t nb = RT_BVH_NODE_BYTES(cfg_.arity);
+        add("node memory", read(cfg_.node_base + nb * index, nb));
         add("box phase (boxes + BoxLatency + 1)", boxes + st_.box + 1);
     }
     void decide() { add("decide", 1); }
@@ -517,11 +523,14 @@ inline std::vector<MemSetup> latency_mems()
 struct Bvh {
     const char *name;
     uint32_t depth;   // for steps(): 0 one leaf, 1 two leaves, else the path's
+    uint32_t arity;
     Image im;
 };
 inline std::vector<Bvh> latency_bvhs()
 {
-    return {{"one leaf", 0, one_leaf()}, {"two leaves", 1, two_leaves()}, {"path of 8", 8, path(8)}};
+    return {{"one leaf", 0, 2, one_leaf(2)},           {"two leaves", 1, 2, two_leaves(2)},
+            {"path of 8", 8, 2, path(8, 2)},           {"BVH4 one leaf", 0, 4, one_leaf(4)},
+            {"BVH4 two leaves", 1, 4, two_leaves(4)}, {"BVH4 path of 8", 8, 4, path(8, 4)}};
 }
 
 // The ray of every case: from (0.1, 0.2, 10) along -z, hitting triangle 0 at t = 10.

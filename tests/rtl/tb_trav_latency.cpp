@@ -6,14 +6,15 @@
 // platform does: a request accepted in cycle c is answered in the cycle
 // MemModel::access(c, ...) returns. The cycles from the ray's handshake on
 // the ray port to its result's handshake on the result port must equal a sum
-// of named stage latencies, step by step, written out below for each BVH:
+// of named stage latencies, step by step, written out for each BVH:
 //
 //   one leaf      a root with one child, a leaf of one triangle
 //   two leaves    a root with two leaf children, the near one hit
 //   path of 8     eight interior nodes in a chain, each with a side leaf
 //                 behind the hit, the near leaf at the bottom
 //
-// under each traversal scheme (full stack with spills and fills, short stack,
+// each as BVH2 and BVH4 (tests/rtl/tb_latency.h builds them and sums the
+// stages), under each traversal scheme (full stack with spills and fills, short stack,
 // restart trail, parent backtrack), closest and any hit, and three memory
 // set-ups (the default cache, cold; no cache; a DRAM of another latency).
 // The unit latencies are read from rtl_model/rtl/rt_pkg.sv and combined as
@@ -345,7 +346,7 @@ int main(int argc, char **argv)
                 std::printf("  %-48s %5llu cycles, predicted %5llu\n", what.c_str(),
                             (unsigned long long)r.cycles, (unsigned long long)p.cycles);
                 cases++;
-                if (b.depth != 1 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
+                if (b.arity == 2 && b.depth != 1 && cfg.scheme == RT_TRAV_FULL_STACK && !cfg.any_hit && &ms == &mems[0]) {
                     table[b.depth != 0] = p.by_stage;
                     table_total[b.depth != 0] = p.cycles;
                 }
