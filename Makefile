@@ -304,25 +304,23 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
 
-# The traversal core's single-ray latencies (docs/timing.md), with the
-# platform's memory timing model behind its port.
-$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp tests/rtl/tb_core.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
-	@rm -rf $(BUILD)/vl/rt_trav_latency
-	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -Mdir $(BUILD)/vl/rt_trav_latency \
+# A testbench linked with the platform's memory timing model (the
+# single-ray latencies, docs/timing.md): $(call vl_timed_tb,TOP,DIR).
+TIMED_TB_DEPS := tests/rtl/tb_mem.h tests/rtl/tb_core.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp \
+                 sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+define vl_timed_tb
+	@rm -rf $(BUILD)/vl/$(2)
+	$(VERILATOR) $(VFLAGS) --top-module $(1) -Mdir $(BUILD)/vl/$(2) \
 	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \
-	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_trav_latency.log 2>&1 || \
-	  { cat $(BUILD)/vl_rt_trav_latency.log; exit 1; }
-	cp $(BUILD)/vl/rt_trav_latency/tb $@
-
-# The accelerator top, with the platform's memory timing model for its
-# single-ray latencies (docs/timing.md).
-$(BUILD)/tb_accel: tests/rtl/tb_accel.cpp tests/rtl/tb_mem.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
-	@rm -rf $(BUILD)/vl/rt_accel
-	$(VERILATOR) $(VFLAGS) --top-module rt_accel -Mdir $(BUILD)/vl/rt_accel \
-	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \
-	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_rt_accel.log 2>&1 || \
-	  { cat $(BUILD)/vl_rt_accel.log; exit 1; }
-	cp $(BUILD)/vl/rt_accel/tb $@
+	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_$(2).log 2>&1 || \
+	  { cat $(BUILD)/vl_$(2).log; exit 1; }
+	cp $(BUILD)/vl/$(2)/tb $@
+endef
+# the traversal core behind the timed port; the accelerator top likewise
+$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp $(TIMED_TB_DEPS)
+	$(call vl_timed_tb,rt_trav_core,rt_trav_latency)
+$(BUILD)/tb_accel: tests/rtl/tb_accel.cpp $(TIMED_TB_DEPS)
+	$(call vl_timed_tb,rt_accel,rt_accel)
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
 RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_accel
