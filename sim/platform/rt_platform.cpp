@@ -24,6 +24,8 @@ using sc_core::SC_NS;
 // flag and size (docs/memory-formats.md, "Memory port": a traversal slot
 // reads 64- or 128-byte nodes, 48-byte triangle records and 8-byte stack
 // entries, and writes only stack entries).
+namespace {
+
 MemKind port_kind(uint32_t tag, bool we, uint32_t size)
 {
     if (tag & 0x80u)
@@ -38,6 +40,8 @@ MemKind port_kind(uint32_t tag, bool we, uint32_t size)
     default: return MemKind::Other;
     }
 }
+
+}  // namespace
 
 // ---- device memory ----
 
