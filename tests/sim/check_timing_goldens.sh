@@ -94,6 +94,19 @@ for x in mimd stencil; do
       failures=$((failures + 1))
     fi
   done
+  # 16 slots and a cache that holds the BVH (296 node line misses in 1.76 M
+  # node reads): within 1.5 of the box bound (measured 1.366); the box
+  # unit idles while every slot is in another step (docs/timing.md)
+  if [ "$x" = mimd ]; then
+    checks=$((checks + 1))
+    box=$(stat "$tmp/$x" bound.box_cycles)
+    if [ -z "$c" ] || [ -z "$box" ] || [ $((c * 2)) -gt $((box * 3)) ]; then
+      echo "FAIL timing-goldens: cornell mimd: $c launch cycles, more than 1.5 x the box bound $box"
+      failures=$((failures + 1))
+    else
+      echo "  cornell mimd: $c launch cycles, $(awk -v c="$c" -v b="$box" 'BEGIN { printf "%.3f", c / b }') x the box bound"
+    fi
+  fi
 done
 # Trends (48 x 48, 1 spp, RTL): cycles do not grow when DRAM bandwidth or
 # cache ways are added, beyond 0.5% for arbitration effects (a request that
