@@ -94,7 +94,7 @@ for x in mimd stencil; do
       failures=$((failures + 1))
     fi
   done
-  # 16 slots and a cache that holds the BVH (296 node line misses in 1.76 M
+  # 16 slots and a cache that holds the BVH (296 node line misses in 0.88 M
   # node reads): within 1.5 of the box bound (measured 1.366); the box
   # unit idles while every slot is in another step (docs/timing.md)
   if [ "$x" = mimd ]; then
