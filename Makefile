@@ -70,6 +70,7 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
               $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_packet_core \
+              $(BUILD)/tb_trav_latency \
               $(BUILD)/tb_accel
 C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
               $(BUILD)/test_trav $(BUILD)/test_pt_math
@@ -289,7 +290,7 @@ $(BUILD)/tb_fp_%: tests/rtl/tb_fp_units.cpp tests/rtl/tb_pipe.h $(RTL_SRC) $(CMO
 	cp $(BUILD)/vl/rt_fp_$*/tb $@
 
 # Testbench tests/rtl/tb_X.cpp drives the unit rt_X.
-$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_%: tests/rtl/tb_%.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_$*
 	$(VERILATOR) $(VFLAGS) --top-module rt_$* -Mdir $(BUILD)/vl/rt_$* \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
@@ -306,12 +307,30 @@ $(BUILD)/tb_packet_core: tests/rtl/tb_packet_core.cpp tests/rtl/tb_mem.h $(RTL_S
 	cp $(BUILD)/vl/rt_packet_core/tb $@
 
 # The traversal core without clock gating, for tests/check_clock_gate.sh.
-$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
 	@rm -rf $(BUILD)/vl/rt_trav_core_ungated
 	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GClockGate=0 -Mdir $(BUILD)/vl/rt_trav_core_ungated \
 	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
 	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
+
+# A testbench linked with the platform's memory timing model (the
+# single-ray latencies, docs/timing.md): $(call vl_timed_tb,TOP,DIR).
+TIMED_TB_DEPS := tests/rtl/tb_mem.h tests/rtl/tb_core.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp \
+                 sim/mem/rt_mem_model.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+define vl_timed_tb
+	@rm -rf $(BUILD)/vl/$(2)
+	$(VERILATOR) $(VFLAGS) --top-module $(1) -Mdir $(BUILD)/vl/$(2) \
+	  $(ROOT)/$< $(ROOT)/sim/mem/rt_mem_model.cpp -CFLAGS "$(VCFLAGS) -I$(ROOT)/sim/mem" \
+	  -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb > $(BUILD)/vl_$(2).log 2>&1 || \
+	  { cat $(BUILD)/vl_$(2).log; exit 1; }
+	cp $(BUILD)/vl/$(2)/tb $@
+endef
+# the traversal core behind the timed port; the accelerator top likewise
+$(BUILD)/tb_trav_latency: tests/rtl/tb_trav_latency.cpp $(TIMED_TB_DEPS)
+	$(call vl_timed_tb,rt_trav_core,rt_trav_latency)
+$(BUILD)/tb_accel: tests/rtl/tb_accel.cpp $(TIMED_TB_DEPS)
+	$(call vl_timed_tb,rt_accel,rt_accel)
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
 RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
@@ -339,6 +358,7 @@ TEST_SUITES := \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
   "rtl-packet-core|$(BUILD)/tb_packet_core 400" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \
+  "rtl-trav-latency|$(BUILD)/tb_trav_latency 64" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \
   "sim-mem-model|$(BUILD)/test_mem_model --no-speed" \
