@@ -16,7 +16,8 @@ ROOT  := $(abspath .)
 # Everything rtsim builds with or will build with, as Debian package names.
 DEB_PACKAGES := build-essential pkg-config verilator yosys libsystemc-dev \
                 libopenimageio-dev libassimp-dev libcjson-dev clang \
-                gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
+                gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
+                gnuplot-nox chromium openimageio-tools
 
 CC     := gcc
 CXX    := g++
@@ -138,7 +139,7 @@ VL_RUNTIME := $(BUILD)/obj/verilated.o $(BUILD)/obj/verilated_threads.o $(BUILD)
 OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO 2>/dev/null)
 OIIO_LIBS   := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
 SIM_CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror $(VL_DEFS) \
-                -Isim/platform -Isim/mem -Isim/cli -Isim/scene -Isim/image -Isim/io \
+                -Isim/platform -Isim/mem -Isim/cli -Isim/scene -Isim/image -Isim/io -Isim/report \
                 -Ifirmware/hal -Ifirmware/bvh -Ifirmware/render -Itests/sim -Itests/common \
                 -Irtl_model/cmodel -I$(ACCEL_DIR) -isystem $(VL_INC) -isystem $(VL_INC)/vltstd \
                 $(OIIO_CFLAGS)
@@ -166,7 +167,7 @@ $(BUILD)/test_platform: $(BUILD)/simobj/tests/sim/test_platform.o $(PLATFORM_OBJ
 
 # The rtsim command.
 RTSIM_OBJ := $(BUILD)/simobj/sim/rtsim_main.o $(PLATFORM_OBJ) \
-             $(patsubst %.cpp,$(BUILD)/simobj/%.o,$(wildcard sim/cli/*.cpp sim/scene/*.cpp sim/image/*.cpp sim/io/*.cpp))
+             $(patsubst %.cpp,$(BUILD)/simobj/%.o,$(wildcard sim/cli/*.cpp sim/scene/*.cpp sim/image/*.cpp sim/io/*.cpp sim/report/*.cpp))
 $(BUILD)/rtsim: $(RTSIM_OBJ) $(BUILD)/libfw.a $(CMODEL_LIB) $(VL_RUNTIME)
 	$(CXX) $(filter %.o,$^) $(BUILD)/libfw.a $(CMODEL_LIB) $(SIM_LIBS) -lcjson -lassimp \
 	  $(OIIO_LIBS) -o $@
@@ -338,6 +339,7 @@ TEST_SUITES := \
   "sanitizers|tests/check_sanitizers.sh" \
   "scenes-spd|$(BUILD)/test_spd $(BUILD)/spd_gen" \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
+  "rtsim-report|tests/sim/check_report.sh" \
   "timing-goldens|tests/sim/check_timing_goldens.sh" \
   "render-physics|$(BUILD)/test_render"
 

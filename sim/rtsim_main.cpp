@@ -24,7 +24,7 @@
 #include "rt_platform.h"
 #include "rt_regs.h"
 #include "rt_render.h"
-#include "rt_regs.h"
+#include "rt_report.h"
 #include "rt_scene_loader.h"
 #include "rt_stats.h"
 #include "rt_trav.h"
@@ -296,9 +296,25 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
     st.add("exec.tri_issues", ti, "triangle unit issues", "count");
     st.add("exec.tri_useful", tu, "ray-triangle tests carried by them", "count");
     static const char *const kind[2] = {"extend", "shadow"};
+    // The extend launches' cycles and unit busy cycles are the bounces' sums,
+    // the shadow launches' the rest.
+    uint64_t k_cycles[2] = {0, 0}, k_box_busy[2] = {0, 0}, k_tri_busy[2] = {0, 0};
+    for (uint32_t b = 0; b < RT_RENDER_BOUNCES; b++) {
+        k_cycles[0] += rs.b_cycles[b];
+        k_box_busy[0] += rs.b_box_busy[b];
+        k_tri_busy[0] += rs.b_tri_busy[b];
+    }
+    k_cycles[1] = rs.cycles - k_cycles[0];
+    k_box_busy[1] = rs.box_busy - k_box_busy[0];
+    k_tri_busy[1] = rs.tri_busy - k_tri_busy[0];
     for (int k = 0; k < 2; k++) {
         const std::string p = std::string("exec.") + kind[k] + ".";
         const std::string of = std::string(" of the ") + kind[k] + " launches";
+        st.add(p + "cycles", k_cycles[k], "cycles" + of, "cycles");
+        st.add(p + "util_box", ratio((double)k_box_busy[k], (double)k_cycles[k]),
+               "box unit issue slots used" + of, "fraction");
+        st.add(p + "util_tri", ratio((double)k_tri_busy[k], (double)k_cycles[k]),
+               "triangle unit issue slots used" + of, "fraction");
         st.add(p + "simd_efficiency",
                ratio((double)(rs.k_box_useful[k] + rs.k_tri_useful[k]),
                      bl * rs.k_box_issues[k] + tl * rs.k_tri_issues[k]),
@@ -419,7 +435,8 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
     if (cycles)
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
     row("rays per host second", fmt("%.0f", host_s > 0 ? rays / host_s : 0.0));
-    row("wrote", out + "/ (image.exr, image.png, stats.txt, stats.json, config.json)");
+    row("wrote", out + "/ (report.html, image.exr, image.png, heatmaps.exr, heat_*.png, stats.txt, "
+                 "stats.json, config.json)");
 }
 
 }  // namespace
@@ -723,7 +740,7 @@ int sc_main(int argc, char **argv)
             std::snprintf(msg, sizeof msg,
                           "firmware: device memory too small for the BVH and the path tracer's "
                           "buffers of a %dx%d frame (%u bytes free after the scene; the frame "
-                          "needs about 268 bytes per pixel): lower --res or raise "
+                          "needs about 276 bytes per pixel): lower --res or raise "
                           "platform.device_memory_bytes", w, h, sc.heap_bytes);
             break;
         case RT_RENDER_ERR_ACCEL: {
@@ -791,6 +808,24 @@ int sc_main(int argc, char **argv)
     } else if (exit_code == 0 || (interrupted && rs.passes > 0)) {
         write_err = write_image(rs.passes, fb);
     }
+    // The camera rays' heatmaps: the sums over the passes done (EXR), per
+    // camera ray in the PNGs' legends.
+    std::vector<rtsim::HeatmapChannel> heat(2);
+    heat[0].name = "nodes";
+    heat[1].name = "tri_tests";
+    if (ckpt_err.empty() && rs.heat_addr && rs.passes > 0 && (exit_code == 0 || interrupted)) {
+        const uint32_t *hp = reinterpret_cast<const uint32_t *>(m.data() + rs.heat_addr);
+        for (int c = 0; c < 2; c++) {
+            heat[c].values.resize((size_t)w * h);
+            for (size_t px = 0; px < heat[c].values.size(); px++)
+                heat[c].values[px] = (float)hp[2 * px + c];
+        }
+        rtsim::ImageOptions io;
+        io.attributes["rtsim:spp"] = std::to_string(rs.passes);
+        const std::string he = rtsim::write_heatmaps(opt.out_dir, "heatmaps", w, h, heat, rs.passes, io);
+        if (!he.empty())
+            write_err += (write_err.empty() ? "" : "; ") + he;
+    }
 
     // A digest of the image's float bits: runs that must render the same
     // image (engines, traversal schemes, quantum sizes) compare it.
@@ -841,7 +876,23 @@ int sc_main(int argc, char **argv)
                "box unit issue slots used in the extend launches" + which, "fraction");
         st.add(k + "util_tri", rs.b_cycles[b] ? (double)rs.b_tri_busy[b] / (double)rs.b_cycles[b] : 0.0,
                "triangle unit issue slots used in the extend launches" + which, "fraction");
+        st.add(k + "nodes", rs.b_nodes[b], "interior nodes visited by the extend rays" + which, "count");
+        st.add(k + "tri_tests", rs.b_tri_tests[b], "triangle tests of the extend rays" + which, "count");
     }
+    // Histograms of the hit records' per-ray counters by ray kind.
+    static const char *const ray_kind[RT_RAY_KINDS] = {"camera", "secondary", "shadow"};
+    for (int k = 0; k < RT_RAY_KINDS; k++)
+        for (int c = 0; c < 2; c++) {
+            const uint64_t *hist = c == 0 ? rs.hist_nodes[k] : rs.hist_tri_tests[k];
+            const char *what = c == 0 ? "interior nodes visited" : "triangle tests";
+            for (int b = 0; b < RT_RENDER_HIST_BINS; b++) {
+                const std::string range =
+                    b == 0 ? "0" : b + 1 == RT_RENDER_HIST_BINS ? std::to_string(1u << (b - 1)) + " or more"
+                                 : std::to_string(1u << (b - 1)) + ".." + std::to_string((1u << b) - 1);
+                st.add(std::string("hist.") + ray_kind[k] + (c == 0 ? ".nodes." : ".tri_tests.") + std::to_string(b),
+                       hist[b], std::string(ray_kind[k]) + " rays with " + range + " " + what, "rays");
+            }
+        }
     static const char *const ctr_names[10] = {"nodes", "leaves", "box_tests", "tri_tests",
                                               "restarts", "max_depth", "push_bytes", "pop_bytes",
                                               "spill_bytes", "fill_bytes"};
@@ -880,6 +931,30 @@ int sc_main(int argc, char **argv)
         werr = st.write_json(opt.out_dir + "/stats.json");
     if (werr.empty())
         werr = rtsim::write_config_json(opt, params);
+    if (werr.empty()) {
+        rtsim::ReportInput ri;
+        ri.out_dir = opt.out_dir;
+        char title[512];
+        std::snprintf(title, sizeof title, "%s, %u triangles, %dx%d, %u of %u spp, engine %s, traversal %s, BVH%u, exec %s",
+                      opt.scene.c_str(), n, w, h, rs.passes, sc.spp, opt.engine.c_str(),
+                      params.get_string("accel.traversal").c_str(), sc.arity, exec.c_str());
+        ri.title = title;
+        ri.stats = &st;
+        ri.params = &params;
+        ri.run_notes.push_back("engine: " + opt.engine + (opt.engine == "golden" ? " (untimed: no cycles, no busy)" : ""));
+        for (const std::string &c : opt.configs)
+            ri.run_notes.push_back("--config " + c);
+        if (!heat[0].values.empty()) {
+            ri.heatmaps.push_back({"interior nodes visited", "heat_nodes.png", heat[0].lo / rs.passes,
+                                   heat[0].hi / rs.passes});
+            ri.heatmaps.push_back({"triangle tests", "heat_tri_tests.png", heat[1].lo / rs.passes,
+                                   heat[1].hi / rs.passes});
+        }
+        std::string warning;
+        werr = rtsim::write_report(ri, warning);
+        if (!warning.empty())
+            std::fprintf(stderr, "rtsim: warning: %s\n", warning.c_str());
+    }
     if (!werr.empty()) {
         const std::string why = werr.compare(0, 7, "rtsim: ") == 0 ? werr.substr(7) : werr;
         write_err += (write_err.empty() ? "" : "; ") + why;

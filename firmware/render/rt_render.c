@@ -428,10 +428,28 @@ static int shade(pt_ctx *c, pt_path *path, const uint8_t *h, uint8_t *ray, pt_sh
     return shadow;
 }
 
+/* The histogram bin of a per-ray count (RT_RENDER_HIST_BINS). */
+static uint32_t hist_bin(uint32_t v)
+{
+    uint32_t b = 0;
+    while (v != 0 && b + 1 < RT_RENDER_HIST_BINS) {
+        v >>= 1;
+        b++;
+    }
+    return b;
+}
+
+/* A live ray's hit record into the histograms of its kind. */
+static void count_ray(rt_render_stats *st, uint32_t kind, const uint8_t *h)
+{
+    st->hist_nodes[kind][hist_bin(rt_le32(h + 20))]++;
+    st->hist_tri_tests[kind][hist_bin(rt_le32(h + 28))]++;
+}
+
 /* One pass: every pixel's path to its end. */
 static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live, uint8_t *rays,
                        uint8_t *hits, uint8_t *srays, uint8_t *shits, pt_shadow *shadows,
-                       uint32_t rays_addr, uint32_t hits_addr, uint32_t srays_addr,
+                       uint32_t *heat, uint32_t rays_addr, uint32_t hits_addr, uint32_t srays_addr,
                        uint32_t shits_addr)
 {
     const rt_fw_scene *sc = &c->sc;
@@ -479,8 +497,20 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         st->b_box_useful[b] += r.box_useful;
         st->b_tri_issues[b] += r.tri_issues;
         st->b_tri_useful[b] += r.tri_useful;
+        st->b_nodes[b] += r.ctr[0];
+        st->b_tri_tests[b] += r.ctr[3];
         if (bounce + 1 > st->deepest)
             st->deepest = bounce + 1;
+        /* the live rays' own counters: histograms, and the camera rays' heatmap */
+        for (uint32_t j = 0; j < nlive; j++) {
+            const uint8_t *h = hits + 32ull * (stencil ? live[j] : j);
+            count_ray(st, bounce == 0 ? RT_RAY_CAMERA : RT_RAY_SECONDARY, h);
+            if (bounce == 0) {
+                uint32_t px = paths[live[j]].pixel;
+                heat[2ull * px] += rt_le32(h + 20);
+                heat[2ull * px + 1] += rt_le32(h + 28);
+            }
+        }
 
         /* shade, in ascending path order under both schemes */
         uint32_t nshadow = 0;
@@ -513,6 +543,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                 if (sh->path == PT_NO_PATH)
                     continue;
                 const uint8_t *h = shits + 32ull * s;
+                count_ray(st, RT_RAY_SHADOW, h);
                 int visible = !(rt_le32(h + 16) & 1u);
                 if (!visible && c->shadow_closest) {
                     uint32_t prim = rt_le32(h + 12);
@@ -619,8 +650,9 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     uint32_t lo_sum = heap_alloc(&heap, 4 * lo_entries + 4), lo_w = heap_alloc(&heap, 4 * lo_entries + 4);
     uint32_t lo_n = heap_alloc(&heap, 4 * lo_entries + 4), lo_ready = heap_alloc(&heap, 4ull * c.tiles);
     uint32_t spill = heap_alloc(&heap, SPILL_SLOTS * SPILL_STRIDE);
+    uint32_t heat = heap_alloc(&heap, 8 * npix);
     if (!paths || !live || !rays || !hits || !srays || !shits || !shadows || !w || !cdf ||
-        !lo_sum || !lo_w || !lo_n || !lo_ready || !spill) {
+        !lo_sum || !lo_w || !lo_n || !lo_ready || !spill || !heat) {
         st->status = RT_RENDER_ERR_MEMORY;
         return -1;
     }
@@ -648,6 +680,10 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     uint8_t *fb = mem + sc->fb_addr;
     for (uint64_t i = 0; i < 3 * npix; i++)
         stf(fb + 4 * i, 0.0f);
+    uint32_t *heat_px = (uint32_t *)(void *)(mem + heat);
+    for (uint64_t i = 0; i < 2 * npix; i++)
+        heat_px[i] = 0;
+    st->heat_addr = heat;
 
     rt_launch_desc *d = &c.d;
     d->scheme = sc->scheme;
@@ -669,8 +705,8 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     pt_path *pp = (pt_path *)(void *)(mem + paths);
     for (uint32_t pass = 0; pass < sc->spp; pass++) {
         if (render_pass(&c, pass, pp, (uint32_t *)(void *)(mem + live), mem + rays, mem + hits,
-                        mem + srays, mem + shits, (pt_shadow *)(void *)(mem + shadows), rays,
-                        hits, srays, shits) != 0)
+                        mem + srays, mem + shits, (pt_shadow *)(void *)(mem + shadows), heat_px,
+                        rays, hits, srays, shits) != 0)
             return -1;
         /* accumulate */
         for (uint64_t p = 0; p < npix; p++)

@@ -88,6 +88,12 @@ typedef struct {
 
 #define RT_RENDER_BOUNCES 16           /* per-bounce statistics; the last bin takes deeper ones */
 
+/* Histograms of per-ray counters (the hit records' nodes and triangle
+ * tests) by ray kind: bin 0 holds rays with a count of 0, bin b >= 1 those
+ * with a count in [2^(b-1), 2^b), the last bin everything from 2^14 up. */
+#define RT_RENDER_HIST_BINS 16
+enum { RT_RAY_CAMERA = 0, RT_RAY_SECONDARY = 1, RT_RAY_SHADOW = 2, RT_RAY_KINDS = 3 };
+
 /* Counters the renderer gathers (summed over launches and passes). */
 typedef struct {
     uint32_t launches, passes;         /* passes: samples per pixel completed in the frame buffer */
@@ -110,6 +116,17 @@ typedef struct {
     uint64_t b_mem_bytes[RT_RENDER_BOUNCES];
     uint64_t b_box_issues[RT_RENDER_BOUNCES], b_box_useful[RT_RENDER_BOUNCES];
     uint64_t b_tri_issues[RT_RENDER_BOUNCES], b_tri_useful[RT_RENDER_BOUNCES];
+    /* per bounce: the launches' per-ray counter sums of interior nodes
+     * visited and triangle tests (CTR 0 and 3) */
+    uint64_t b_nodes[RT_RENDER_BOUNCES], b_tri_tests[RT_RENDER_BOUNCES];
+    /* per ray kind (RT_RAY_*), live rays only: histograms of the hit
+     * records' nodes and triangle tests */
+    uint64_t hist_nodes[RT_RAY_KINDS][RT_RENDER_HIST_BINS];
+    uint64_t hist_tri_tests[RT_RAY_KINDS][RT_RENDER_HIST_BINS];
+    /* device address of the camera rays' heatmap: per pixel (row 0 at the
+     * top) two uint32, interior nodes visited and triangle tests, summed
+     * over the passes done; 0 before the buffers exist */
+    uint32_t heat_addr;
     uint64_t stencil[12];              /* passes, enabled, occupied slots per pass kind */
     uint64_t slots[7];                 /* slot-cycles: busy, memory, grant, unit, result, held, idle */
     uint32_t slot_stats;               /* the accelerator counts slot-cycles (RT_REG_LANES) */

@@ -6,10 +6,14 @@
 #include "rt_atomic_file.h"
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -289,6 +293,139 @@ double image_mean(const std::vector<float> &rgb)
     for (float x : rgb)
         sum += (double)x;
     return sum / (double)rgb.size();
+}
+
+namespace {
+
+// Oklab (L, a, b) to linear sRGB, through LMS (Ottosson's matrices).
+void oklab_to_linear_srgb(double L, double a, double b, double rgb[3])
+{
+    const double l = std::pow(L + 0.3963377774 * a + 0.2158037573 * b, 3.0);
+    const double m = std::pow(L - 0.1055613458 * a - 0.0638541728 * b, 3.0);
+    const double s = std::pow(L - 0.0894841775 * a - 1.2914855480 * b, 3.0);
+    rgb[0] = 4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s;
+    rgb[1] = -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s;
+    rgb[2] = -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s;
+}
+
+struct Colormap {
+    unsigned char rgb[256 * 3];
+    Colormap()
+    {
+        const double pi = 3.14159265358979323846;
+        for (int i = 0; i < 256; i++) {
+            const double t = i / 255.0;
+            const double L = 0.27 + 0.64 * t;
+            const double hue = (295.0 - 185.0 * t) * pi / 180.0;
+            // The largest chroma up to 0.12 + 0.08 t^2 (the yellow end may be
+            // vivid) whose colour is in gamut, by bisection.
+            double in = 0.0, out = 0.12 + 0.08 * t * t, c[3];
+            oklab_to_linear_srgb(L, out * std::cos(hue), out * std::sin(hue), c);
+            if (std::min({c[0], c[1], c[2]}) >= 0.0 && std::max({c[0], c[1], c[2]}) <= 1.0)
+                in = out;
+            for (int k = 0; k < 40 && in != out; k++) {
+                const double mid = 0.5 * (in + out);
+                oklab_to_linear_srgb(L, mid * std::cos(hue), mid * std::sin(hue), c);
+                const bool ok = std::min({c[0], c[1], c[2]}) >= 0.0 && std::max({c[0], c[1], c[2]}) <= 1.0;
+                (ok ? in : out) = mid;
+            }
+            oklab_to_linear_srgb(L, in * std::cos(hue), in * std::sin(hue), c);
+            for (int k = 0; k < 3; k++) {
+                const double v = std::min(1.0, std::max(0.0, c[k]));
+                rgb[3 * i + k] = (unsigned char)std::floor(srgb_encode(v) * 255.0 + 0.5);
+            }
+        }
+    }
+};
+
+// A label value: integers as such, others with 3 significant digits.
+std::string label_text(double v)
+{
+    char b[32];
+    if (v == std::floor(v) && std::fabs(v) < 1e9)
+        std::snprintf(b, sizeof b, "%.0f", v);
+    else
+        std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+}  // namespace
+
+const unsigned char *heatmap_colormap()
+{
+    static const Colormap map;
+    return map.rgb;
+}
+
+std::string write_heatmaps(const std::string &dir, const std::string &base, int width, int height,
+                           std::vector<HeatmapChannel> &channels, double label_divisor,
+                           const ImageOptions &opt)
+{
+    const std::string what = join_path(dir, base);
+    if (width <= 0 || height <= 0 || channels.empty())
+        return "rt_image: cannot write " + what + ".exr: invalid size or no channels";
+    const size_t npix = (size_t)width * (size_t)height, nch = channels.size();
+    for (const HeatmapChannel &c : channels)
+        if (c.values.size() != npix || c.name.empty() || c.name.find('/') != std::string::npos)
+            return "rt_image: cannot write " + what + ".exr: channel \"" + c.name + "\" has " +
+                   std::to_string(c.values.size()) + " values for " + std::to_string(npix) + " pixels";
+    std::string errors;
+    auto note = [&errors](const std::string &e) {
+        if (!e.empty())
+            errors += (errors.empty() ? "" : "; ") + e;
+    };
+
+    std::vector<float> raw(npix * nch);
+    OIIO::ImageSpec spec(width, height, (int)nch, OIIO::TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (size_t k = 0; k < nch; k++) {
+        spec.channelnames.push_back(channels[k].name);
+        for (size_t p = 0; p < npix; p++)
+            raw[p * nch + k] = channels[k].values[p];
+    }
+    spec.attribute("compression", "zip");
+    add_attributes(spec, opt);
+    note(write_one(dir, base + ".exr", spec, OIIO::TypeDesc::FLOAT, raw.data()));
+
+    const unsigned char *map = heatmap_colormap();
+    const int scale = std::max(1, (256 + width - 1) / width);
+    const int W = width * scale, H = height * scale, legend = 40, margin = 8;
+    for (HeatmapChannel &c : channels) {
+        const auto mm = std::minmax_element(c.values.begin(), c.values.end());
+        c.lo = *mm.first;
+        c.hi = *mm.second;
+        const double range = (double)c.hi - (double)c.lo;
+        std::vector<unsigned char> px((size_t)W * (H + legend) * 3, 255);
+        auto put = [&](int x, int y, int entry) {
+            for (int k = 0; k < 3; k++)
+                px[((size_t)y * W + x) * 3 + k] = map[3 * entry + k];
+        };
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++) {
+                const double v = c.values[(size_t)(y / scale) * width + x / scale];
+                put(x, y, range > 0 ? (int)std::lround(255.0 * (v - c.lo) / range) : 0);
+            }
+        // The legend: the colour bar from min (left) to max (right), then the labels.
+        const int bar_w = W - 2 * margin;
+        for (int y = H + 4; y < H + 16; y++)
+            for (int x = margin; x < margin + bar_w && bar_w > 1; x++)
+                put(x, y, (int)std::lround(255.0 * (x - margin) / (bar_w - 1)));
+        OIIO::ImageSpec ps(W, H + legend, 3, OIIO::TypeDesc::UINT8);
+        ps.channelnames = {"R", "G", "B"};
+        ps.attribute("oiio:ColorSpace", "sRGB");
+        add_attributes(ps, opt);
+        OIIO::ImageBuf buf(ps, px.data());
+        const float black[3] = {0.0f, 0.0f, 0.0f};
+        const double div = label_divisor > 0 ? label_divisor : 1.0;
+        // Without a font the labels are left out (report.html gives the values).
+        if (OIIO::ImageBufAlgo::render_text(buf, margin, H + 34, label_text(c.lo / div), 13, "DejaVuSans",
+                                            black, OIIO::ImageBufAlgo::TextAlignX::Left))
+            OIIO::ImageBufAlgo::render_text(buf, W - margin, H + 34, label_text(c.hi / div), 13,
+                                            "DejaVuSans", black, OIIO::ImageBufAlgo::TextAlignX::Right);
+        (void)buf.geterror();
+        note(write_one(dir, "heat_" + c.name + ".png", ps, OIIO::TypeDesc::UINT8, px.data()));
+    }
+    return errors;
 }
 
 }  // namespace rtsim

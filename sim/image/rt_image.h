@@ -87,6 +87,39 @@ ImageDiff compare_images(const std::vector<float> &a, const std::vector<float> &
 // image; NaN/inf propagate).
 double image_mean(const std::vector<float> &rgb);
 
+// ---- heatmaps ------------------------------------------------------------------
+//
+// The perceptual colour map of the heatmaps: 256 entries, entry 0 for the
+// lowest value, 255 for the highest. It is computed (once) in Oklab, whose
+// lightness L tracks perceived lightness: L rises linearly from 0.27 to 0.91
+// while the hue turns from violet (295 degrees) through blue and green to
+// yellow (110 degrees), at the largest chroma up to 0.12 + 0.08 t^2 (t = 0 at
+// the low end, 1 at the high end) that stays inside the sRGB gamut, so the
+// colours read in order and stay in order in grey (a viridis-like map).
+// Entries are 8-bit sRGB, R, G, B.
+const unsigned char *heatmap_colormap();
+
+// One per-pixel quantity of a heatmap: its name (the EXR channel, the PNG
+// file heat_<name>.png) and width*height values, row 0 at the top.
+struct HeatmapChannel {
+    std::string name;
+    std::vector<float> values;
+    float lo = 0.0f, hi = 0.0f;   // filled by write_heatmaps: the values' min and max
+};
+
+// Writes DIR/BASE.exr with every channel as a FLOAT channel of that name
+// (the values exactly as given) and, per channel, DIR/heat_<name>.png: the
+// values through the colour map (min -> entry 0, max -> entry 255; all
+// equal -> entry 0), each pixel scale x scale (scale = the smallest integer
+// that makes the image at least 256 pixels wide), with a legend strip below
+// it: the colour bar from min to max and, when a font is found (DejaVu Sans
+// through OpenImageIO's render_text), the two values as labels, each
+// divided by label_divisor (the labels are per sample when the values are
+// sums over samples). Returns "" or the one-line errors joined with "; ".
+std::string write_heatmaps(const std::string &dir, const std::string &base, int width, int height,
+                           std::vector<HeatmapChannel> &channels, double label_divisor = 1.0,
+                           const ImageOptions &opt = {});
+
 }  // namespace rtsim
 
 #endif  // RTSIM_RT_IMAGE_H

@@ -229,6 +229,85 @@ static void test_write_failure(const std::string &parent)
     CHECK(list_dir(dir) == std::set<std::string>({"image.exr", "image.png"}));
 }
 
+// Heatmaps: the colour map's lightness rises from end to end, the EXR holds
+// the raw values in named channels, the PNG maps min and max to the ends of
+// the colour map at an integer scale, with the legend's colour bar below.
+static void test_heatmaps(const std::string &dir)
+{
+    CHECK(mkdir(dir.c_str(), 0700) == 0);
+    const unsigned char *map = rtsim::heatmap_colormap();
+    auto lin = [](unsigned char c) {
+        const double s = c / 255.0;
+        return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    };
+    // Relative luminance (Rec. 709 weights) never falls from dark to light
+    // (8-bit rounding may repeat a value, rarely).
+    double prev = -1.0, first = 0.0, last = 0.0;
+    int rising = 0, falling = 0;
+    for (int i = 0; i < 256; i++) {
+        const double y = 0.2126 * lin(map[3 * i]) + 0.7152 * lin(map[3 * i + 1]) + 0.0722 * lin(map[3 * i + 2]);
+        rising += y > prev;
+        falling += y < prev;
+        prev = y;
+        (i == 0 ? first : last) = y;
+    }
+    CHECK_EQ(falling, 0);
+    CHECK(rising > 250);
+    CHECK(first < 0.06 && last > 0.7);
+    // Violet at the low end (blue above green), yellow at the high end.
+    CHECK(map[2] > map[1] && map[3 * 255] > 200 && map[3 * 255 + 1] > 200 && map[3 * 255 + 2] < 120);
+
+    const int w = 20, h = 5;
+    std::vector<rtsim::HeatmapChannel> ch(2);
+    ch[0].name = "nodes";
+    ch[1].name = "tri_tests";
+    for (int p = 0; p < w * h; p++) {
+        ch[0].values.push_back((float)(3 + p % w));   // 3 (left column) .. 22 (right column)
+        ch[1].values.push_back(7.0f);                  // all equal
+    }
+    CHECK_STR(rtsim::write_heatmaps(dir, "heat", w, h, ch, 2.0), "");
+    CHECK(ch[0].lo == 3.0f && ch[0].hi == 22.0f && ch[1].lo == 7.0f && ch[1].hi == 7.0f);
+    auto in = OIIO::ImageInput::open(dir + "/heat.exr");
+    CHECK(in != nullptr);
+    if (in) {
+        const OIIO::ImageSpec &spec = in->spec();
+        CHECK(spec.width == w && spec.height == h && spec.nchannels == 2 &&
+              spec.channelnames == std::vector<std::string>({"nodes", "tri_tests"}));
+        std::vector<float> raw((size_t)w * h * 2);
+        CHECK(in->read_image(0, 0, 0, 2, OIIO::TypeDesc::FLOAT, raw.data()));
+        int same = 0;
+        for (int p = 0; p < w * h; p++)
+            same += raw[2 * p] == ch[0].values[p] && raw[2 * p + 1] == ch[1].values[p];
+        CHECK_EQ(same, w * h);
+        in->close();
+    }
+    int pw = 0, ph = 0;
+    std::vector<unsigned char> px;
+    CHECK(read_png(dir + "/heat_nodes.png", pw, ph, px));
+    const int scale = 13;   // the smallest that makes 20 pixels at least 256 wide
+    CHECK(pw == w * scale && ph == h * scale + 40);
+    if (pw == w * scale && ph == h * scale + 40) {
+        auto at = [&](int x, int y, int k) { return (int)px[((size_t)y * pw + x) * 3 + k]; };
+        int ends = 0;
+        for (int k = 0; k < 3; k++)
+            ends += at(0, 0, k) == map[k] && at(scale - 1, h * scale - 1, k) == map[k] &&
+                    at(pw - 1, 0, k) == map[3 * 255 + k] && at(pw - scale, 0, k) == map[3 * 255 + k] &&
+                    at(8, h * scale + 8, k) == map[k] && at(pw - 9, h * scale + 8, k) == map[3 * 255 + k];
+        CHECK_EQ(ends, 3);
+        // The column of value 12 (x = 9): entry round(255 * 9 / 19) = 121.
+        CHECK(at(9 * scale + 3, 2, 1) == map[3 * 121 + 1]);
+        // The labels: dark text under the bar (a font is installed with the dependencies).
+        int dark = 0;
+        for (int y = h * scale + 18; y < ph; y++)
+            for (int x = 0; x < pw; x++)
+                dark += at(x, y, 0) < 128;
+        CHECK(dark > 20);
+    }
+    CHECK(read_png(dir + "/heat_tri_tests.png", pw, ph, px));
+    CHECK(px.size() > 3 && px[0] == map[0] && px[1] == map[1] && px[2] == map[2]);
+    CHECK(rtsim::write_heatmaps(dir, "heat", w, h + 1, ch).find("values for") != std::string::npos);
+}
+
 int main()
 {
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -603,6 +682,7 @@ int main()
     }
 
     test_write_failure(dir);
+    test_heatmaps(dir + "/heat");
 
     remove_tree(dir);
     CHECK(access(dir.c_str(), F_OK) != 0);

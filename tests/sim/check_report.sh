@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# report.html of an rtsim run (docs/platform.md, "report.html"): it embeds
+# everything it shows (no reference to a file or a host), holds the plots
+# gnuplot drew as inline SVG, the configuration that differs from the
+# defaults and the heatmaps; headless Chromium loads it with no console
+# message and its screenshot is not blank (a page with a planted script
+# error shows the console check can fail); without gnuplot the run still
+# succeeds, with one warning line and a page without plots.
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+bin=build/rtsim
+export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+checks=0
+failures=0
+fail() { echo "FAIL report: $*"; failures=$((failures + 1)); }
+ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
+stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+for tool in gnuplot chromium oiiotool; do
+  command -v $tool > /dev/null || { echo "FAIL report: $tool is missing (make deps)"; exit 1; }
+done
+
+# An RTL run with two parameters off their defaults; render.nee=false also
+# switches render.mis off in effect.
+"$bin" --scene scenes/cornell.json --res 32x32 --spp 2 --engine rtl --traversal restart-trail \
+  --set render.nee=false --out "$tmp/r" --quiet > "$tmp/r.log" 2>&1
+rc=$?
+page=$tmp/r/report.html
+ok '[ $rc = 0 ] && [ -s $page ] && [ ! -s $tmp/r.log ]' "the run failed or printed something: $(head -3 $tmp/r.log)"
+ok '! grep -Eiq "(src|href)=\"(https?:|//|file:|[a-z0-9_./-]+\.(png|svg|css|js)\")|<link|<script|<iframe|@import|url\((https?:|//)" $page' \
+   "report.html references something that is not embedded: $(grep -Eio '(src|href)="[^"]{0,40}' $page | grep -v '="data:' | head -2)"
+ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 3 ]' \
+   "want the image and two heatmaps embedded as PNG data: $(grep -o '<img' $page | wc -l) images"
+# 6 plots: per bounce, live paths, per ray kind, two histograms, unit cycles
+ok '[ "$(grep -c "^<figure><svg" $page)" = 6 ] && [ "$(grep -c "</svg>" $page)" = 6 ]' \
+   "want 6 inline SVG plots, found $(grep -c '<svg' $page)"
+ok 'grep -q "accel.traversal</td><td>restart-trail</td><td>short-stack</td><td>--traversal" $page &&
+    grep -q "render.nee</td><td>false</td><td>true</td><td>--set" $page &&
+    grep -q "render.mis</td><td>true (in effect: false, because render.nee=false)" $page &&
+    [ "$(grep -c "^<tr><td>[a-z_]*\.[a-z_.]*</td><td>" $page)" = 4 ]' \
+   "the configuration table should list accel.traversal, render.nee, render.mis and render.res, nothing else"
+ok 'grep -q "<td>$(stat $tmp/r rays.total)</td>" $page || grep -q ">$(stat $tmp/r rays.total)</td><td>rays.total" $page' \
+   "the figures table does not show rays.total $(stat $tmp/r rays.total)"
+
+# Headless Chromium: no console message (the page has no script, so any is
+# an error: a failed load, a parse error), a screenshot that is not blank.
+shot() {   # shot PAGE PNG LOG
+  timeout 60 chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 \
+    --user-data-dir="$tmp/profile" --screenshot="$2" --window-size=1200,2000 "file://$1" > "$3" 2>&1
+}
+shot "$page" "$tmp/shot.png" "$tmp/chromium.log"
+ok '[ -s $tmp/shot.png ] && ! grep -Eq ":CONSOLE|Uncaught" $tmp/chromium.log' \
+   "chromium: no screenshot or console messages: $(grep -E ':CONSOLE|Uncaught' $tmp/chromium.log | head -2)"
+# The standard deviation of the screenshot's pixels, per channel (0 = blank).
+sd=$(oiiotool --stats "$tmp/shot.png" 2>/dev/null | awk '/Stats StdDev/ { print $3 }')
+ok 'awk "BEGIN { exit !(${sd:-0} > 20) }"' "the screenshot looks blank (standard deviation ${sd:-none} of 255)"
+sed 's|</body>|<script>no_such_function();</script></body>|' "$page" > "$tmp/planted.html"
+shot "$tmp/planted.html" "$tmp/planted.png" "$tmp/planted.log"
+ok 'grep -q "Uncaught ReferenceError" $tmp/planted.log' "the console check misses a planted script error"
+
+# Without gnuplot: exit 0, one warning line, the page without plots.
+PATH=/nonexistent "$PWD/$bin" --scene scenes/cornell.json --res 16x16 --spp 1 --engine golden \
+  --out "$tmp/nogp" --quiet > "$tmp/nogp.out" 2> "$tmp/nogp.err"
+rc=$?
+ok '[ $rc = 0 ] && [ "$(wc -l < $tmp/nogp.err)" = 1 ] &&
+    grep -q "^rtsim: warning: report.html has no plots: gnuplot not found" $tmp/nogp.err &&
+    ! grep -q "<svg" $tmp/nogp/report.html && grep -q "No plots: gnuplot not found" $tmp/nogp/report.html &&
+    [ -s $tmp/nogp/image.png ]' \
+   "without gnuplot: want exit 0, one warning line, a page without plots (rc $rc: $(head -2 $tmp/nogp.err))"
+# The golden engine is untimed: no unit-cycles plot, the other five.
+"$bin" --scene scenes/cornell.json --engine golden --out "$tmp/g" --quiet > "$tmp/g.log" 2>&1
+ok '[ $? = 0 ] && [ "$(grep -c "^<figure><svg" $tmp/g/report.html)" = 5 ] &&
+    grep -q "Every parameter has its default value" $tmp/g/report.html' \
+   "golden engine: want 5 plots and no parameter off its default: $(head -2 $tmp/g.log)"
+
+echo "report: $checks checks, $failures failed"
+[ "$failures" = 0 ]
