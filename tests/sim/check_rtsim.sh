@@ -6,7 +6,8 @@
 # --trace (an FST waveform that grows with its window), the execution
 # schemes on the golden engine; the same cycle count
 # across quantum sizes; --set and presets in
-# config.json; the documented errors and exit codes, with stats still
+# config.json; the camera rays' heatmaps summing to the bounce-0 counters;
+# the documented errors and exit codes, with stats still
 # written when a run is stopped.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -62,6 +63,27 @@ run tr2 --trace "$tmp/waves/b.fst" --trace-window 100:3000
 ok '[ "$(cat $tmp/tr1.rc)" = 0 ] && [ "$(stat $tmp/tr1 image.digest)" = "$ref" ] && [ -s $tmp/waves/a.fst ] &&
     [ $(wc -c < $tmp/waves/b.fst) -gt $(wc -c < $tmp/waves/a.fst) ]' \
    "--trace: want an FST file growing with the window and the same image: $(cat $tmp/tr1.log)"
+# The camera rays' heatmaps (heatmaps.exr: per pixel the nodes visited and
+# triangle tests summed over the passes) add up to the extend launches'
+# counters of bounce 0, on both engines, under packets and the stencil, and
+# over 3 passes; the PNGs are 11 times the image (at least 256 wide) with a
+# 40-pixel legend.
+run spp3 --engine golden --spp 3
+heat_sum() {   # heat_sum RUN CHANNEL: the channel's sum over the pixels
+  oiiotool --dumpdata "$tmp/$1/heatmaps.exr" |
+    awk -v c="$2" '/^ *Pixel/ { sub(/^[^:]*: */, ""); s += $c } END { printf "%.0f", s }'
+}
+for name in ref golden gpacket8 stencil spp3; do
+  ok '[ "$(stat $tmp/$name pt.bounce.0.nodes)" -gt 0 ] &&
+      [ "$(heat_sum $name 1)" = "$(stat $tmp/$name pt.bounce.0.nodes)" ] &&
+      [ "$(heat_sum $name 2)" = "$(stat $tmp/$name pt.bounce.0.tri_tests)" ]' \
+     "$name: heatmap sums $(heat_sum $name 1), $(heat_sum $name 2) differ from pt.bounce.0.nodes $(stat $tmp/$name pt.bounce.0.nodes), tri_tests $(stat $tmp/$name pt.bounce.0.tri_tests)"
+done
+ok '[ "$(stat $tmp/spp3 pt.bounce.0.live)" = 1728 ] &&
+    [ "$(heat_sum spp3 1)" -gt $((2 * $(heat_sum golden 1))) ] &&
+    oiiotool --info $tmp/ref/heat_nodes.png | grep -q "264 x  304, 3 channel" &&
+    oiiotool --info $tmp/ref/heat_tri_tests.png | grep -q "264 x  304, 3 channel"' \
+   "heatmaps: want 3 x 576 camera rays summed and 264x304 PNGs: $(oiiotool --info $tmp/ref/heat_nodes.png)"
 for q in q1 q100 q10k; do
   ok '[ "$(stat $tmp/$q sim.cycles)" = "$ref_cycles" ]' "$q: cycle count differs from the reference"
 done
