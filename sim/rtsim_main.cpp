@@ -436,7 +436,7 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
     row("rays per host second", fmt("%.0f", host_s > 0 ? rays / host_s : 0.0));
     row("wrote", out + "/ (report.html, image.exr, image.png, heatmaps.exr, heat_*.png, stats.txt, "
-                 "stats.json, config.json)");
+                 "stats.json, config.json, timeline.csv)");
 }
 
 }  // namespace
@@ -530,6 +530,7 @@ int sc_main(int argc, char **argv)
     pc.quantum_cycles = (uint64_t)params.get_int("platform.quantum_cycles");
     pc.csr_latency_ns = params.get_double("platform.csr_latency_ns");
     pc.max_cycles = (uint64_t)params.get_int("sim.max_cycles");
+    pc.sample_cycles = (uint64_t)params.get_int("report.sample_cycles");
     pc.check = opt.check;
     pc.trace_path = opt.trace;
     if (opt.trace_window) {
@@ -950,8 +951,33 @@ int sc_main(int argc, char **argv)
             ri.heatmaps.push_back({"triangle tests", "heat_tri_tests.png", heat[1].lo / rs.passes,
                                    heat[1].hi / rs.passes});
         }
+        // The timeline, interval by interval: into the report and timeline.csv.
+        const std::vector<rtsim::TimelineSample> tl = p.accel.timeline();
+        std::string csv = "cycle,cycles,dram_bytes,cache_line_accesses,cache_hits,box_busy_cycles,"
+                          "tri_busy_cycles\n";
+        rtsim::TimelineSample prev;
+        for (const rtsim::TimelineSample &t : tl) {
+            const double dc = (double)(t.cycle - prev.cycle);
+            const uint64_t la = t.line_accesses - prev.line_accesses, hits = t.cache_hits - prev.cache_hits;
+            ri.timeline.push_back({(double)t.cycle, ratio((double)(t.dram_bytes - prev.dram_bytes), dc),
+                                   la ? (double)hits / (double)la : -1.0,
+                                   ratio((double)(t.box_busy - prev.box_busy), dc),
+                                   ratio((double)(t.tri_busy - prev.tri_busy), dc)});
+            char line[192];
+            std::snprintf(line, sizeof line, "%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", (unsigned long long)t.cycle,
+                          (unsigned long long)(t.cycle - prev.cycle),
+                          (unsigned long long)(t.dram_bytes - prev.dram_bytes), (unsigned long long)la,
+                          (unsigned long long)hits, (unsigned long long)(t.box_busy - prev.box_busy),
+                          (unsigned long long)(t.tri_busy - prev.tri_busy));
+            csv += line;
+            prev = t;
+        }
+        ri.dram_peak_bytes_per_cycle = (double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks;
+        if (!tl.empty())
+            werr = rtsim::write_text(opt.out_dir + "/timeline.csv", csv);
         std::string warning;
-        werr = rtsim::write_report(ri, warning);
+        if (werr.empty())
+            werr = rtsim::write_report(ri, warning);
         if (!warning.empty())
             std::fprintf(stderr, "rtsim: warning: %s\n", warning.c_str());
     }

@@ -79,6 +79,11 @@ void register_default_params(Params &p)
     p.add_int("sim.max_cycles", 0, 0, i64max, "cycles",
               "stop the simulation after this many cycles (0 = no limit)");
 
+    // Reports.
+    p.add_int("report.sample_cycles", 1000, 0, 1000000000, "cycles",
+              "timeline of report.html and timeline.csv: DRAM bytes, cache hits and unit busy "
+              "sampled every N accelerator cycles (RTL engine; 0 = no timeline)");
+
     // BVH builder (firmware).
     p.add_int("bvh.bins", 16, 2, 64, "bins",
               "binned-SAH bins per axis");

@@ -86,6 +86,9 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg
     tick();
     trace_t0_ = cycle_;   // the reset's cycles stay at the start of the trace
     cycle_ = 0;
+    timeline_.clear();    // nor in the timeline
+    box_busy_done_ = tri_busy_done_ = 0;
+    box_busy_seen_ = tri_busy_seen_ = 0;
     SC_HAS_PROCESS(Accelerator);
     SC_THREAD(run);
 }
@@ -154,6 +157,62 @@ void Accelerator::tick()
     m.eval();
     dump(2 * (trace_t0_ + cycle_) + 1);
     cycle_++;
+    if (cfg_.sample_cycles && cycle_ % cfg_.sample_cycles == 0) {
+        read_busy();
+        timeline_.push_back(sample_now());
+    }
+}
+
+// A read through the CSR port while the clock is high: the read mux is
+// combinational and the port drives no state until the next rising edge,
+// which comes after the port is released.
+uint32_t Accelerator::peek_csr(uint32_t offset)
+{
+    Vrt_accel &m = *m_;
+    m.csr_valid_i = 1;
+    m.csr_we_i = 0;
+    m.csr_addr_i = offset;
+    m.eval();
+    const uint32_t v = m.csr_rdata_o;
+    m.csr_valid_i = 0;
+    m.eval();
+    return v;
+}
+
+// The busy registers count the current launch from its start; a value
+// below the last one read means a new launch began.
+void Accelerator::read_busy()
+{
+    const uint32_t box = peek_csr(RT_REG_BOX_BUSY), tri = peek_csr(RT_REG_TRI_BUSY);
+    if (box < box_busy_seen_ || tri < tri_busy_seen_) {
+        box_busy_seen_ = 0;
+        tri_busy_seen_ = 0;
+    }
+    box_busy_done_ += box - box_busy_seen_;
+    tri_busy_done_ += tri - tri_busy_seen_;
+    box_busy_seen_ = box;
+    tri_busy_seen_ = tri;
+}
+
+TimelineSample Accelerator::sample_now() const
+{
+    TimelineSample t;
+    const MemStats &ms = model_mem_.stats();
+    t.cycle = cycle_;
+    t.dram_bytes = ms.dram_bytes;
+    t.line_accesses = ms.line_accesses;
+    t.cache_hits = ms.hits;
+    t.box_busy = box_busy_done_;
+    t.tri_busy = tri_busy_done_;
+    return t;
+}
+
+std::vector<TimelineSample> Accelerator::timeline() const
+{
+    std::vector<TimelineSample> t = timeline_;
+    if (cfg_.sample_cycles && (t.empty() || t.back().cycle < cycle_))
+        t.push_back(sample_now());
+    return t;
 }
 
 // Waveform samples at both clock phases, inside the trace window.
@@ -209,6 +268,7 @@ void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
         shadow_[addr / 4] = value;
     if (gp.is_write() && addr == RT_REG_CTRL && (value & (1u << RT_CTRL_START))) {
         launch_start_ = cycle_;
+        box_busy_seen_ = tri_busy_seen_ = 0;   // the start cleared the busy registers
         kick_.notify(delay);
     }
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
@@ -279,6 +339,10 @@ void Accelerator::run()
         }
         tick();
         qk_.inc(period_);
+        // A launch's last busy cycles, before the next start clears the registers.
+        if (cfg_.sample_cycles && busy_prev_ && !m_->busy_o)
+            read_busy();
+        busy_prev_ = m_->busy_o;
         bool irq = m_->irq_o;
         if (irq && !irq_prev_)
             irq_event_.notify(qk_.get_local_time());

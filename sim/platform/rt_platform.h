@@ -54,6 +54,16 @@ struct PlatformConfig {
     // (the Verilated core is built with 16 slots and one lane per unit).
     uint32_t slots = 16;                        // ray slots (stencil schedule)
     uint32_t box_lanes = 1, tri_lanes = 1;      // rays per box / triangle unit issue
+    uint64_t sample_cycles = 0;                 // rtl: timeline sample period (cycles), 0 = none
+};
+
+// One point of the accelerator's timeline (report.sample_cycles): running
+// totals at the end of cycle `cycle`. The unit busy cycles are the BOX_BUSY
+// and TRI_BUSY registers summed over the launches.
+struct TimelineSample {
+    uint64_t cycle = 0;
+    uint64_t dram_bytes = 0, line_accesses = 0, cache_hits = 0;
+    uint64_t box_busy = 0, tri_busy = 0;
 };
 
 // Storage that comes zero-filled as fresh anonymous pages from the OS (zero
@@ -115,6 +125,9 @@ class AccelEngine {
     virtual bool irq() const = 0;
     virtual uint64_t cycles() const = 0;          // simulated cycles (0 for an untimed engine)
     virtual const MemStats *mem_stats() const = 0; // nullptr for an untimed engine
+    // Every sample_cycles cycles, and a last point at the current cycle;
+    // empty for an untimed engine or without sampling.
+    virtual std::vector<TimelineSample> timeline() const { return {}; }
     // Set when the run must stop (watchdog) or a CSR access failed.
     virtual const std::string &error() const = 0;
     virtual bool stopped() const = 0;
@@ -136,6 +149,7 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     const std::string &error() const override { return error_; }
     bool stopped() const override { return stopped_; }
     uint64_t checked() const { return checked_; }   // hit records compared (--check)
+    std::vector<TimelineSample> timeline() const override;
 
   private:
     struct Pending {
@@ -164,12 +178,21 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     uint32_t shadow_[0x100 / 4] = {};   // CSR values written, for --check
     bool irq_prev_ = false, stopped_ = false;
     std::string error_;
+    // The timeline: samples so far, and the unit busy cycles of the launches
+    // before the current one and of the current one when last read.
+    std::vector<TimelineSample> timeline_;
+    uint64_t box_busy_done_ = 0, tri_busy_done_ = 0;
+    uint32_t box_busy_seen_ = 0, tri_busy_seen_ = 0;
+    bool busy_prev_ = false;
 
     void b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay);
     void run();
     void tick();
     void dump(uint64_t t);
     void check_hit(const Pending &p);
+    uint32_t peek_csr(uint32_t offset);   // a CSR read between clock edges
+    void read_busy();                     // BOX_BUSY / TRI_BUSY into the running totals
+    TimelineSample sample_now() const;
     void stop(const std::string &why);
 };
 

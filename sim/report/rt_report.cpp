@@ -155,10 +155,10 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
     const Stats &st = *in.stats;
     std::ostringstream g;
     count = 0;
-    g << "set terminal svg size 620,340 fixed enhanced font 'DejaVu Sans,11' background rgb 'white'\n";
+    g << "set terminal svg size 620,340 fixed noenhanced font 'DejaVu Sans,11' background rgb 'white'\n";
     auto begin = [&](const std::string &title) {
         g << "reset\nset output " << gp_str(dir + "/plot" + std::to_string(count++) + ".svg") << "\n"
-          << "set title " << gp_str(title) << "\nset key outside right top\nset grid ytics\n";
+          << "set title " << gp_str(title) << "\nset key below\nset grid ytics\n";
     };
     const int deepest = (int)std::lround(std::isnan(stat_value(st, "pt.deepest")) ? 0 : stat_value(st, "pt.deepest"));
     const int bounces = deepest < 16 ? deepest : 16;
@@ -264,7 +264,7 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
               << s.box_busy << " " << s.tri_busy << "\n";
         g << "EOD\n";
         begin("Timeline, one point per report.sample_cycles");
-        g << "set xlabel 'cycle'\nset ylabel 'DRAM bytes per cycle'\nset yrange [0:"
+        g << "set xlabel 'cycle'\nset format x '%.0s%c'\nset ylabel 'DRAM bytes per cycle'\nset yrange [0:"
           << (in.dram_peak_bytes_per_cycle > 0 ? std::to_string(in.dram_peak_bytes_per_cycle * 1.05) : "*")
           << "]\nset y2label 'fraction'\nset y2range [0:1.05]\nset y2tics\nset ytics nomirror\n"
              "set style data lines\n"

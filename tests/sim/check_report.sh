@@ -2,7 +2,8 @@
 # report.html of an rtsim run (docs/platform.md, "report.html"): it embeds
 # everything it shows (no reference to a file or a host), holds the plots
 # gnuplot drew as inline SVG, the configuration that differs from the
-# defaults and the heatmaps; headless Chromium loads it with no console
+# defaults and the heatmaps; timeline.csv adds up to the run's totals and
+# sampling changes no cycle; headless Chromium loads it with no console
 # message and its screenshot is not blank (a page with a planted script
 # error shows the console check can fail); without gnuplot the run still
 # succeeds, with one warning line and a page without plots.
@@ -32,9 +33,22 @@ ok '! grep -Eiq "(src|href)=\"(https?:|//|file:|[a-z0-9_./-]+\.(png|svg|css|js)\
    "report.html references something that is not embedded: $(grep -Eio '(src|href)="[^"]{0,40}' $page | grep -v '="data:' | head -2)"
 ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 3 ]' \
    "want the image and two heatmaps embedded as PNG data: $(grep -o '<img' $page | wc -l) images"
-# 6 plots: per bounce, live paths, per ray kind, two histograms, unit cycles
-ok '[ "$(grep -c "^<figure><svg" $page)" = 6 ] && [ "$(grep -c "</svg>" $page)" = 6 ]' \
-   "want 6 inline SVG plots, found $(grep -c '<svg' $page)"
+# 7 plots: per bounce, live paths, per ray kind, two histograms, unit
+# cycles, the timeline
+ok '[ "$(grep -c "^<figure><svg" $page)" = 7 ] && [ "$(grep -c "</svg>" $page)" = 7 ]' \
+   "want 7 inline SVG plots, found $(grep -c '<svg' $page)"
+# The timeline (report.sample_cycles, default 1000): its intervals add up to
+# the run's cycles, DRAM bytes, cache hits and unit issues; sampled every 7
+# cycles, the same totals and the same cycle count (sampling reads the
+# counters between clock edges and changes nothing).
+sums() { awk -F, 'NR > 1 { n++; for (k = 2; k <= 7; k++) s[k] += $k }
+                  END { printf "%d %d %d %d %d %d", n, s[2], s[3], s[5], s[6], s[7] }' "$1/timeline.csv"; }
+want() { echo "$(stat $1 sim.cycles) $(stat $1 mem.dram_bytes) $(stat $1 mem.cache_hits) $(stat $1 exec.box_issues) $(stat $1 exec.tri_issues)"; }
+"$bin" --scene scenes/cornell.json --res 32x32 --spp 2 --engine rtl --traversal restart-trail \
+  --set render.nee=false --set report.sample_cycles=7 --out "$tmp/r7" --quiet > "$tmp/r7.log" 2>&1
+ok 'n=$(stat $tmp/r sim.cycles); [ "$(sums $tmp/r)" = "$(( (n + 999) / 1000 )) $(want $tmp/r)" ] &&
+    [ "$(sums $tmp/r7)" = "$(( (n + 6) / 7 )) $(want $tmp/r)" ] && [ "$(stat $tmp/r7 sim.cycles)" = "$n" ]' \
+   "timeline.csv: sums $(sums $tmp/r) (every 7: $(sums $tmp/r7)), want the intervals and $(want $tmp/r)"
 ok 'grep -q "accel.traversal</td><td>restart-trail</td><td>short-stack</td><td>--traversal" $page &&
     grep -q "render.nee</td><td>false</td><td>true</td><td>--set" $page &&
     grep -q "render.mis</td><td>true (in effect: false, because render.nee=false)" $page &&
@@ -68,9 +82,9 @@ ok '[ $rc = 0 ] && [ "$(wc -l < $tmp/nogp.err)" = 1 ] &&
     ! grep -q "<svg" $tmp/nogp/report.html && grep -q "No plots: gnuplot not found" $tmp/nogp/report.html &&
     [ -s $tmp/nogp/image.png ]' \
    "without gnuplot: want exit 0, one warning line, a page without plots (rc $rc: $(head -2 $tmp/nogp.err))"
-# The golden engine is untimed: no unit-cycles plot, the other five.
+# The golden engine is untimed: no unit-cycles plot or timeline, the other five.
 "$bin" --scene scenes/cornell.json --engine golden --out "$tmp/g" --quiet > "$tmp/g.log" 2>&1
-ok '[ $? = 0 ] && [ "$(grep -c "^<figure><svg" $tmp/g/report.html)" = 5 ] &&
+ok '[ $? = 0 ] && [ "$(grep -c "^<figure><svg" $tmp/g/report.html)" = 5 ] && [ ! -e $tmp/g/timeline.csv ] &&
     grep -q "Every parameter has its default value" $tmp/g/report.html' \
    "golden engine: want 5 plots and no parameter off its default: $(head -2 $tmp/g.log)"
 

@@ -266,6 +266,7 @@ static void test_registry()
         {"platform.csr_latency_ns", "10", "ns"},
         {"platform.device_memory_bytes", "268435456", "bytes"},
         {"sim.max_cycles", "0", "cycles"},
+        {"report.sample_cycles", "1000", "cycles"},
         {"bvh.bins", "16", "bins"},
         {"bvh.leaf_max", "4", "triangles"},
         {"render.res", "128x128", "pixels"},
