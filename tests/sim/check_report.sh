@@ -11,13 +11,8 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
 export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-checks=0
-failures=0
-fail() { echo "FAIL report: $*"; failures=$((failures + 1)); }
-ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
-stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+suite=report
+. tests/sim/check_lib.sh
 for tool in gnuplot chromium oiiotool; do
   command -v $tool > /dev/null || { echo "FAIL report: $tool is missing (make deps)"; exit 1; }
 done

@@ -14,13 +14,8 @@ cd "$(dirname "$0")/../.."
 bin=build/rtsim
 export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
 scene=scenes/cornell.json
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-checks=0
-failures=0
-fail() { echo "FAIL rtsim: $*"; failures=$((failures + 1)); }
-ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
-stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+suite=rtsim
+. tests/sim/check_lib.sh
 run() {   # run NAME ARGS...: rtsim into $tmp/NAME, quiet, exit code in $tmp/NAME.rc
   local name=$1; shift
   "$bin" --scene "$scene" --res 24x24 --spp 1 --out "$tmp/$name" --quiet "$@" \
