@@ -436,7 +436,7 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
     row("rays per host second", fmt("%.0f", host_s > 0 ? rays / host_s : 0.0));
     row("wrote", out + "/ (report.html, image.exr, image.png, heatmaps.exr, heat_*.png, stats.txt, "
-                 "stats.json, config.json, timeline.csv)");
+                 "stats.json, config.json" + (cycles && pc.sample_cycles ? ", timeline.csv)" : ")"));
 }
 
 }  // namespace
