@@ -111,7 +111,7 @@ std::string prefix_ids(std::string svg, const std::string &prefix)
     if (start == std::string::npos)
         return "";
     svg = svg.substr(start);
-    for (const char *pat : {"id=\"", "href=\"#", "url(#"}) {
+    for (const char *pat : {" id=\"", " id='", "href=\"#", "href='#", "url(#"}) {
         const std::string p = pat;
         for (size_t at = svg.find(p); at != std::string::npos; at = svg.find(p, at + p.size() + prefix.size()))
             svg.insert(at + p.size(), prefix);

@@ -32,6 +32,13 @@ ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 3 ]'
 # cycles, the timeline
 ok '[ "$(grep -c "^<figure><svg" $page)" = 7 ] && [ "$(grep -c "</svg>" $page)" = 7 ]' \
    "want 7 inline SVG plots, found $(grep -c '<svg' $page)"
+# Each plot's ids are its own (gnuplot gives every file the same ones), and
+# every reference inside a plot names an id of the page.
+ids=$(grep -o " id=['\"][^'\"]*" $page | cut -c6-)
+refs=$(grep -o "href=['\"]#[^'\"]*\|url(#[^)]*" $page | sed "s/^href=.#//; s/^url(#//" | sort -u)
+ok '[ -n "$ids" ] && [ -z "$(echo "$ids" | sort | uniq -d)" ] && [ -n "$refs" ] &&
+    [ -z "$(comm -23 <(echo "$refs") <(echo "$ids" | sort -u))" ]' \
+   "duplicate or dangling ids: $(echo "$ids" | sort | uniq -d | head -2) $(comm -23 <(echo "$refs") <(echo "$ids" | sort -u) | head -2)"
 # The timeline (report.sample_cycles, default 1000): its intervals add up to
 # the run's cycles, DRAM bytes, cache hits and unit issues; sampled every 7
 # cycles, the same totals and the same cycle count (sampling reads the
