@@ -390,6 +390,30 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "simulated cycles per bound cycle (0 for the untimed golden engine)", "ratio");
 }
 
+// The timeline's samples as intervals: the report's fractions (into
+// `report`) and timeline.csv's counts (returned).
+std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
+                               std::vector<rtsim::ReportSample> &report)
+{
+    std::string csv = "cycle,cycles,dram_bytes,cache_line_accesses,cache_hits,box_busy_cycles,"
+                      "tri_busy_cycles\n";
+    rtsim::TimelineSample prev;
+    for (const rtsim::TimelineSample &t : tl) {
+        const uint64_t dc = t.cycle - prev.cycle, dram = t.dram_bytes - prev.dram_bytes;
+        const uint64_t la = t.line_accesses - prev.line_accesses, hits = t.cache_hits - prev.cache_hits;
+        const uint64_t box = t.box_busy - prev.box_busy, tri = t.tri_busy - prev.tri_busy;
+        report.push_back({(double)t.cycle, ratio((double)dram, (double)dc), la ? (double)hits / (double)la : -1.0,
+                          ratio((double)box, (double)dc), ratio((double)tri, (double)dc)});
+        char line[192];
+        std::snprintf(line, sizeof line, "%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", (unsigned long long)t.cycle,
+                      (unsigned long long)dc, (unsigned long long)dram, (unsigned long long)la,
+                      (unsigned long long)hits, (unsigned long long)box, (unsigned long long)tri);
+        csv += line;
+        prev = t;
+    }
+    return csv;
+}
+
 // The terminal summary at the end of a run: the figures a user looks at
 // first, aligned, one per line (stats.txt has them all).
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
@@ -951,27 +975,8 @@ int sc_main(int argc, char **argv)
             ri.heatmaps.push_back({"triangle tests", "heat_tri_tests.png", heat[1].lo / rs.passes,
                                    heat[1].hi / rs.passes});
         }
-        // The timeline, interval by interval: into the report and timeline.csv.
         const std::vector<rtsim::TimelineSample> tl = p.accel.timeline();
-        std::string csv = "cycle,cycles,dram_bytes,cache_line_accesses,cache_hits,box_busy_cycles,"
-                          "tri_busy_cycles\n";
-        rtsim::TimelineSample prev;
-        for (const rtsim::TimelineSample &t : tl) {
-            const double dc = (double)(t.cycle - prev.cycle);
-            const uint64_t la = t.line_accesses - prev.line_accesses, hits = t.cache_hits - prev.cache_hits;
-            ri.timeline.push_back({(double)t.cycle, ratio((double)(t.dram_bytes - prev.dram_bytes), dc),
-                                   la ? (double)hits / (double)la : -1.0,
-                                   ratio((double)(t.box_busy - prev.box_busy), dc),
-                                   ratio((double)(t.tri_busy - prev.tri_busy), dc)});
-            char line[192];
-            std::snprintf(line, sizeof line, "%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", (unsigned long long)t.cycle,
-                          (unsigned long long)(t.cycle - prev.cycle),
-                          (unsigned long long)(t.dram_bytes - prev.dram_bytes), (unsigned long long)la,
-                          (unsigned long long)hits, (unsigned long long)(t.box_busy - prev.box_busy),
-                          (unsigned long long)(t.tri_busy - prev.tri_busy));
-            csv += line;
-            prev = t;
-        }
+        const std::string csv = timeline_intervals(tl, ri.timeline);
         ri.dram_peak_bytes_per_cycle = (double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks;
         if (!tl.empty())
             werr = rtsim::write_text(opt.out_dir + "/timeline.csv", csv);
