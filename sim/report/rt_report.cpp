@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <csignal>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <fcntl.h>
@@ -136,8 +137,19 @@ std::string run_gnuplot(const std::string &script, const std::string &log)
     if (rc != 0)
         return rc == ENOENT ? "gnuplot not found (Debian package gnuplot-nox)"
                             : std::string("cannot run gnuplot: ") + std::strerror(rc);
+    // A gnuplot that hangs (a broken install) costs the run at most a minute.
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    for (int waited_ms = 0;; waited_ms += 10) {
+        const pid_t r = waitpid(pid, &status, WNOHANG);
+        if (r == pid || (r < 0 && errno != EINTR))
+            break;
+        if (waited_ms >= 60000) {
+            kill(pid, SIGKILL);
+            while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            return "gnuplot did not finish within 60 s";
+        }
+        usleep(10000);
     }
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
         return "";

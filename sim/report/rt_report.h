@@ -9,8 +9,9 @@
 //
 // gnuplot runs as a child process (`gnuplot FILE`, found on PATH) on a
 // script with the data inline, in a temporary directory under $TMPDIR (or
-// /tmp) that is removed afterwards. When it is missing or fails, the page is
-// written without plots and `warning` says so in one line.
+// /tmp) that is removed afterwards. When it is missing, fails or runs over
+// 60 s (then it is killed), the page is written without plots and
+// `warning` says so in one line.
 //
 // Everything the page shows comes from the run's Stats (the same values as
 // stats.txt) and Params; no SystemC.

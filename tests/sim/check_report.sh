@@ -6,7 +6,8 @@
 # sampling changes no cycle; headless Chromium loads it with no console
 # message and its screenshot is not blank (a page with a planted script
 # error shows the console check can fail); without gnuplot the run still
-# succeeds, with one warning line and a page without plots.
+# succeeds, with one warning line and a page without plots; likewise with a
+# gnuplot that fails.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
@@ -84,6 +85,16 @@ ok '[ $rc = 0 ] && [ "$(wc -l < $tmp/nogp.err)" = 1 ] &&
     ! grep -q "<svg" $tmp/nogp/report.html && grep -q "No plots: gnuplot not found" $tmp/nogp/report.html &&
     [ -s $tmp/nogp/image.png ]' \
    "without gnuplot: want exit 0, one warning line, a page without plots (rc $rc: $(head -2 $tmp/nogp.err))"
+# A gnuplot that fails: the same, with gnuplot's failure in the line.
+mkdir -p "$tmp/fakebin"
+printf '#!/bin/sh\necho "broken" >&2\nexit 3\n' > "$tmp/fakebin/gnuplot"
+chmod +x "$tmp/fakebin/gnuplot"
+PATH="$tmp/fakebin:$PATH" "$bin" --scene scenes/cornell.json --res 16x16 --spp 1 --engine golden \
+  --out "$tmp/badgp" --quiet > /dev/null 2> "$tmp/badgp.err"
+rc=$?
+ok '[ $rc = 0 ] && [ "$(cat $tmp/badgp.err)" = "rtsim: warning: report.html has no plots: gnuplot failed: broken" ] &&
+    ! grep -q "<svg" $tmp/badgp/report.html' \
+   "a failing gnuplot: want exit 0 and one warning line (rc $rc: $(head -2 $tmp/badgp.err))"
 # The golden engine is untimed: no unit-cycles plot or timeline, the other five.
 "$bin" --scene scenes/cornell.json --engine golden --out "$tmp/g" --quiet > "$tmp/g.log" 2>&1
 ok '[ $? = 0 ] && [ "$(grep -c "^<figure><svg" $tmp/g/report.html)" = 5 ] && [ ! -e $tmp/g/timeline.csv ] &&
