@@ -765,7 +765,7 @@ int sc_main(int argc, char **argv)
             std::snprintf(msg, sizeof msg,
                           "firmware: device memory too small for the BVH and the path tracer's "
                           "buffers of a %dx%d frame (%u bytes free after the scene; the frame "
-                          "needs about 276 bytes per pixel): lower --res or raise "
+                          "needs about 280 bytes per pixel): lower --res or raise "
                           "platform.device_memory_bytes", w, h, sc.heap_bytes);
             break;
         case RT_RENDER_ERR_ACCEL: {
@@ -835,15 +835,19 @@ int sc_main(int argc, char **argv)
     }
     // The camera rays' heatmaps: the sums over the passes done (EXR), per
     // camera ray in the PNGs' legends.
-    std::vector<rtsim::HeatmapChannel> heat(2);
+    // The cycles from issue to result only where they are simulated (RTL).
+    const bool timed = p.accel.cycles() > 0;
+    std::vector<rtsim::HeatmapChannel> heat(timed ? 3 : 2);
     heat[0].name = "nodes";
     heat[1].name = "tri_tests";
+    if (timed)
+        heat[2].name = "cycles";
     if (ckpt_err.empty() && rs.heat_addr && rs.passes > 0 && (exit_code == 0 || interrupted)) {
         const uint32_t *hp = reinterpret_cast<const uint32_t *>(m.data() + rs.heat_addr);
-        for (int c = 0; c < 2; c++) {
+        for (size_t c = 0; c < heat.size(); c++) {
             heat[c].values.resize((size_t)w * h);
             for (size_t px = 0; px < heat[c].values.size(); px++)
-                heat[c].values[px] = (float)hp[2 * px + c];
+                heat[c].values[px] = (float)hp[3 * px + c];
         }
         rtsim::ImageOptions io;
         io.attributes["rtsim:spp"] = std::to_string(rs.passes);
@@ -906,16 +910,18 @@ int sc_main(int argc, char **argv)
     }
     // Histograms of the hit records' per-ray counters by ray kind.
     static const char *const ray_kind[RT_RAY_KINDS] = {"camera", "secondary", "shadow"};
+    static const char *const hist_name[3] = {".nodes.", ".tri_tests.", ".cycles."};
+    static const char *const hist_what[3] = {"interior nodes visited", "triangle tests",
+                                             "cycles from issue to result"};
     for (int k = 0; k < RT_RAY_KINDS; k++)
-        for (int c = 0; c < 2; c++) {
-            const uint64_t *hist = c == 0 ? rs.hist_nodes[k] : rs.hist_tri_tests[k];
-            const char *what = c == 0 ? "interior nodes visited" : "triangle tests";
+        for (int c = 0; c < (cycles ? 3 : 2); c++) {
+            const uint64_t *hist = c == 0 ? rs.hist_nodes[k] : c == 1 ? rs.hist_tri_tests[k] : rs.hist_cycles[k];
             for (int b = 0; b < RT_RENDER_HIST_BINS; b++) {
                 const std::string range =
                     b == 0 ? "0" : b + 1 == RT_RENDER_HIST_BINS ? std::to_string(1u << (b - 1)) + " or more"
                                  : std::to_string(1u << (b - 1)) + ".." + std::to_string((1u << b) - 1);
-                st.add(std::string("hist.") + ray_kind[k] + (c == 0 ? ".nodes." : ".tri_tests.") + std::to_string(b),
-                       hist[b], std::string(ray_kind[k]) + " rays with " + range + " " + what, "rays");
+                st.add(std::string("hist.") + ray_kind[k] + hist_name[c] + std::to_string(b), hist[b],
+                       std::string(ray_kind[k]) + " rays with " + range + " " + hist_what[c], "rays");
             }
         }
     static const char *const ctr_names[10] = {"nodes", "leaves", "box_tests", "tri_tests",
@@ -969,12 +975,11 @@ int sc_main(int argc, char **argv)
         ri.run_notes.push_back("engine: " + opt.engine + (opt.engine == "golden" ? " (untimed: no cycles, no busy)" : ""));
         for (const std::string &c : opt.configs)
             ri.run_notes.push_back("--config " + c);
-        if (!heat[0].values.empty()) {
-            ri.heatmaps.push_back({"interior nodes visited", "heat_nodes.png", heat[0].lo / rs.passes,
-                                   heat[0].hi / rs.passes});
-            ri.heatmaps.push_back({"triangle tests", "heat_tri_tests.png", heat[1].lo / rs.passes,
-                                   heat[1].hi / rs.passes});
-        }
+        static const char *const heat_title[3] = {"interior nodes visited", "triangle tests",
+                                                  "cycles from issue to result"};
+        for (size_t c = 0; c < heat.size() && !heat[0].values.empty(); c++)
+            ri.heatmaps.push_back({heat_title[c], "heat_" + heat[c].name + ".png", heat[c].lo / rs.passes,
+                                   heat[c].hi / rs.passes});
         const std::vector<rtsim::TimelineSample> tl = p.accel.timeline();
         const std::string csv = timeline_intervals(tl, ri.timeline);
         ri.dram_peak_bytes_per_cycle = (double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks;

@@ -1,7 +1,8 @@
 /*
  * rt_hal.h - what the firmware may touch of the hardware: the accelerator's
- * CSRs (rt_regs.h), its completion interrupt, device memory and the host's
- * mailbox (progress of a render, a request to stop it). The platform
+ * CSRs (rt_regs.h), its completion interrupt, device memory, the host's
+ * mailbox (progress of a render, a request to stop it) and the simulator's
+ * per-ray cycle probe. The platform
  * (sim/platform) implements these as TLM-2.0 transactions on the control
  * CPU's bus (CSRs) and a direct memory pointer (device memory); nothing else
  * in the firmware reaches hardware.
@@ -33,6 +34,12 @@ uint32_t rt_hal_mem_size(void);
  * The answer is 0 to go on, non-zero when the host asks the render to stop
  * there (Ctrl-C). */
 int rt_hal_pass_done(uint32_t passes);
+
+/* The simulator's probe, no register of the hardware: the cycles from the
+ * launch engine's request for ray `ray`'s record to its request to write
+ * that ray's hit record, in the last launch; 0 on an untimed engine, for a
+ * ray outside the launch, or one whose hit record was not written. */
+uint32_t rt_hal_ray_cycles(uint32_t ray);
 
 #ifdef __cplusplus
 }

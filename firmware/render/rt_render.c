@@ -439,11 +439,15 @@ static uint32_t hist_bin(uint32_t v)
     return b;
 }
 
-/* A live ray's hit record into the histograms of its kind. */
-static void count_ray(rt_render_stats *st, uint32_t kind, const uint8_t *h)
+/* A live ray (hit record h, ray `ray` of the last launch) into the
+ * histograms of its kind; returns its cycles from issue to result. */
+static uint32_t count_ray(rt_render_stats *st, uint32_t kind, const uint8_t *h, uint32_t ray)
 {
+    uint32_t cycles = rt_hal_ray_cycles(ray);
     st->hist_nodes[kind][hist_bin(rt_le32(h + 20))]++;
     st->hist_tri_tests[kind][hist_bin(rt_le32(h + 28))]++;
+    st->hist_cycles[kind][hist_bin(cycles)]++;
+    return cycles;
 }
 
 /* One pass: every pixel's path to its end. */
@@ -503,12 +507,14 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
             st->deepest = bounce + 1;
         /* the live rays' own counters: histograms, and the camera rays' heatmap */
         for (uint32_t j = 0; j < nlive; j++) {
-            const uint8_t *h = hits + 32ull * (stencil ? live[j] : j);
-            count_ray(st, bounce == 0 ? RT_RAY_CAMERA : RT_RAY_SECONDARY, h);
+            uint32_t slot = stencil ? live[j] : j;
+            const uint8_t *h = hits + 32ull * slot;
+            uint32_t cycles = count_ray(st, bounce == 0 ? RT_RAY_CAMERA : RT_RAY_SECONDARY, h, slot);
             if (bounce == 0) {
                 uint32_t px = paths[live[j]].pixel;
-                heat[2ull * px] += rt_le32(h + 20);
-                heat[2ull * px + 1] += rt_le32(h + 28);
+                heat[3ull * px] += rt_le32(h + 20);
+                heat[3ull * px + 1] += rt_le32(h + 28);
+                heat[3ull * px + 2] += cycles;
             }
         }
 
@@ -543,7 +549,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                 if (sh->path == PT_NO_PATH)
                     continue;
                 const uint8_t *h = shits + 32ull * s;
-                count_ray(st, RT_RAY_SHADOW, h);
+                count_ray(st, RT_RAY_SHADOW, h, s);
                 int visible = !(rt_le32(h + 16) & 1u);
                 if (!visible && c->shadow_closest) {
                     uint32_t prim = rt_le32(h + 12);
@@ -650,7 +656,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     uint32_t lo_sum = heap_alloc(&heap, 4 * lo_entries + 4), lo_w = heap_alloc(&heap, 4 * lo_entries + 4);
     uint32_t lo_n = heap_alloc(&heap, 4 * lo_entries + 4), lo_ready = heap_alloc(&heap, 4ull * c.tiles);
     uint32_t spill = heap_alloc(&heap, SPILL_SLOTS * SPILL_STRIDE);
-    uint32_t heat = heap_alloc(&heap, 8 * npix);
+    uint32_t heat = heap_alloc(&heap, 12 * npix);
     if (!paths || !live || !rays || !hits || !srays || !shits || !shadows || !w || !cdf ||
         !lo_sum || !lo_w || !lo_n || !lo_ready || !spill || !heat) {
         st->status = RT_RENDER_ERR_MEMORY;
@@ -681,7 +687,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     for (uint64_t i = 0; i < 3 * npix; i++)
         stf(fb + 4 * i, 0.0f);
     uint32_t *heat_px = (uint32_t *)(void *)(mem + heat);
-    for (uint64_t i = 0; i < 2 * npix; i++)
+    for (uint64_t i = 0; i < 3 * npix; i++)
         heat_px[i] = 0;
     st->heat_addr = heat;
 

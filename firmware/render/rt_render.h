@@ -89,8 +89,9 @@ typedef struct {
 #define RT_RENDER_BOUNCES 16           /* per-bounce statistics; the last bin takes deeper ones */
 
 /* Histograms of per-ray counters (the hit records' nodes and triangle
- * tests) by ray kind: bin 0 holds rays with a count of 0, bin b >= 1 those
- * with a count in [2^(b-1), 2^b), the last bin everything from 2^14 up. */
+ * tests, the simulator's cycles per ray) by ray kind: bin 0 holds rays with
+ * a count of 0, bin b >= 1 those with a count in [2^(b-1), 2^b), the last
+ * bin everything from 2^14 up. */
 #define RT_RENDER_HIST_BINS 16
 enum { RT_RAY_CAMERA = 0, RT_RAY_SECONDARY = 1, RT_RAY_SHADOW = 2, RT_RAY_KINDS = 3 };
 
@@ -123,9 +124,11 @@ typedef struct {
      * records' nodes and triangle tests */
     uint64_t hist_nodes[RT_RAY_KINDS][RT_RENDER_HIST_BINS];
     uint64_t hist_tri_tests[RT_RAY_KINDS][RT_RENDER_HIST_BINS];
+    uint64_t hist_cycles[RT_RAY_KINDS][RT_RENDER_HIST_BINS];   /* rt_hal_ray_cycles */
     /* device address of the camera rays' heatmap: per pixel (row 0 at the
-     * top) two uint32, interior nodes visited and triangle tests, summed
-     * over the passes done; 0 before the buffers exist */
+     * top) three uint32, interior nodes visited, triangle tests and cycles
+     * from issue to result (rt_hal_ray_cycles; 0 untimed), summed over the
+     * passes done; 0 before the buffers exist */
     uint32_t heat_addr;
     uint64_t stencil[12];              /* passes, enabled, occupied slots per pass kind */
     uint64_t slots[7];                 /* slot-cycles: busy, memory, grant, unit, result, held, idle */

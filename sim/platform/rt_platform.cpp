@@ -148,6 +148,18 @@ void Accelerator::tick()
         for (unsigned w = 0; w < 8; w++)
             rt_put_le32(p.wdata + 4 * w, m.mem_req_wdata_o[w]);
         p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we);
+        if (p.tag & 0x80u) {
+            // The launch engine (registers.md, tags): a ray fetch or a hit write.
+            const bool hit = p.tag & 0x40u;
+            const uint32_t off = p.addr - shadow_[(hit ? RT_REG_HIT_BASE : RT_REG_RAY_BASE) / 4];
+            const uint32_t ray = off / RT_RAY_BYTES, at = (uint32_t)(cycle_ - launch_start_);
+            if (off % RT_RAY_BYTES == 0 && ray < ray_fetch_.size()) {
+                if (hit)
+                    ray_cycles_[ray] = at - ray_fetch_[ray];
+                else
+                    ray_fetch_[ray] = at;
+            }
+        }
         p.seq = seq_++;
         pending_.push(p);
         if (cfg_.check && p.we && (p.tag & 0xc0u) == 0xc0u)
@@ -269,6 +281,8 @@ void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
     if (gp.is_write() && addr == RT_REG_CTRL && (value & (1u << RT_CTRL_START))) {
         launch_start_ = cycle_;
         box_busy_seen_ = tri_busy_seen_ = 0;   // the start cleared the busy registers
+        ray_fetch_.assign(shadow_[RT_REG_RAY_COUNT / 4], 0);
+        ray_cycles_.assign(shadow_[RT_REG_RAY_COUNT / 4], 0);
         kick_.notify(delay);
     }
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
@@ -487,4 +501,6 @@ uint8_t *rt_hal_mem(void) { return rtsim::g_cpu->mem(); }
 uint32_t rt_hal_mem_size(void) { return rtsim::g_cpu->mem_size(); }
 
 int rt_hal_pass_done(uint32_t passes) { return rtsim::g_cpu->pass_done(passes); }
+
+uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray); }
 }

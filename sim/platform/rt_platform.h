@@ -128,6 +128,9 @@ class AccelEngine {
     // Every sample_cycles cycles, and a last point at the current cycle;
     // empty for an untimed engine or without sampling.
     virtual std::vector<TimelineSample> timeline() const { return {}; }
+    // rt_hal_ray_cycles: ray `ray`'s cycles from its record's fetch request
+    // to its hit record's write request in the last launch (0 untimed).
+    virtual uint32_t ray_cycles(uint32_t) const { return 0; }
     // Set when the run must stop (watchdog) or a CSR access failed.
     virtual const std::string &error() const = 0;
     virtual bool stopped() const = 0;
@@ -150,6 +153,10 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     bool stopped() const override { return stopped_; }
     uint64_t checked() const { return checked_; }   // hit records compared (--check)
     std::vector<TimelineSample> timeline() const override;
+    uint32_t ray_cycles(uint32_t ray) const override
+    {
+        return ray < ray_cycles_.size() ? ray_cycles_[ray] : 0;
+    }
 
   private:
     struct Pending {
@@ -184,6 +191,9 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     uint64_t box_busy_done_ = 0, tri_busy_done_ = 0;
     uint32_t box_busy_seen_ = 0, tri_busy_seen_ = 0;
     bool busy_prev_ = false;
+    // Per ray of the current launch: its record's fetch request (cycles
+    // after the start), then the cycles until its hit record's write request.
+    std::vector<uint32_t> ray_fetch_, ray_cycles_;
 
     void b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay);
     void run();
@@ -223,6 +233,7 @@ class ControlCpu : public sc_core::sc_module {
     int pass_done(uint32_t passes) { return on_pass ? on_pass(passes) : 0; }
     uint8_t *mem();
     uint32_t mem_size();
+    uint32_t ray_cycles(uint32_t ray) const { return accel_.ray_cycles(ray); }
 
   private:
     const PlatformConfig cfg_;

@@ -217,31 +217,36 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
          "'' using 4 title 'simd efficiency'\n";
 
     // Histograms of the per-ray counters, as shares of each kind's rays.
-    for (const char *what : {"nodes", "tri_tests"}) {
+    for (const std::string what : {"nodes", "tri_tests", "cycles"}) {
+        if (!st.has("hist.camera." + what + ".0"))
+            continue;
         const int bins = 16;
         double total[3] = {0, 0, 0};
         for (int k = 0; k < 3; k++)
             for (int b = 0; b < bins; b++) {
-                const double v = stat_value(st, std::string("hist.") + kRayKinds[k] + "." + what + "." + std::to_string(b));
+                const double v = stat_value(st, "hist." + std::string(kRayKinds[k]) + "." + what + "." + std::to_string(b));
                 total[k] += std::isnan(v) ? 0 : v;
             }
         int last = 0;
         for (int b = 0; b < bins; b++)
             for (int k = 0; k < 3; k++)
-                if (stat_value(st, std::string("hist.") + kRayKinds[k] + "." + what + "." + std::to_string(b)) > 0)
+                if (stat_value(st, "hist." + std::string(kRayKinds[k]) + "." + what + "." + std::to_string(b)) > 0)
                     last = b;
         g << "$hist_" << what << " << EOD\n";
         for (int b = 0; b <= last; b++) {
             g << "\"" << bin_label(b, bins) << "\"";
             for (int k = 0; k < 3; k++) {
-                const double v = stat_value(st, std::string("hist.") + kRayKinds[k] + "." + what + "." + std::to_string(b));
+                const double v = stat_value(st, "hist." + std::string(kRayKinds[k]) + "." + what + "." + std::to_string(b));
                 g << " " << (total[k] > 0 && !std::isnan(v) ? v / total[k] : 0.0);
             }
             g << "\n";
         }
         g << "EOD\n";
-        begin(std::string(what[0] == 'n' ? "Interior nodes visited" : "Triangle tests") + " per ray, by ray kind");
-        g << "set xlabel " << gp_str(what[0] == 'n' ? "interior nodes visited by the ray" : "triangle tests of the ray")
+        const bool nodes = what == "nodes", tris = what == "tri_tests";
+        begin(std::string(nodes ? "Interior nodes visited" : tris ? "Triangle tests" : "Cycles from issue to result") +
+              " per ray, by ray kind");
+        g << "set xlabel " << gp_str(nodes ? "interior nodes visited by the ray" : tris ? "triangle tests of the ray"
+                                                                                      : "cycles from the ray's fetch to its hit write")
           << "\nset ylabel 'share of the kind''s rays'\nset yrange [0:*]\nset style data histograms\n"
              "set style histogram clustered gap 1\nset style fill solid 0.7 border -1\nset xtics rotate by -45\n"
              "plot $hist_" << what << " using 2:xtic(1) title 'camera', '' using 3 title 'secondary', "

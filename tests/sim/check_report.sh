@@ -27,12 +27,12 @@ page=$tmp/r/report.html
 ok '[ $rc = 0 ] && [ -s $page ] && [ ! -s $tmp/r.log ]' "the run failed or printed something: $(head -3 $tmp/r.log)"
 ok '! grep -Eiq "(src|href)=\"(https?:|//|file:|[a-z0-9_./-]+\.(png|svg|css|js)\")|<link|<script|<iframe|@import|url\((https?:|//)" $page' \
    "report.html references something that is not embedded: $(grep -Eio '(src|href)="[^"]{0,40}' $page | grep -v '="data:' | head -2)"
-ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 3 ]' \
-   "want the image and two heatmaps embedded as PNG data: $(grep -o '<img' $page | wc -l) images"
-# 7 plots: per bounce, live paths, per ray kind, two histograms, unit
-# cycles, the timeline
-ok '[ "$(grep -c "^<figure><svg" $page)" = 7 ] && [ "$(grep -c "</svg>" $page)" = 7 ]' \
-   "want 7 inline SVG plots, found $(grep -c '<svg' $page)"
+ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 4 ]' \
+   "want the image and three heatmaps embedded as PNG data: $(grep -o '<img' $page | wc -l) images"
+# 8 plots: per bounce, live paths, per ray kind, three histograms (nodes,
+# triangle tests, cycles), unit cycles, the timeline
+ok '[ "$(grep -c "^<figure><svg" $page)" = 8 ] && [ "$(grep -c "</svg>" $page)" = 8 ]' \
+   "want 8 inline SVG plots, found $(grep -c '<svg' $page)"
 # Each plot's ids are its own (gnuplot gives every file the same ones), and
 # every reference inside a plot names an id of the page.
 ids=$(grep -o " id=['\"][^'\"]*" $page | cut -c6-)
@@ -95,9 +95,11 @@ rc=$?
 ok '[ $rc = 0 ] && [ "$(cat $tmp/badgp.err)" = "rtsim: warning: report.html has no plots: gnuplot failed: broken" ] &&
     ! grep -q "<svg" $tmp/badgp/report.html' \
    "a failing gnuplot: want exit 0 and one warning line (rc $rc: $(head -2 $tmp/badgp.err))"
-# The golden engine is untimed: no unit-cycles plot or timeline, the other five.
+# The golden engine is untimed: no cycles heatmap or histogram, no
+# unit-cycles plot or timeline; the other five plots.
 "$bin" --scene scenes/cornell.json --engine golden --out "$tmp/g" --quiet > "$tmp/g.log" 2>&1
 ok '[ $? = 0 ] && [ "$(grep -c "^<figure><svg" $tmp/g/report.html)" = 5 ] && [ ! -e $tmp/g/timeline.csv ] &&
+    [ "$(grep -o "<img " $tmp/g/report.html | wc -l)" = 3 ] &&
     grep -q "Every parameter has its default value" $tmp/g/report.html' \
    "golden engine: want 5 plots and no parameter off its default: $(head -2 $tmp/g.log)"
 

@@ -6,7 +6,8 @@
 # --trace (an FST waveform that grows with its window), the execution
 # schemes on the golden engine; the same cycle count
 # across quantum sizes; --set and presets in
-# config.json; the camera rays' heatmaps summing to the bounce-0 counters;
+# config.json; the camera rays' heatmaps summing to the bounce-0 counters,
+# with cycles per ray on the RTL engine;
 # the documented errors and exit codes, with stats still
 # written when a run is stopped.
 set -uo pipefail
@@ -64,18 +65,34 @@ ok '[ "$(cat $tmp/tr1.rc)" = 0 ] && [ "$(stat $tmp/tr1 image.digest)" = "$ref" ]
 # over 3 passes; the PNGs are 11 times the image (at least 256 wide) with a
 # 40-pixel legend.
 run spp3 --engine golden --spp 3
-heat_sum() {   # heat_sum RUN CHANNEL: the channel's sum over the pixels
+heat_channels() { oiiotool --info -v "$tmp/$1/heatmaps.exr" | sed -n 's/^ *channel list: //p'; }
+heat_sum() {   # heat_sum RUN CHANNEL: the named channel's sum over the pixels
   oiiotool --dumpdata "$tmp/$1/heatmaps.exr" |
-    awk -v c="$2" '/^ *Pixel/ { sub(/^[^:]*: */, ""); s += $c } END { printf "%.0f", s }'
+    awk -v names="$(heat_channels $1)" -v want="$2" '
+      BEGIN { n = split(names, ch, ", "); for (k = 1; k <= n; k++) if (ch[k] == want) c = k }
+      /^ *Pixel/ { sub(/^[^:]*: */, ""); s += $c } END { printf "%.0f", c ? s : -1 }'
 }
 for name in ref golden gpacket8 stencil spp3; do
   ok '[ "$(stat $tmp/$name pt.bounce.0.nodes)" -gt 0 ] &&
-      [ "$(heat_sum $name 1)" = "$(stat $tmp/$name pt.bounce.0.nodes)" ] &&
-      [ "$(heat_sum $name 2)" = "$(stat $tmp/$name pt.bounce.0.tri_tests)" ]' \
-     "$name: heatmap sums $(heat_sum $name 1), $(heat_sum $name 2) differ from pt.bounce.0.nodes $(stat $tmp/$name pt.bounce.0.nodes), tri_tests $(stat $tmp/$name pt.bounce.0.tri_tests)"
+      [ "$(heat_sum $name nodes)" = "$(stat $tmp/$name pt.bounce.0.nodes)" ] &&
+      [ "$(heat_sum $name tri_tests)" = "$(stat $tmp/$name pt.bounce.0.tri_tests)" ]' \
+     "$name: heatmap sums $(heat_sum $name nodes), $(heat_sum $name tri_tests) differ from pt.bounce.0.nodes $(stat $tmp/$name pt.bounce.0.nodes), tri_tests $(stat $tmp/$name pt.bounce.0.tri_tests)"
 done
+# The RTL engine adds each camera ray's cycles from its record's fetch to its
+# hit record's write: at least the cache hit latency (2) per node visited,
+# in every pixel, and one histogram entry per camera ray; the untimed golden
+# engine has no such channel.
+cyc_min() {   # the smallest cycles / nodes over the pixels
+  oiiotool --dumpdata "$tmp/$1/heatmaps.exr" | awk '/^ *Pixel/ { sub(/^[^:]*: */, "");
+    r = $1 / $2; if (m == "" || r < m) m = r } END { print m }'
+}
+hist_total() { awk -v p="hist.$2.cycles." 'index($1, p) == 1 { s += $2 } END { print s + 0 }' "$tmp/$1/stats.txt"; }
+ok '[ "$(heat_channels ref)" = "cycles, nodes, tri_tests" ] && [ "$(heat_channels golden)" = "nodes, tri_tests" ] &&
+    awk "BEGIN { exit !($(cyc_min ref) >= 2) }" && [ "$(hist_total ref camera)" = 576 ] &&
+    [ "$(hist_total ref shadow)" = "$(stat $tmp/ref rays.shadow)" ] && [ -s $tmp/ref/heat_cycles.png ]' \
+   "cycles per ray: channels $(heat_channels ref) / $(heat_channels golden), cycles per node at least $(cyc_min ref), $(hist_total ref camera) camera rays in the histogram"
 ok '[ "$(stat $tmp/spp3 pt.bounce.0.live)" = 1728 ] &&
-    [ "$(heat_sum spp3 1)" -gt $((2 * $(heat_sum golden 1))) ] &&
+    [ "$(heat_sum spp3 nodes)" -gt $((2 * $(heat_sum golden nodes))) ] &&
     oiiotool --info $tmp/ref/heat_nodes.png | grep -q "264 x  304, 3 channel" &&
     oiiotool --info $tmp/ref/heat_tri_tests.png | grep -q "264 x  304, 3 channel"' \
    "heatmaps: want 3 x 576 camera rays summed and 264x304 PNGs: $(oiiotool --info $tmp/ref/heat_nodes.png)"
