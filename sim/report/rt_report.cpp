@@ -307,7 +307,7 @@ std::string report_html(const ReportInput &in, const std::vector<std::string> &p
       << "td.n { text-align: right; font-variant-numeric: tabular-nums; }\n"
       << "img.px { image-rendering: pixelated; border: 1px solid #888; }\n"
       << "figure { display: inline-block; margin: 0 1.5em 1em 0; vertical-align: top; }\n"
-      << "figcaption { font-size: 90%; max-width: 620px; }\n"
+      << "figcaption { font-size: 90%; max-width: 300px; }\n"
       << "</style>\n</head>\n<body>\n";
     h << "<h1>rtsim report</h1>\n<p>" << html_escape(in.title) << "</p>\n";
 
