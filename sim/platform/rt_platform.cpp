@@ -114,6 +114,9 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg
     tick();
     trace_t0_ = cycle_;   // the reset's cycles stay at the start of the trace
     cycle_ = 0;
+    timeline_.clear();    // nor in the timeline
+    box_busy_done_ = tri_busy_done_ = 0;
+    box_busy_seen_ = tri_busy_seen_ = 0;
     SC_HAS_PROCESS(Accelerator);
     SC_THREAD(run);
 }
@@ -173,6 +176,18 @@ void Accelerator::tick()
         for (unsigned w = 0; w < 8; w++)
             rt_put_le32(p.wdata + 4 * w, m.mem_req_wdata_o[w]);
         p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we, port_kind(p.tag, p.we, p.size));
+        if (p.tag & 0x80u) {
+            // The launch engine (registers.md, tags): a ray fetch or a hit write.
+            const bool hit = p.tag & 0x40u;
+            const uint32_t off = p.addr - shadow_[(hit ? RT_REG_HIT_BASE : RT_REG_RAY_BASE) / 4];
+            const uint32_t ray = off / RT_RAY_BYTES, at = (uint32_t)(cycle_ - launch_start_);
+            if (off % RT_RAY_BYTES == 0 && ray < ray_fetch_.size()) {
+                if (hit)
+                    ray_cycles_[ray] = at - ray_fetch_[ray];
+                else
+                    ray_fetch_[ray] = at;
+            }
+        }
         p.seq = seq_++;
         pending_.push(p);
         if (cfg_.check && p.we && (p.tag & 0xc0u) == 0xc0u)
@@ -182,6 +197,62 @@ void Accelerator::tick()
     m.eval();
     dump(2 * (trace_t0_ + cycle_) + 1);
     cycle_++;
+    if (cfg_.sample_cycles && cycle_ % cfg_.sample_cycles == 0) {
+        read_busy();
+        timeline_.push_back(sample_now());
+    }
+}
+
+// A read through the CSR port while the clock is high: the read mux is
+// combinational and the port drives no state until the next rising edge,
+// which comes after the port is released.
+uint32_t Accelerator::peek_csr(uint32_t offset)
+{
+    Vrt_accel &m = *m_;
+    m.csr_valid_i = 1;
+    m.csr_we_i = 0;
+    m.csr_addr_i = offset;
+    m.eval();
+    const uint32_t v = m.csr_rdata_o;
+    m.csr_valid_i = 0;
+    m.eval();
+    return v;
+}
+
+// The busy registers count the current launch from its start; a value
+// below the last one read means a new launch began.
+void Accelerator::read_busy()
+{
+    const uint32_t box = peek_csr(RT_REG_BOX_BUSY), tri = peek_csr(RT_REG_TRI_BUSY);
+    if (box < box_busy_seen_ || tri < tri_busy_seen_) {
+        box_busy_seen_ = 0;
+        tri_busy_seen_ = 0;
+    }
+    box_busy_done_ += box - box_busy_seen_;
+    tri_busy_done_ += tri - tri_busy_seen_;
+    box_busy_seen_ = box;
+    tri_busy_seen_ = tri;
+}
+
+TimelineSample Accelerator::sample_now() const
+{
+    TimelineSample t;
+    const MemStats &ms = model_mem_.stats();
+    t.cycle = cycle_;
+    t.dram_bytes = ms.dram_bytes;
+    t.line_accesses = ms.line_accesses;
+    t.cache_hits = ms.hits;
+    t.box_busy = box_busy_done_;
+    t.tri_busy = tri_busy_done_;
+    return t;
+}
+
+std::vector<TimelineSample> Accelerator::timeline() const
+{
+    std::vector<TimelineSample> t = timeline_;
+    if (cfg_.sample_cycles && (t.empty() || t.back().cycle < cycle_))
+        t.push_back(sample_now());
+    return t;
 }
 
 // Waveform samples at both clock phases, inside the trace window.
@@ -238,6 +309,9 @@ void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
     if (gp.is_write() && addr == RT_REG_CTRL && (value & (1u << RT_CTRL_START))) {
         launch_start_ = cycle_;
         check_packets_.clear();
+        box_busy_seen_ = tri_busy_seen_ = 0;   // the start cleared the busy registers
+        ray_fetch_.assign(shadow_[RT_REG_RAY_COUNT / 4], 0);
+        ray_cycles_.assign(shadow_[RT_REG_RAY_COUNT / 4], 0);
         kick_.notify(delay);
     }
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
@@ -333,6 +407,10 @@ void Accelerator::run()
         }
         tick();
         qk_.inc(period_);
+        // A launch's last busy cycles, before the next start clears the registers.
+        if (cfg_.sample_cycles && busy_prev_ && !m_->busy_o)
+            read_busy();
+        busy_prev_ = m_->busy_o;
         bool irq = m_->irq_o;
         if (irq && !irq_prev_)
             irq_event_.notify(qk_.get_local_time());
@@ -477,4 +555,6 @@ uint8_t *rt_hal_mem(void) { return rtsim::g_cpu->mem(); }
 uint32_t rt_hal_mem_size(void) { return rtsim::g_cpu->mem_size(); }
 
 int rt_hal_pass_done(uint32_t passes) { return rtsim::g_cpu->pass_done(passes); }
+
+uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray); }
 }

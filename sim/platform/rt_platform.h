@@ -55,6 +55,16 @@ struct PlatformConfig {
     // (the Verilated core is built with 16 slots and one lane per unit).
     uint32_t slots = 16;                        // ray slots (stencil schedule)
     uint32_t box_lanes = 1, tri_lanes = 1;      // rays per box / triangle unit issue
+    uint64_t sample_cycles = 0;                 // rtl: timeline sample period (cycles), 0 = none
+};
+
+// One point of the accelerator's timeline (report.sample_cycles): running
+// totals at the end of cycle `cycle`. The unit busy cycles are the BOX_BUSY
+// and TRI_BUSY registers summed over the launches.
+struct TimelineSample {
+    uint64_t cycle = 0;
+    uint64_t dram_bytes = 0, line_accesses = 0, cache_hits = 0;
+    uint64_t box_busy = 0, tri_busy = 0;
 };
 
 // Storage that comes zero-filled as fresh anonymous pages from the OS (zero
@@ -116,6 +126,12 @@ class AccelEngine {
     virtual bool irq() const = 0;
     virtual uint64_t cycles() const = 0;          // simulated cycles (0 for an untimed engine)
     virtual const MemStats *mem_stats() const = 0; // nullptr for an untimed engine
+    // Every sample_cycles cycles, and a last point at the current cycle;
+    // empty for an untimed engine or without sampling.
+    virtual std::vector<TimelineSample> timeline() const { return {}; }
+    // rt_hal_ray_cycles: ray `ray`'s cycles from its record's fetch request
+    // to its hit record's write request in the last launch (0 untimed).
+    virtual uint32_t ray_cycles(uint32_t) const { return 0; }
     // Set when the run must stop (watchdog) or a CSR access failed.
     virtual const std::string &error() const = 0;
     virtual bool stopped() const = 0;
@@ -137,6 +153,11 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     const std::string &error() const override { return error_; }
     bool stopped() const override { return stopped_; }
     uint64_t checked() const { return checked_; }   // hit records compared (--check)
+    std::vector<TimelineSample> timeline() const override;
+    uint32_t ray_cycles(uint32_t ray) const override
+    {
+        return ray < ray_cycles_.size() ? ray_cycles_[ray] : 0;
+    }
 
   private:
     struct Pending {
@@ -172,12 +193,24 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     std::map<uint32_t, CheckPacket> check_packets_;
     bool irq_prev_ = false, stopped_ = false;
     std::string error_;
+    // The timeline: samples so far, and the unit busy cycles of the launches
+    // before the current one and of the current one when last read.
+    std::vector<TimelineSample> timeline_;
+    uint64_t box_busy_done_ = 0, tri_busy_done_ = 0;
+    uint32_t box_busy_seen_ = 0, tri_busy_seen_ = 0;
+    bool busy_prev_ = false;
+    // Per ray of the current launch: its record's fetch request (cycles
+    // after the start), then the cycles until its hit record's write request.
+    std::vector<uint32_t> ray_fetch_, ray_cycles_;
 
     void b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_time &delay);
     void run();
     void tick();
     void dump(uint64_t t);
     void check_hit(const Pending &p);
+    uint32_t peek_csr(uint32_t offset);   // a CSR read between clock edges
+    void read_busy();                     // BOX_BUSY / TRI_BUSY into the running totals
+    TimelineSample sample_now() const;
     void stop(const std::string &why);
 };
 
@@ -208,6 +241,7 @@ class ControlCpu : public sc_core::sc_module {
     int pass_done(uint32_t passes) { return on_pass ? on_pass(passes) : 0; }
     uint8_t *mem();
     uint32_t mem_size();
+    uint32_t ray_cycles(uint32_t ray) const { return accel_.ray_cycles(ray); }
 
   private:
     const PlatformConfig cfg_;

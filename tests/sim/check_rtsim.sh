@@ -6,20 +6,17 @@
 # --trace (an FST waveform that grows with its window), the execution
 # schemes on the golden engine; the same cycle count
 # across quantum sizes; --set and presets in
-# config.json; the documented errors and exit codes, with stats still
+# config.json; the camera rays' heatmaps summing to the bounce-0 counters,
+# with cycles per ray on the RTL engine;
+# the documented errors and exit codes, with stats still
 # written when a run is stopped.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
 export SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1
 scene=scenes/cornell.json
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-checks=0
-failures=0
-fail() { echo "FAIL rtsim: $*"; failures=$((failures + 1)); }
-ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
-stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+suite=rtsim
+. tests/sim/check_lib.sh
 run() {   # run NAME ARGS...: rtsim into $tmp/NAME, quiet, exit code in $tmp/NAME.rc
   local name=$1; shift
   "$bin" --scene "$scene" --res 24x24 --spp 1 --out "$tmp/$name" --quiet "$@" \
@@ -66,6 +63,43 @@ run tr2 --trace "$tmp/waves/b.fst" --trace-window 100:3000
 ok '[ "$(cat $tmp/tr1.rc)" = 0 ] && [ "$(stat $tmp/tr1 image.digest)" = "$ref" ] && [ -s $tmp/waves/a.fst ] &&
     [ $(wc -c < $tmp/waves/b.fst) -gt $(wc -c < $tmp/waves/a.fst) ]' \
    "--trace: want an FST file growing with the window and the same image: $(cat $tmp/tr1.log)"
+# The camera rays' heatmaps (heatmaps.exr: per pixel the nodes visited and
+# triangle tests summed over the passes) add up to the extend launches'
+# counters of bounce 0, on both engines, under packets and the stencil, and
+# over 3 passes; the PNGs are 11 times the image (at least 256 wide) with a
+# 40-pixel legend.
+run spp3 --engine golden --spp 3
+heat_channels() { oiiotool --info -v "$tmp/$1/heatmaps.exr" | sed -n 's/^ *channel list: //p'; }
+heat_sum() {   # heat_sum RUN CHANNEL: the named channel's sum over the pixels
+  oiiotool --dumpdata "$tmp/$1/heatmaps.exr" |
+    awk -v names="$(heat_channels $1)" -v want="$2" '
+      BEGIN { n = split(names, ch, ", "); for (k = 1; k <= n; k++) if (ch[k] == want) c = k }
+      /^ *Pixel/ { sub(/^[^:]*: */, ""); s += $c } END { printf "%.0f", c ? s : -1 }'
+}
+for name in ref golden gpacket8 stencil spp3; do
+  ok '[ "$(stat $tmp/$name pt.bounce.0.nodes)" -gt 0 ] &&
+      [ "$(heat_sum $name nodes)" = "$(stat $tmp/$name pt.bounce.0.nodes)" ] &&
+      [ "$(heat_sum $name tri_tests)" = "$(stat $tmp/$name pt.bounce.0.tri_tests)" ]' \
+     "$name: heatmap sums $(heat_sum $name nodes), $(heat_sum $name tri_tests) differ from pt.bounce.0.nodes $(stat $tmp/$name pt.bounce.0.nodes), tri_tests $(stat $tmp/$name pt.bounce.0.tri_tests)"
+done
+# The RTL engine adds each camera ray's cycles from its record's fetch to its
+# hit record's write: at least the cache hit latency (2) per node visited,
+# in every pixel, and one histogram entry per camera ray; the untimed golden
+# engine has no such channel.
+cyc_min() {   # the smallest cycles / nodes over the pixels
+  oiiotool --dumpdata "$tmp/$1/heatmaps.exr" | awk '/^ *Pixel/ { sub(/^[^:]*: */, "");
+    r = $1 / $2; if (m == "" || r < m) m = r } END { print m }'
+}
+hist_total() { awk -v p="hist.$2.cycles." 'index($1, p) == 1 { s += $2 } END { print s + 0 }' "$tmp/$1/stats.txt"; }
+ok '[ "$(heat_channels ref)" = "cycles, nodes, tri_tests" ] && [ "$(heat_channels golden)" = "nodes, tri_tests" ] &&
+    awk "BEGIN { exit !($(cyc_min ref) >= 2) }" && [ "$(hist_total ref camera)" = 576 ] &&
+    [ "$(hist_total ref shadow)" = "$(stat $tmp/ref rays.shadow)" ] && [ -s $tmp/ref/heat_cycles.png ]' \
+   "cycles per ray: channels $(heat_channels ref) / $(heat_channels golden), cycles per node at least $(cyc_min ref), $(hist_total ref camera) camera rays in the histogram"
+ok '[ "$(stat $tmp/spp3 pt.bounce.0.live)" = 1728 ] &&
+    [ "$(heat_sum spp3 nodes)" -gt $((2 * $(heat_sum golden nodes))) ] &&
+    oiiotool --info $tmp/ref/heat_nodes.png | grep -q "264 x  304, 3 channel" &&
+    oiiotool --info $tmp/ref/heat_tri_tests.png | grep -q "264 x  304, 3 channel"' \
+   "heatmaps: want 3 x 576 camera rays summed and 264x304 PNGs: $(oiiotool --info $tmp/ref/heat_nodes.png)"
 for q in q1 q100 q10k; do
   ok '[ "$(stat $tmp/$q sim.cycles)" = "$ref_cycles" ]' "$q: cycle count differs from the reference"
 done
