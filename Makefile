@@ -179,10 +179,11 @@ IO_SRC := $(wildcard sim/io/*.cpp)
 IO_DEPS := $(IO_SRC) $(wildcard sim/io/*.h)
 
 # The rtsim command line, parameters, presets and statistics (no SystemC).
-CLI_SRC := $(wildcard sim/cli/*.cpp)
-$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) $(IO_DEPS)
+# (rtsim sweep draws its plots with report.html's gnuplot runner)
+CLI_SRC := $(wildcard sim/cli/*.cpp) sim/report/rt_report.cpp
+$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) sim/report/rt_report.h $(IO_DEPS)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io -Isim/report $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
 	  -lcjson -o $@
 
 # The scene loader (cJSON, assimp).
@@ -253,7 +254,7 @@ $(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard f
 ASAN       := $(BUILD)/asan
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 ASAN_CFLAGS := $(filter-out -O2,$(CFLAGS)) $(ASAN_FLAGS) -Ifirmware/render -MMD -MP
-ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP -Isim/cli -Isim/io -Isim/scene \
+ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP -Isim/cli -Isim/io -Isim/report -Isim/scene \
                  -Isim/image -Itests/sim $(OIIO_CFLAGS)
 $(ASAN)/obj/%.c.o: %.c
 	@mkdir -p $(@D)

@@ -18,6 +18,7 @@
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_params.h"
+#include "rt_report.h"
 #include "rt_runs.h"
 
 namespace rtsim {
@@ -158,6 +159,133 @@ const Col kCols[] = {
     {"simd_efficiency", "%.4f", [](const Point &p) { return stat_num(p.stats, "util.simd_efficiency"); }},
     {"host_seconds", "%.3f", [](const Point &p) { return stat_num(p.stats, "sim.host_seconds"); }},
 };
+
+// The statistics sweep.html plots, by their column names in kCols.
+const char *const kPlotted[] = {"cycles_per_ray", "mrays_per_s", "node_fetches_per_ray",
+                                "dram_bytes_per_ray", "cache_hit_rate", "box_unit_busy",
+                                "simd_efficiency"};
+
+const Col *col_named(const std::string &name)
+{
+    for (const Col &c : kCols)
+        if (name == c.name)
+            return &c;
+    return nullptr;
+}
+
+// gnuplot script: for every grid and every plotted statistic, the statistic
+// against the grid's values (in the order given, each a tick), one line per
+// scene and combination of the other grids' values.
+std::string sweep_script(const std::vector<Grid> &grids, const std::vector<Point> &points,
+                         const std::string &dir, int &count, std::vector<std::string> &titles)
+{
+    std::ostringstream g;
+    count = 0;
+    g << "set terminal svg size 560,320 fixed noenhanced font 'DejaVu Sans,11' background rgb 'white'\n"
+      << "set grid\nset key outside right top\nset offsets 0.2, 0.2, 0, 0\n";
+    for (size_t gi = 0; gi < grids.size(); gi++)
+        for (const char *stat : kPlotted) {
+            const Col *c = col_named(stat);
+            // series: the points grouped by everything but grid gi
+            std::map<std::string, std::vector<std::pair<size_t, double>>> series;
+            for (const Point &p : points) {
+                if (p.status != 0)
+                    continue;
+                std::string key = stem(p.scene);
+                for (size_t o = 0; o < grids.size(); o++)
+                    if (o != gi)
+                        key += " " + grids[o].key + "=" + p.values[o];
+                size_t x = 0;
+                while (grids[gi].values[x] != p.values[gi])
+                    x++;
+                series[key].push_back({x, c->get(p)});
+            }
+            if (series.empty())
+                continue;
+            g << "set output " << gp_str(dir + "/plot" + std::to_string(count) + ".svg") << "\n"
+              << "set title " << gp_str(std::string(stat) + " against " + grids[gi].key) << "\n"
+              << "set xlabel " << gp_str(grids[gi].key) << "\nset ylabel " << gp_str(stat) << "\n"
+              << "set xtics (";
+            for (size_t v = 0; v < grids[gi].values.size(); v++)
+                g << (v ? ", " : "") << gp_str(grids[gi].values[v]) << " " << v;
+            g << ")\nset xrange [-0.5:" << grids[gi].values.size() - 0.5 << "]\n";
+            size_t k = 0;
+            for (const auto &s : series) {
+                g << "$d" << k++ << " << EOD\n";
+                for (const auto &xy : s.second) {
+                    char b[64];
+                    std::snprintf(b, sizeof b, "%zu %.9g\n", xy.first, xy.second);
+                    g << b;
+                }
+                g << "EOD\n";
+            }
+            g << "plot ";
+            k = 0;
+            for (const auto &s : series) {
+                g << (k ? ", " : "") << "$d" << k << " using 1:2 with linespoints lw 2 pt 7 title "
+                  << gp_str(s.first.empty() ? stat : s.first);
+                k++;
+            }
+            g << "\n";
+            titles.push_back(std::string(stat) + " against " + grids[gi].key);
+            count++;
+        }
+    return g.str();
+}
+
+// sweep.html: the table and the plots, self-contained like report.html.
+std::string sweep_html(const std::vector<std::string> &scenes, const std::vector<Grid> &grids,
+                       const std::vector<Point> &points, const std::vector<std::string> &svgs,
+                       const std::vector<std::string> &titles, const std::string &note)
+{
+    std::ostringstream h;
+    h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      << "<title>rtsim sweep</title>\n<style>\nbody { font-family: sans-serif; margin: 1.5em; }\n"
+      << "table { border-collapse: collapse; font-size: 90%; }\n"
+      << "td, th { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }\n"
+      << "figure { display: inline-block; margin: 0.5em; }\n.failed { color: #a00; }\n</style>\n"
+      << "</head>\n<body>\n<h1>rtsim sweep</h1>\n<p>" << points.size() << " points: ";
+    for (size_t i = 0; i < scenes.size(); i++)
+        h << (i ? ", " : "") << html_escape(scenes[i]);
+    for (const Grid &g : grids) {
+        h << "; " << html_escape(g.key) << " in {";
+        for (size_t v = 0; v < g.values.size(); v++)
+            h << (v ? ", " : "") << html_escape(g.values[v]);
+        h << "}";
+    }
+    h << ".</p>\n";
+    if (!note.empty())
+        h << "<p class=\"failed\">No plots: " << html_escape(note) << "</p>\n";
+    h << "<h2>Plots</h2>\n";
+    for (size_t k = 0; k < svgs.size(); k++)
+        h << "<figure>" << prefix_ids(svgs[k], "s" + std::to_string(k) + "_") << "<figcaption>"
+          << html_escape(k < titles.size() ? titles[k] : "") << "</figcaption></figure>\n";
+    h << "<h2>Points</h2>\n<table>\n<tr><th>point</th><th>scene</th>";
+    for (const Grid &g : grids)
+        h << "<th>" << html_escape(g.key) << "</th>";
+    h << "<th>exit</th>";
+    for (const Col &c : kCols)
+        h << "<th>" << c.name << "</th>";
+    h << "</tr>\n";
+    for (const Point &p : points) {
+        h << "<tr" << (p.status ? " class=\"failed\"" : "") << "><td>" << html_escape(p.name) << "</td><td>"
+          << html_escape(p.scene) << "</td>";
+        for (const std::string &v : p.values)
+            h << "<td>" << html_escape(v) << "</td>";
+        h << "<td>" << p.status << "</td>";
+        for (const Col &c : kCols) {
+            char b[64];
+            std::snprintf(b, sizeof b, c.fmt, p.status == 0 ? c.get(p) : 0.0);
+            h << "<td>" << (p.status == 0 ? b : "") << "</td>";
+        }
+        h << "</tr>\n";
+        if (p.status != 0)
+            h << "<tr class=\"failed\"><td colspan=\"" << 3 + grids.size() + sizeof kCols / sizeof kCols[0]
+              << "\">" << html_escape(p.error) << "</td></tr>\n";
+    }
+    h << "</table>\n</body>\n</html>\n";
+    return h.str();
+}
 
 }  // namespace
 
@@ -387,8 +515,16 @@ int sweep_main(int argc, char **argv, const std::string &self)
         json += ", \"image_digest\": " + (ok ? json_str(digest) : std::string("null")) + "}";
     }
     json += "\n  ]\n}\n";
+    std::vector<std::string> svgs, titles;
+    const std::string perr = gnuplot_svgs(
+        [&](const std::string &dir, int &count) { return sweep_script(grids, points, dir, count, titles); },
+        svgs);
+    if (!perr.empty())
+        std::fprintf(stderr, "rtsim sweep: warning: sweep.html has no plots: %s\n", perr.c_str());
+    const std::string html = sweep_html(scenes, grids, points, svgs, titles, perr);
     for (const auto &f : {std::make_pair(std::string("sweep.csv"), csv),
-                          std::make_pair(std::string("sweep.json"), json)}) {
+                          std::make_pair(std::string("sweep.json"), json),
+                          std::make_pair(std::string("sweep.html"), html)}) {
         std::string e = write_file_atomic(out + "/" + f.first, f.second.data(), f.second.size());
         if (!e.empty()) {
             std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
@@ -397,7 +533,8 @@ int sweep_main(int argc, char **argv, const std::string &self)
     }
     if (!quiet)
         std::printf("rtsim sweep: %zu points (%zu run, %zu kept from before, %zu failed); wrote %s/sweep.csv, "
-                    "sweep.json\n", points.size(), done, kept, failed, out.c_str());
+                    "sweep.json, sweep.html (%zu plots)\n", points.size(), done, kept, failed, out.c_str(),
+                    svgs.size());
     return rc;
 }
 

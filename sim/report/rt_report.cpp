@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <csignal>
@@ -36,6 +37,8 @@ double stat_value(const Stats &st, const std::string &name)
     }
 }
 
+}  // namespace
+
 std::string html_escape(const std::string &s)
 {
     std::string o;
@@ -50,6 +53,8 @@ std::string html_escape(const std::string &s)
     }
     return o;
 }
+
+namespace {
 
 std::string base64(const std::string &bytes)
 {
@@ -84,7 +89,8 @@ std::string fmt(const char *f, double v)
     return b;
 }
 
-// A gnuplot string literal (single quotes; a quote is doubled).
+}  // namespace
+
 std::string gp_str(const std::string &s)
 {
     std::string o = "'";
@@ -92,6 +98,8 @@ std::string gp_str(const std::string &s)
         o += c == '\'' ? std::string("''") : std::string(1, c);
     return o + "'";
 }
+
+namespace {
 
 // The label of histogram bin b (rt_render.h, RT_RENDER_HIST_BINS).
 std::string bin_label(int b, int bins)
@@ -104,8 +112,8 @@ std::string bin_label(int b, int bins)
     return lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
 }
 
-// Gives every id of one inline SVG a prefix of its own (gnuplot names its
-// canvas and point symbols the same in every file).
+}  // namespace
+
 std::string prefix_ids(std::string svg, const std::string &prefix)
 {
     const size_t start = svg.find("<svg");
@@ -119,6 +127,8 @@ std::string prefix_ids(std::string svg, const std::string &prefix)
     }
     return svg;
 }
+
+namespace {
 
 // Runs `gnuplot script` with its output into `log`; "" or why it failed.
 std::string run_gnuplot(const std::string &script, const std::string &log)
@@ -396,32 +406,41 @@ std::string report_html(const ReportInput &in, const std::vector<std::string> &p
     return h.str();
 }
 
+std::string gnuplot_svgs(const std::function<std::string(const std::string &, int &)> &make_script,
+                         std::vector<std::string> &svgs)
+{
+    svgs.clear();
+    const char *tmpenv = std::getenv("TMPDIR");
+    std::string tmpl = std::string(tmpenv && *tmpenv ? tmpenv : "/tmp") + "/rtsim-plots.XXXXXX";
+    if (!mkdtemp(&tmpl[0]))
+        return "cannot make a temporary directory " + tmpl + ": " + std::strerror(errno);
+    int count = 0;
+    const std::string script = tmpl + "/plots.gp", log = tmpl + "/gnuplot.log";
+    std::string err = write_text(script, make_script(tmpl, count));
+    if (err.empty())
+        err = run_gnuplot(script, log);
+    for (int k = 0; k < count; k++) {
+        const std::string f = tmpl + "/plot" + std::to_string(k) + ".svg";
+        if (err.empty())
+            svgs.push_back(slurp(f));
+        ::unlink(f.c_str());
+    }
+    ::unlink(script.c_str());
+    ::unlink(log.c_str());
+    ::rmdir(tmpl.c_str());
+    if (!err.empty())
+        svgs.clear();
+    return err;
+}
+
 std::string write_report(const ReportInput &in, std::string &warning)
 {
     warning.clear();
     std::vector<std::string> plots;
-    const char *tmpenv = std::getenv("TMPDIR");
-    std::string tmpl = std::string(tmpenv && *tmpenv ? tmpenv : "/tmp") + "/rtsim-plots.XXXXXX";
-    if (!mkdtemp(&tmpl[0])) {
-        warning = "report.html has no plots: cannot make a temporary directory " + tmpl + ": " + std::strerror(errno);
-    } else {
-        int count = 0;
-        const std::string script = tmpl + "/plots.gp", log = tmpl + "/gnuplot.log";
-        std::string err = write_text(script, plot_script(in, tmpl, count));
-        if (err.empty())
-            err = run_gnuplot(script, log);
-        for (int k = 0; k < count; k++) {
-            const std::string f = tmpl + "/plot" + std::to_string(k) + ".svg";
-            if (err.empty())
-                plots.push_back(slurp(f));
-            ::unlink(f.c_str());
-        }
-        ::unlink(script.c_str());
-        ::unlink(log.c_str());
-        ::rmdir(tmpl.c_str());
-        if (!err.empty())
-            warning = "report.html has no plots: " + err;
-    }
+    std::string err = gnuplot_svgs([&](const std::string &dir, int &count) { return plot_script(in, dir, count); },
+                                   plots);
+    if (!err.empty())
+        warning = "report.html has no plots: " + err;
     const std::string note = warning.empty() ? "" : warning.substr(warning.find(": ") + 2);
     return write_text(in.out_dir + "/report.html", report_html(in, plots, note));
 }

@@ -18,6 +18,7 @@
 #ifndef RT_REPORT_H
 #define RT_REPORT_H
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,20 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
 // Returns "" or the one-line write error; `warning` receives "" or one line
 // about the plots (gnuplot missing or failing).
 std::string write_report(const ReportInput &in, std::string &warning);
+
+// gnuplot on the script make_script(dir, count) returns for a temporary
+// directory dir (removed afterwards), which draws dir/plotN.svg for N <
+// count: the SVGs into `svgs` and "", or none and one line why (gnuplot
+// missing, failing, or over 60 s).
+std::string gnuplot_svgs(const std::function<std::string(const std::string &, int &)> &make_script,
+                         std::vector<std::string> &svgs);
+
+// One SVG of gnuplot_svgs() with every id prefixed (gnuplot names its canvas
+// and point symbols the same in every file), to inline several in a page.
+std::string prefix_ids(std::string svg, const std::string &prefix);
+std::string html_escape(const std::string &s);
+// A gnuplot string literal (single quotes; a quote is doubled).
+std::string gp_str(const std::string &s);
 
 } // namespace rtsim
 

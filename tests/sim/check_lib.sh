@@ -9,3 +9,24 @@ failures=0
 fail() { echo "FAIL $suite: $*"; failures=$((failures + 1)); }
 ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
 stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+
+# shot PAGE PNG LOG: headless Chromium loads PAGE and screenshots it, its
+# console into LOG; page_ok PAGE NAME: the checks every self-contained page
+# gets (nothing referenced that is not embedded, a screenshot that is not
+# blank, no console message: the pages have no script, so any is an error).
+shot() {
+  timeout 60 chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 \
+    --user-data-dir="$tmp/profile" --screenshot="$2" --window-size=1200,2000 "file://$1" > "$3" 2>&1
+}
+page_ok() {
+  local page=$1 name=$2
+  ok '! grep -Eiq "(src|href)=\"(https?:|//|file:|[a-z0-9_./-]+\.(png|svg|css|js)\")|<link|<script|<iframe|@import|url\((https?:|//)" $page' \
+     "$name references something that is not embedded: $(grep -Eio '(src|href)="[^"]{0,40}' $page | grep -v '="data:' | head -2)"
+  shot "$page" "$tmp/$name.png" "$tmp/$name.chromium.log"
+  ok '[ -s $tmp/$name.png ] && ! grep -Eq ":CONSOLE|Uncaught" $tmp/$name.chromium.log' \
+     "$name in chromium: no screenshot or console messages: $(grep -E ':CONSOLE|Uncaught' $tmp/$name.chromium.log | head -2)"
+  # the standard deviation of the screenshot's pixels, per channel (0 = blank)
+  local sd
+  sd=$(oiiotool --stats "$tmp/$name.png" 2>/dev/null | awk '/Stats StdDev/ { print $3 }')
+  ok 'awk "BEGIN { exit !(${sd:-0} > 20) }"' "$name: the screenshot looks blank (standard deviation ${sd:-none} of 255)"
+}

@@ -25,8 +25,6 @@ done
 rc=$?
 page=$tmp/r/report.html
 ok '[ $rc = 0 ] && [ -s $page ] && [ ! -s $tmp/r.log ]' "the run failed or printed something: $(head -3 $tmp/r.log)"
-ok '! grep -Eiq "(src|href)=\"(https?:|//|file:|[a-z0-9_./-]+\.(png|svg|css|js)\")|<link|<script|<iframe|@import|url\((https?:|//)" $page' \
-   "report.html references something that is not embedded: $(grep -Eio '(src|href)="[^"]{0,40}' $page | grep -v '="data:' | head -2)"
 ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 4 ]' \
    "want the image and three heatmaps embedded as PNG data: $(grep -o '<img' $page | wc -l) images"
 # 8 plots: per bounce, live paths, per ray kind, three histograms (nodes,
@@ -62,16 +60,7 @@ ok 'grep -q "<td>$(stat $tmp/r rays.total)</td>" $page || grep -q ">$(stat $tmp/
 
 # Headless Chromium: no console message (the page has no script, so any is
 # an error: a failed load, a parse error), a screenshot that is not blank.
-shot() {   # shot PAGE PNG LOG
-  timeout 60 chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 \
-    --user-data-dir="$tmp/profile" --screenshot="$2" --window-size=1200,2000 "file://$1" > "$3" 2>&1
-}
-shot "$page" "$tmp/shot.png" "$tmp/chromium.log"
-ok '[ -s $tmp/shot.png ] && ! grep -Eq ":CONSOLE|Uncaught" $tmp/chromium.log' \
-   "chromium: no screenshot or console messages: $(grep -E ':CONSOLE|Uncaught' $tmp/chromium.log | head -2)"
-# The standard deviation of the screenshot's pixels, per channel (0 = blank).
-sd=$(oiiotool --stats "$tmp/shot.png" 2>/dev/null | awk '/Stats StdDev/ { print $3 }')
-ok 'awk "BEGIN { exit !(${sd:-0} > 20) }"' "the screenshot looks blank (standard deviation ${sd:-none} of 255)"
+page_ok "$page" report.html
 sed 's|</body>|<script>no_such_function();</script></body>|' "$page" > "$tmp/planted.html"
 shot "$tmp/planted.html" "$tmp/planted.png" "$tmp/planted.log"
 ok 'grep -q "Uncaught ReferenceError" $tmp/planted.log' "the console check misses a planted script error"

@@ -3,20 +3,16 @@
 # A 2 x 2 grid over two scenes on the RTL engine: one run per point in its
 # own directory, sweep.csv and sweep.json with a row per point, each row's
 # figures those of the point's stats.txt, cycles that grow with DRAM latency
-# and one image per scene whatever the traversal; a rerun keeps every point
+# and one image per scene whatever the traversal; sweep.html with its plots
+# loads in headless Chromium; a rerun keeps every point
 # (and writes the same files), a point whose record is removed runs again,
 # a failing point is reported with its error while the others finish, and
 # bad grids are refused with one line.
 set -u
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-checks=0
-failures=0
-fail() { echo "FAIL rtsim-sweep: $*"; failures=$((failures + 1)); }
-ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
-stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+suite=rtsim-sweep
+. tests/sim/check_lib.sh
 col() {   # col CSV POINT COLUMN: the value in the point's row
   awk -F, -v p="$2" -v c="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) n = i; next }
     $1 == p { print $n }' "$1"
@@ -50,6 +46,13 @@ ok 'grep -q "\"dram.latency\": \[\"40\", \"160\"\]" $tmp/sw/sweep.json &&
     [ "$(grep -c "\"point\": " $tmp/sw/sweep.json)" = 8 ] &&
     grep -q "\"point\": \"$p2\", \"scene\": \"scenes/cornell.json\", \"params\": {\"accel.traversal\": \"full-stack\", \"dram.latency\": \"160\"}, \"exit\": 0, \"cycles\": $(col $csv $p2 cycles)," $tmp/sw/sweep.json' \
    "sweep.json: want the grid, 8 points and each point's parameters and figures"
+# sweep.html: the table and, per grid, 7 statistics against it, one line
+# per scene and value of the other grid; self-contained, shown by Chromium
+html=$tmp/sw/sweep.html
+ok '[ "$(grep -c "<svg" $html)" = 14 ] && grep -q "cycles_per_ray against dram.latency" $html &&
+    grep -q "room accel.traversal=restart-trail" $html && grep -q "<td>$(col $csv $p2 cycles)</td>" $html' \
+   "sweep.html: want 14 plots, their series and the table: $(grep -c '<svg' $html) plots"
+page_ok "$html" sweep.html
 
 # resumable: a rerun keeps every point and writes the same table
 cp "$csv" "$tmp/first.csv"
