@@ -118,8 +118,31 @@ float vertex_coord(double d, const std::string &ptr)
     return (float)d;
 }
 
+const char kAxis[3] = {'x', 'y', 'z'};
+
+// " beyond the limit of |x| <= 2^53 = 9.00719925e+15 (...)": the coordinate
+// limit and its reason, for the messages of vertices, the eye and lights.
+std::string coord_limit_text()
+{
+    return " beyond the limit of |x| <= 2^53 = " + format_number(kSceneMaxCoord) +
+           " (the triangle unit's binary32 t of a hit must stay finite)";
+}
+
+// A position the renderer uses (the eye, a point light): each component
+// within kSceneMaxCoord, after adding `spread` (the lens radius).
+void position_in_domain(const float p[3], double spread, const std::string &ptr)
+{
+    for (int k = 0; k < 3; k++)
+        if (!(std::fabs((double)p[k]) + spread <= kSceneMaxCoord))
+            fail(child(ptr, k), format_number(p[k]) +
+                                    (spread > 0 ? " plus the lens radius " + format_number(spread) : "") +
+                                    " is" + coord_limit_text());
+}
+
 struct Builder {
     LoadedScene s;
+    std::string tri_ptr;    // the shape or light whose triangles add_tri() numbers
+    uint64_t tri_index = 0; // the next triangle's number in it, zero-area ones counted
     uint32_t max_tris = kSceneMaxTris;
     MeshReaderLimits limits;
     std::string dir;  // the scene file's directory with a trailing '/', or ""
@@ -133,15 +156,41 @@ struct Builder {
     {
         for (int i = 0; i < 9; i++)
             if (!std::isfinite(t[i])) fail(ptr, "a vertex is not finite");
+        if (ptr != tri_ptr) tri_ptr = ptr, tri_index = 0;
+        const uint64_t index = tri_index++;
         if (scene_geom::zero_area_exact(t) || scene_geom::zero_area_guard(t)) {
             s.dropped_degenerate++;
             return false;
         }
+        in_domain(ptr, index, t);
         if (s.tri_count() >= max_tris)
             fail(ptr, "more than " + std::to_string(max_tris) + " triangles (the limit)");
         s.tris.insert(s.tris.end(), t, t + 9);
         s.tri_material.push_back(mat);
         return true;
+    }
+
+    // Refuses a kept triangle outside the domain in which it is hit and
+    // shaded (rt_scene_loader.h: kSceneMaxCoord, kSceneMaxEdge), naming the
+    // triangle by its number in the shape, the vertex or edge, and the axis.
+    static void in_domain(const std::string &ptr, uint64_t index, const float t[9])
+    {
+        const std::string tri = "triangle " + std::to_string(index);
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                if (!(std::fabs((double)t[3 * j + k]) <= kSceneMaxCoord))
+                    fail(ptr, tri + ", vertex " + std::to_string(j) + ": " + kAxis[k] + " = " +
+                                  format_number(t[3 * j + k]) + " is" + coord_limit_text());
+        const int ends[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+        for (const auto &e : ends)
+            for (int k = 0; k < 3; k++) {
+                const double span = std::fabs((double)t[3 * e[1] + k] - (double)t[3 * e[0] + k]);
+                if (!(span <= kSceneMaxEdge))
+                    fail(ptr, tri + ": the edge from vertex " + std::to_string(e[0]) + " to vertex " +
+                                  std::to_string(e[1]) + " spans " + format_number(span) + " along " +
+                                  kAxis[k] + ", above the limit of 2^31 = " + format_number(kSceneMaxEdge) +
+                                  " (the path tracer's binary32 normal length must stay finite)");
+            }
     }
 
     bool add_tri(const std::string &ptr, V3 a, V3 b, V3 c, uint32_t mat)
@@ -239,6 +288,9 @@ struct Builder {
             c.aperture = real32(a, ptr + "/aperture");
             if (c.aperture < 0) fail(ptr + "/aperture", "negative: " + format_number(c.aperture));
         }
+        // The eye and every lens point are ray origins; the target gives only
+        // the view direction (in double, sim/rtsim_main.cpp), so it has no limit.
+        position_in_domain(c.eye, 0.5 * (double)c.aperture, ptr + "/eye");
         c.focus_distance = (float)dist;
         if (const cJSON *f = member(cam, "focus_distance")) {
             c.focus_distance = real32(f, ptr + "/focus_distance");
@@ -494,6 +546,7 @@ struct Builder {
             check_keys(li, ptr, {"type", "position", "intensity", "comment"}, "a point light");
             l.type = SceneLight::Type::Point;
             vec3(required(li, ptr, "position"), ptr + "/position", l.position);
+            position_in_domain(l.position, 0, ptr + "/position");
             vec3_nonneg(required(li, ptr, "intensity"), ptr + "/intensity", l.intensity);
             s.lights.push_back(l);
             return;

@@ -107,6 +107,26 @@ struct LoadedScene {
     uint32_t tri_count() const { return (uint32_t)(tris.size() / 9); }
 };
 
+// The numeric domain in which every triangle the loader keeps is found by
+// the accelerator and shaded by the path tracer (docs/scenes.md, "Limits of
+// size"; docs/datapath.md, "The scene's domain"):
+// - kSceneMaxEdge: no edge of a triangle spans more than 2^31 scene units
+//   along an axis. The path tracer's binary32 length of the geometric normal
+//   |(v1 - v0) x (v2 - v0)| squares components of up to 2 x 2^62 = 2^63, so
+//   its sum of squares stays below 3 x 2^126 < FLT_MAX; an edge of 2^32 along
+//   two axes overflows it to infinity, the normal becomes 0 and the hit
+//   shades black (a quad of side 2S is lost from S = 2^31).
+// - kSceneMaxCoord: no vertex coordinate, camera eye (plus the lens radius)
+//   or point-light position beyond 2^53 in magnitude. Then every offset from
+//   a ray origin is below 2^54, and for a hit (the origin inside the sheared
+//   triangle) the triangle unit's sheared offsets px, py are below
+//   D = 2 x 2^31 + 2^-20.4 x 2^54 < 2^34.1 (the sheared edges plus their
+//   rounding), its edge functions U, V, W below 2 D^2 and
+//   T = U pz0 + V pz1 + W pz2 below 3 x 2 D^2 x 3.5 x 2^54 < 2^126.6: a
+//   hit's t is finite. (At 2^58, about 1 in 6 random hits gets an infinite
+//   or NaN t, which the path tracer cannot shade.)
+constexpr double kSceneMaxEdge = 2147483648.0;          // 2^31
+constexpr double kSceneMaxCoord = 9007199254740992.0;   // 2^53
 // Default for load_scene's max_tris.
 constexpr uint32_t kSceneMaxTris = 1u << 24;
 // The largest scene JSON file the loader reads (64 MiB).
