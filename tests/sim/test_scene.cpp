@@ -1598,6 +1598,80 @@ static int remove_entry(const char *path, const struct stat *, int, struct FTW *
     return 0;
 }
 
+// The domain in which kept triangles are hit and shaded (rt_scene_loader.h:
+// kSceneMaxEdge = 2^31 along an axis, kSceneMaxCoord = 2^53): the bounds
+// themselves load, the next binary32 beyond each is refused with one line
+// naming the shape, the triangle, the vertex or edge, the axis and the limit.
+static void test_domain()
+{
+    const std::string shape = "{\"type\": \"triangle\", \"material\": \"white\", \"vertices\": ";
+    const std::string edge_why = ", above the limit of 2^31 = 2147483648 (the path tracer's binary32 normal "
+                                 "length must stay finite)";
+    const std::string coord_why = " is beyond the limit of |x| <= 2^53 = 9007199254740992 (the triangle "
+                                  "unit's binary32 t of a hit must stay finite)";
+    LoadedScene s;
+    // A quad of side 2^31 (its diagonal edge spans 2^31 along x and y) and a
+    // triangle at x = 2^53 and z = -2^53 with an edge of 2^31 along z.
+    CHECK_STR(load_text("dom.json", scene_text(std::string(kWhite) +
+              ", \"shapes\": [{\"type\": \"quad\", \"material\": \"white\", \"corner\": [-1073741824, -1073741824, 0],"
+              " \"u\": [2147483648, 0, 0], \"v\": [0, 2147483648, 0]}, " + shape +
+              "[[9007199254740992, 0, -9007199254740992], [9007199254740992, 1, -9007199254740992],"
+              " [9007199254740992, 0, -9007197107257344]]}]"), s), "");
+    CHECK_EQ(s.tri_count(), 3);
+    if (s.tri_count() == 3) {
+        CHECK(vert(s, 0, 2).x == 1073741824 && vert(s, 0, 0).y == -1073741824);
+        CHECK(vert(s, 2, 0).x == 9007199254740992.0 && vert(s, 2, 0).z == -9007199254740992.0 &&
+              vert(s, 2, 2).z == -9007197107257344.0);
+    }
+    // One binary32 step beyond: 2^31 + 2^8 along an axis, 2^53 + 2^30 in magnitude.
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [" + shape +
+                            "[[0, 0, 0], [1, 0, 0], [0, 2147483904, 0]]}]"),
+                 "/shapes/0: triangle 0: the edge from vertex 0 to vertex 2 spans 2147483904 along y" + edge_why);
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [" + shape +
+                            "[[0, 0, -1073741824], [1, 0, 1073741824], [0, 1, 1073742080]]}]"),
+                 "/shapes/0: triangle 0: the edge from vertex 0 to vertex 2 spans 2147483904 along z" + edge_why);
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [" + shape +
+                            "[[0, 0, 1], [1, -2000000000, 0], [0, 1000000000, 0]]}]"),
+                 "/shapes/0: triangle 0: the edge from vertex 1 to vertex 2 spans 3e+09 along y" + edge_why);
+    // A quad light of side 2^32: both its triangles shade black without the limit.
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"lights\": [{\"type\": \"quad\", \"corner\": [0, 0, 0],"
+                            " \"u\": [4294967296, 0, 0], \"v\": [0, 0, 1], \"emission\": [1, 1, 1]}]"),
+                 "/lights/0: triangle 0: the edge from vertex 0 to vertex 1 spans 4294967296 along x" + edge_why);
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [" + shape +
+                            "[[0, 0, 0], [1, 0, 0], [0, 1, -9007200328482816]]}]"),
+                 "/shapes/0: triangle 0, vertex 2: z = -9007200328482816" + coord_why);
+    // A box far away: its triangles are numbered in the shape.
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [{\"type\": \"quad\", \"material\": \"white\","
+                            " \"corner\": [0, 0, 0], \"u\": [1, 0, 0], \"v\": [0, 1, 0]},"
+                            " {\"type\": \"box\", \"material\": \"white\", \"min\": [0, 0, 0], \"max\": [1, 1, 1],"
+                            " \"translate\": [1e16, 0, 0]}]"),
+                 "/shapes/1: triangle 0, vertex 0: x = 10000000272564224" + coord_why);
+    // In a mesh, the triangle's number in the order the reader gives them.
+    write_file(g_tmp + "/far.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e17\nf 1 2 3\nf 1 2 4\n");
+    EXPECT_ERROR(mesh_scene("far.obj"), "/shapes/0: triangle 1, vertex 2: z = 9.999999843067494e+16" + coord_why);
+    // A zero-area triangle is dropped (never hit), not refused; the numbers count it.
+    CHECK_STR(load_text("far0.json", scene_text(std::string(kWhite) + ", \"shapes\": [" + shape +
+                        "[[1e20, 0, 0], [1e20, 0, 0], [0, 0, 1]]}, " + shape + "[[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]"), s), "");
+    CHECK(s.tri_count() == 1 && s.dropped_degenerate == 1);
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [{\"type\": \"quad\", \"material\": \"white\","
+                            " \"vertices\": [[0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 3e9, 1]]}]"),
+                 "/shapes/0: triangle 1: the edge from vertex 0 to vertex 2 spans 3e+09 along y" + edge_why);
+    // The eye (plus the lens radius) and point lights are ray origins and
+    // ends: limited too; the target is only a direction.
+    const std::string rest = std::string(", ") + kWhite + ", \"shapes\": [" + shape + "[[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]";
+    CHECK_STR(load_text("eye.json", "{\"camera\": {\"eye\": [0, 0, -9007199254740992], \"target\": [0, 0, 1e30],"
+                                    " \"up\": [0, 1, 0], \"fov\": 40}" + rest + "}", s), "");
+    EXPECT_ERROR("{\"camera\": {\"eye\": [0, -9007200328482816, 0], \"target\": [0, 0, 0], \"up\": [0, 0, 1],"
+                 " \"fov\": 40}" + rest + "}",
+                 "/camera/eye/1: -9007200328482816" + coord_why);
+    EXPECT_ERROR("{\"camera\": {\"eye\": [0, 0, -9007199254740992], \"target\": [0, 0, 0], \"up\": [0, 1, 0],"
+                 " \"fov\": 40, \"aperture\": 4}" + rest + "}",
+                 "/camera/eye/2: -9007199254740992 plus the lens radius 2" + coord_why);
+    EXPECT_ERROR(scene_text(std::string(kWhite) + ", \"shapes\": [" + shape + "[[0, 0, 0], [1, 0, 0], [0, 1, 0]]}],"
+                            " \"lights\": [{\"type\": \"point\", \"position\": [0, 1e20, 0], \"intensity\": [1, 1, 1]}]"),
+                 "/lights/0/position/1: 1.0000000200408773e+20" + coord_why);
+}
+
 int main(int argc, char **argv)
 {
     // A read that blocks or a reader that loops ends the suite as a failure.
@@ -1624,6 +1698,7 @@ int main(int argc, char **argv)
     test_spheres();
     test_quads_and_lights();
     test_fields();
+    test_domain();
 
     // Remove the temp dir and everything written into it.
     ::nftw(g_tmp.c_str(), remove_entry, 16, FTW_DEPTH | FTW_PHYS);
