@@ -353,6 +353,42 @@ ok '! grep -q "e30\|e-30" $scene && grep -q "1e30\]" $tmp/far.json && grep -q "1
 sed 's/"emission": \[[^]]*\]/"emission": [3e38, 3e38, 3e38]/' "$scene" > "$tmp/hot.json"
 expect 1 "light 0: power 1.29e+43 W above the limit of 1e+30 W" --scene "$tmp/hot.json" --engine golden \
   --out "$tmp/hot"
+# the scene's numeric domain (docs/scenes.md, limits of size): an emitting
+# quad at the bounds renders (hits at bounce 0, an image other than the black
+# one of the same quad behind the eye); one binary32 step beyond is refused
+quad_scene() {   # quad_scene Z SIDE FOV: a quad of side SIDE centred on the view axis at z = Z
+  local h
+  h=$(awk -v s="$2" 'BEGIN { printf "%.0f", -s / 2 }')
+  printf '{"camera": {"eye": [0, 0, 0], "target": [0, 0, 1], "up": [0, 1, 0], "fov": %s},
+  "materials": {"lamp": {"type": "lambert", "albedo": [0.5, 0.5, 0.5], "emission": [1, 1, 1]}},
+  "shapes": [{"type": "quad", "material": "lamp", "corner": [%s, %s, %s], "u": [0, %s, 0], "v": [%s, 0, 0]}]}' \
+    "$3" "$h" "$h" "$1" "$2" "$2"
+}
+for v in 'near|10737418240 2147483648 30' 'behind|-10737418240 2147483648 30' \
+         'far|9007199254740992 2147483648 5.4638e-05'; do
+  name=${v%%|*}
+  quad_scene ${v#*|} > "$tmp/dom-$name.json"
+  "$bin" --scene "$tmp/dom-$name.json" --engine golden --res 16x16 --spp 1 --out "$tmp/dom-$name" --quiet \
+    > "$tmp/dom-$name.log" 2>&1
+  echo $? > "$tmp/dom-$name.rc"
+done
+black=$(stat "$tmp/dom-behind" image.digest)
+ok '[ "$(cat $tmp/dom-behind.rc)" = 0 ] && [ -z "$(stat $tmp/dom-behind pt.bounce.1.live)" ] && [ -n "$black" ]' \
+   "a quad behind the eye: want a black image without hits: $(cat $tmp/dom-behind.log)"
+for name in near far; do
+  ok '[ "$(cat $tmp/dom-$name.rc)" = 0 ] && [ "$(stat $tmp/dom-$name pt.bounce.1.live)" -gt 0 ] &&
+      [ "$(stat $tmp/dom-$name image.digest)" != "$black" ] && [ "$(stat $tmp/dom-$name image.nonfinite_pixels)" = 0 ]' \
+     "a quad at the domain's bound ($name): want hits and a lit image: $(cat $tmp/dom-$name.log)"
+done
+quad_scene 10737418240 2147483904 30 > "$tmp/dom-edge.json"
+expect 1 "dom-edge.json: /shapes/0: triangle 0: the edge from vertex 0 to vertex 1 spans 2147483904 along y, above the limit of 2^31 = 2147483648 (the path tracer's binary32 normal length must stay finite)$" \
+  --scene "$tmp/dom-edge.json" --engine golden --out "$tmp/bad"
+quad_scene 9007200328482816 2147483648 5.4638e-05 > "$tmp/dom-coord.json"
+expect 1 "dom-coord.json: /shapes/0: triangle 0, vertex 0: z = 9007200328482816 is beyond the limit of |x| <= 2^53 = 9007199254740992 (the triangle unit's binary32 t of a hit must stay finite)$" \
+  --scene "$tmp/dom-coord.json" --engine golden --out "$tmp/bad"
+sed 's/"eye": \[0, 0, 0\]/"eye": [0, 0, -9007200328482816]/' "$tmp/dom-near.json" > "$tmp/dom-eye.json"
+expect 1 "dom-eye.json: /camera/eye/2: -9007200328482816 is beyond the limit of |x| <= 2^53" \
+  --scene "$tmp/dom-eye.json" --engine golden --out "$tmp/bad"
 # the watchdog stops the run, and the statistics gathered so far are written
 run dog --max-cycles 200
 ok '[ "$(cat $tmp/dog.rc)" = 3 ] && grep -q watchdog $tmp/dog.log && [ -s $tmp/dog/stats.txt ]' \
