@@ -442,6 +442,94 @@ static void test_box_bounds_tri(rt_suite *s, rt_rng *r, int n, uint64_t *hits_ch
     }
 }
 
+/* The scene loader's domain (sim/scene/rt_scene_loader.h): edges of at most
+ * 2^31 along each axis, coordinates of at most 2^53. Random triangles with
+ * edges up to 2^31 per axis (after rounding), vertices and ray origins
+ * within 2^53: a quarter anywhere, a quarter in one corner region, a quarter
+ * with the origin in the opposite one, a quarter in a plane near +-2^53 on
+ * one axis (where binary32 holds no two values 2^31 apart: the plane's
+ * triangles are the large coordinates' only non-degenerate ones) with the
+ * origin across; each ray aimed at a point inside its triangle; on the
+ * integer reference. Every hit's t must be finite, within 2^-10 of the
+ * distance plus twice the triangle's size, and its box must hit with
+ * tnear <= t. Returns the hits checked. */
+static uint64_t test_scene_domain(rt_suite *s, rt_rng *r, int n)
+{
+    const double c = ldexp(1.0, 53), e = ldexp(1.0, 31);
+    uint64_t hits_checked = 0;
+    for (int i = 0; i < n; i++) {
+        const int mode = i % 4, plane = (int)rt_rng_below(r, 3);
+        double ctr[3], o[3];
+        float v[3][3], od[3], d[3];
+        for (int k = 0; k < 3; k++) {
+            const double side = rt_rng_float(r, -1, 1) < 0 ? -1.0 : 1.0;
+            const double far = side * (c - e) * rt_rng_float(r, 0.9f, 1);
+            ctr[k] = mode == 0 ? (c - e) * rt_rng_float(r, -1, 1)
+                     : mode == 3 && k != plane ? ldexp((c - e) * rt_rng_float(r, -1, 1), -(int)rt_rng_below(r, 40))
+                                               : far;
+            o[k] = mode >= 2 ? -side * c * rt_rng_float(r, 0.9f, 1) : c * rt_rng_float(r, -1, 1);
+            od[k] = (float)o[k];
+        }
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                v[j][k] = (float)(ctr[k] + e * 0.5 * rt_rng_float(r, -1, 1));
+        int in_domain = 1;
+        for (int k = 0; k < 3; k++)
+            for (int j = 0; j < 3; j++)
+                in_domain = in_domain && fabs((double)v[j][k] - v[(j + 1) % 3][k]) <= e && fabs(v[j][k]) <= c;
+        double a = rt_rng_float(r, 0, 1), b = rt_rng_float(r, 0, 1), dist = 0;
+        if (a + b > 1) {
+            a = 1 - a;
+            b = 1 - b;
+        }
+        double dd[3];
+        for (int k = 0; k < 3; k++) {
+            dd[k] = (1 - a - b) * v[0][k] + a * v[1][k] + b * v[2][k] - od[k];
+            dist += dd[k] * dd[k];
+        }
+        dist = sqrt(dist);
+        if (!in_domain || !(dist > 0))
+            continue;
+        for (int k = 0; k < 3; k++)
+            d[k] = (float)(dd[k] / dist);
+        rt_ray ray = make_ray(od, d);
+        rt_ray_prep prep = rt_ray_setup(&ray);
+        rt_tri tri = make_tri(v[0], v[1], v[2]);
+        rt_tri_result tr = rt_tri_test_ref(&prep, &tri);
+        if (!tr.hit)
+            continue;
+        const float t = bf(tr.t);
+        rt_check(s, isfinite(t) && fabs(t - dist) <= ldexp(dist, -10) + 2 * e,
+                 "scene domain (case %d): t %08x for a distance of %g", i, tr.t, dist);
+        rt_box box;
+        for (int k = 0; k < 3; k++) {
+            box.lo[k] = fb(fminf(fminf(v[0][k], v[1][k]), v[2][k]));
+            box.hi[k] = fb(fmaxf(fmaxf(v[0][k], v[1][k]), v[2][k]));
+        }
+        prep.tmax = tr.t;
+        rt_box_result br = rt_box_test_ref(&prep, &box);
+        rt_check(s, br.hit && rt_fp_le(br.tnear, tr.t),
+                 "scene domain (case %d): box hit %d tnear %08x, triangle t %08x", i, br.hit, br.tnear, tr.t);
+        hits_checked++;
+    }
+    /* Beyond the limit: a triangle with edges of 2^31 in the plane
+     * y = -1.96 x 2^59, from an origin near (2^60, 2^60, 2^60) (found by the
+     * same generator at 2^60): the ray hits it with T, hence t, infinite. */
+    const float o[3] = {0x1.eb5e6ep+59f, 0x1.d55a08p+59f, 0x1.e9acdep+59f};
+    const float dir[3] = {-0x1.ab5726p-2f, -0x1.9f724ap-1f, -0x1.a303b4p-2f};
+    const float v0[3] = {-0x1.012b1ep+54f, -0x1.f5a8dcp+59f, -0x1.c057fap+37f};
+    const float v1[3] = {-0x1.012b2p+54f, -0x1.f5a8dcp+59f, -0x1.bfb084p+37f};
+    const float v2[3] = {-0x1.012b2p+54f, -0x1.f5a8dcp+59f, -0x1.c00812p+37f};
+    rt_ray ray = make_ray(o, dir);
+    rt_ray_prep prep = rt_ray_setup(&ray);
+    rt_tri tri = make_tri(v0, v1, v2);
+    rt_tri_result tr = rt_tri_test_ref(&prep, &tri), tf = rt_tri_test(&prep, &tri);
+    rt_check(s, tr.hit && tr.t == RT_F32_POS_INF && tf.hit == tr.hit && tf.t == tr.t,
+             "scene domain: the triangle at 2^60 gives hit %d t %08x (fast path: %d %08x), want an infinite t",
+             tr.hit, tr.t, tf.hit, tf.t);
+    return hits_checked;
+}
+
 int main(int argc, char **argv)
 {
     int n = argc > 1 ? atoi(argv[1]) : 200000;
@@ -462,6 +550,10 @@ int main(int argc, char **argv)
     uint64_t bounded = 0;
     test_box_bounds_tri(&s, &r, n, &bounded);
     printf("box of a hit triangle: %llu hits checked, none culled\n", (unsigned long long)bounded);
+    const uint64_t in_domain = test_scene_domain(&s, &r, n);
+    printf("scene domain (edges to 2^31, coordinates to 2^53): %llu hits checked\n",
+           (unsigned long long)in_domain);
+    rt_check(&s, in_domain > (uint64_t)n / 20, "scene domain: too few hits");
     printf("box vs double reference: %llu exact hits kept, %llu clear misses; "
            "triangle vs double reference: %llu clear hits, %llu clear misses\n",
            (unsigned long long)box_cons, (unsigned long long)box_miss,
