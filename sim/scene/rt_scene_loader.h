@@ -123,8 +123,9 @@ struct LoadedScene {
 //   D = 2 x 2^31 + 2^-20.4 x 2^54 < 2^34.1 (the sheared edges plus their
 //   rounding), its edge functions U, V, W below 2 D^2 and
 //   T = U pz0 + V pz1 + W pz2 below 3 x 2 D^2 x 3.5 x 2^54 < 2^126.6: a
-//   hit's t is finite. (At 2^58, about 1 in 6 random hits gets an infinite
-//   or NaN t, which the path tracer cannot shade.)
+//   hit's t is finite; 2^53 is the largest power of two for which this
+//   bound holds. (Beyond it the bound fails; an infinite t, which the path
+//   tracer cannot shade, is seen from about 2^58: tests/cmodel/test_isect.c.)
 constexpr double kSceneMaxEdge = 2147483648.0;          // 2^31
 constexpr double kSceneMaxCoord = 9007199254740992.0;   // 2^53
 // Default for load_scene's max_tris.
