@@ -120,7 +120,7 @@ float vertex_coord(double d, const std::string &ptr)
 
 const char kAxis[3] = {'x', 'y', 'z'};
 
-// " beyond the limit of |x| <= 2^53 = 9.00719925e+15 (...)": the coordinate
+// " beyond the limit of |x| <= 2^53 = 9007199254740992 (...)": the coordinate
 // limit and its reason, for the messages of vertices, the eye and lights.
 std::string coord_limit_text()
 {
