@@ -6,14 +6,19 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <cjson/cJSON.h>
 
 #include <unistd.h>
 
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_params.h"
+#include "rt_read_file.h"
+#include "rt_report.h"
 #include "rt_runs.h"
 
 namespace rtsim {
@@ -21,11 +26,58 @@ namespace rtsim {
 namespace {
 
 const char *const kUsage =
-    "usage: rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] [-j N]\n"
-    "                     --out DIR [rtsim options ...]\n"
+    "usage: rtsim compare --scene S [--preset [FILE:]NAME] [--traversal A,B,...] [--exec X,Y,...]\n"
+    "                     [--bvh 2,4] [-j N] --out DIR [rtsim options ...]\n"
     "Runs the same workload under every combination (default: the four traversal schemes, mimd,\n"
     "BVH2), each in DIR/<combination>/, checks that the images are bit-identical and prints the\n"
-    "figures side by side (also DIR/compare.csv and DIR/compare.json).\n";
+    "figures side by side, and as ratios to the first run (also DIR/compare.csv, compare.json and\n"
+    "compare.html). --preset takes the lists from a comparison of the presets file\n"
+    "(\"comparisons\" in sim/configs/presets.json, e.g. barringer2013).\n";
+
+// A comparison of a presets file: its lists into the arguments. "" or the
+// problem in one line.
+std::string load_comparison(const std::string &spec, std::vector<std::string> &traversals,
+                            std::vector<std::string> &execs, std::vector<std::string> &bvhs)
+{
+    std::string file, name;
+    Params::split_config_spec(spec, kDefaultPresetsPath, file, name);
+    if (spec.find(':') == std::string::npos) {   // a name alone: the default file
+        file = kDefaultPresetsPath;
+        name = spec;
+    }
+    std::string text;
+    std::string e = read_regular_file(file, 1u << 20, text);
+    if (!e.empty())
+        return "rtsim compare: --preset " + spec + ": " + file + ": " + e;
+    cJSON *root = cJSON_ParseWithLength(text.data(), text.size());
+    if (!root)
+        return "rtsim compare: --preset " + spec + ": " + file + ": not valid JSON";
+    std::string err;
+    const cJSON *all = cJSON_GetObjectItemCaseSensitive(root, "comparisons");
+    const cJSON *c = cJSON_IsObject(all) ? cJSON_GetObjectItemCaseSensitive(all, name.c_str()) : nullptr;
+    if (!cJSON_IsObject(c)) {
+        std::string known;
+        for (const cJSON *k = cJSON_IsObject(all) ? all->child : nullptr; k; k = k->next)
+            known += std::string(known.empty() ? "" : ", ") + k->string;
+        err = "rtsim compare: --preset " + spec + ": no comparison \"" + name + "\" in " + file +
+              (known.empty() ? "" : " (it has " + known + ")");
+    } else {
+        for (const cJSON *k = c->child; k && err.empty(); k = k->next) {
+            const std::string key = k->string ? k->string : "";
+            std::vector<std::string> *list = key == "traversal" ? &traversals : key == "exec" ? &execs
+                                           : key == "bvh" ? &bvhs : nullptr;
+            if (!list)
+                err = "rtsim compare: --preset " + spec + ": unknown key \"" + key +
+                      "\" (traversal, exec, bvh)";
+            else if (!cJSON_IsString(k))
+                err = "rtsim compare: --preset " + spec + ": \"" + key + "\" is not a string";
+            else
+                *list = split_list(k->valuestring);
+        }
+    }
+    cJSON_Delete(root);
+    return err;
+}
 
 struct Run {
     std::string name, traversal, exec, bvh, dir;
@@ -74,23 +126,13 @@ int compare_main(int argc, char **argv, const std::string &self)
     bool quiet = false;
     for (int i = 1; i < argc; i++) {
         std::string a = argv[i], v;
-        auto value = [&](const char *name) -> bool {
-            const std::string n = name, eq = n + "=";
-            if (a == n) {
-                if (i + 1 >= argc)
-                    return false;
-                v = argv[++i];
-                return true;
-            }
-            if (a.rfind(eq, 0) == 0) {
-                v = a.substr(eq.size());
-                return true;
-            }
-            return false;
-        };
+        auto value = [&](const char *name) { return option_value(argc, argv, i, name, v); };
         if (a == "--help" || a == "-h") {
             std::fputs(kUsage, stdout);
             return 0;
+        } else if (value("--preset")) {
+            if (std::string e = load_comparison(v, traversals, execs, bvhs); !e.empty())
+                return fail2(e);
         } else if (value("--traversal")) {
             traversals = split_list(v);
         } else if (value("--exec")) {
@@ -214,40 +256,145 @@ int compare_main(int argc, char **argv, const std::string &self)
         {"box busy %", "%.1f", [](const Run &r) { return 100.0 * num(r.stats, "util.box_unit"); }},
         {"simd eff", "%.3f", [](const Run &r) { return num(r.stats, "util.simd_efficiency"); }},
     };
+    // Each figure also as a ratio to the first run's (the first column of
+    // the comparison).
+    const Run *first = runs.empty() || runs[0].status != 0 ? nullptr : &runs[0];
+    const size_t ncols = sizeof cols / sizeof cols[0];
+    auto ratio = [&](const Run &r, const Col &c, char *b, size_t n) -> bool {
+        const double base = first ? c.get(*first) : 0.0;
+        if (r.status != 0 || !first || base == 0.0)
+            return false;
+        std::snprintf(b, n, "%.3f", c.get(r) / base);
+        return true;
+    };
     std::string csv = "run,traversal,exec,bvh,state_bits,image_digest";
-    std::printf("%-36s %10s", "run", "state bits");
-    for (const Col &c : cols) {
-        std::printf(" %11s", c.head);
+    for (const Col &c : cols)
         csv += std::string(",") + c.head;
-    }
-    std::printf("\n");
+    for (const Col &c : cols)
+        csv += std::string(",") + c.head + " ratio";
     csv += "\n";
+    std::vector<std::vector<std::string>> rows, ratio_rows;
     std::string json = "{\n  \"runs\": [";
     for (size_t i = 0; i < runs.size(); i++) {
         const Run &r = runs[i];
         auto dig = r.stats.find("image.digest");
         const std::string digest = dig == r.stats.end() ? "" : dig->second;
         const std::string sb = r.stats.count("state_bits") ? r.stats.at("state_bits") : "-";
-        std::printf("%-36s %10s", r.name.c_str(), sb.c_str());
+        std::vector<std::string> row = {r.name, sb}, rrow = {r.name};
         csv += r.name + "," + r.traversal + "," + r.exec + "," + r.bvh + "," + sb + "," + digest;
         json += std::string(i ? "," : "") + "\n    {\"run\": \"" + r.name + "\", \"traversal\": \"" +
                 r.traversal + "\", \"exec\": \"" + r.exec + "\", \"bvh\": " + r.bvh +
                 ", \"exit\": " + std::to_string(r.status) + ", \"state_bits\": " +
                 (sb == "-" ? "null" : sb) + ", \"image_digest\": \"" + digest + "\"";
-        for (const Col &c : cols) {
-            char b[64];
+        std::string rj = ", \"ratio\": {";
+        for (size_t k = 0; k < ncols; k++) {
+            const Col &c = cols[k];
+            char b[64], q[64];
             std::snprintf(b, sizeof b, c.fmt, r.status == 0 ? c.get(r) : 0.0);
-            std::printf(" %11s", r.status == 0 ? b : "failed");
+            row.push_back(r.status == 0 ? b : "failed");
             csv += std::string(",") + (r.status == 0 ? b : "");
             json += std::string(", \"") + c.head + "\": " + (r.status == 0 ? b : "null");
+            const bool has = ratio(r, c, q, sizeof q);
+            rrow.push_back(has ? q : "-");
+            rj += std::string(k ? ", \"" : "\"") + c.head + "\": " + (has ? q : "null");
         }
-        std::printf("\n");
+        for (size_t k = 0; k < ncols; k++) {
+            char q[64];
+            csv += std::string(",") + (ratio(r, cols[k], q, sizeof q) ? q : "");
+        }
         csv += "\n";
-        json += "}";
+        json += rj + "}}";
+        rows.push_back(row);
+        ratio_rows.push_back(rrow);
     }
     json += "\n  ],\n  \"images_identical\": " + std::string(rc == 0 ? "true" : "false") + "\n}\n";
+    // the terminal: the figures, then their ratios to the first run
+    std::printf("%-36s %10s", "run", "state bits");
+    for (const Col &c : cols)
+        std::printf(" %11s", c.head);
+    std::printf("\n");
+    for (const auto &row : rows) {
+        std::printf("%-36s %10s", row[0].c_str(), row[1].c_str());
+        for (size_t k = 2; k < row.size(); k++)
+            std::printf(" %11s", row[k].c_str());
+        std::printf("\n");
+    }
+    if (first) {
+        std::printf("%-36s %10s", ("ratio to " + first->name).c_str(), "");
+        for (const Col &c : cols)
+            std::printf(" %11s", c.head);
+        std::printf("\n");
+        for (const auto &row : ratio_rows) {
+            std::printf("%-36s %10s", row[0].c_str(), "");
+            for (size_t k = 1; k < row.size(); k++)
+                std::printf(" %11s", row[k].c_str());
+            std::printf("\n");
+        }
+    }
+
+    // compare.html: a bar chart per figure (gnuplot), then both tables.
+    std::vector<std::string> svgs;
+    const std::string perr = gnuplot_svgs([&](const std::string &dir, int &count) {
+        std::ostringstream g;
+        count = 0;
+        g << "set terminal svg size 560,360 fixed noenhanced font 'DejaVu Sans,11' background rgb 'white'\n"
+          << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset grid ytics\nset key off\n"
+          << "set xtics rotate by -35 left\nset yrange [0:*]\nset bmargin 9\n";
+        for (size_t k = 0; k < ncols; k++) {
+            g << "$d" << k << " << EOD\n";
+            size_t n = 0;
+            for (const Run &r : runs)
+                if (r.status == 0) {
+                    char b[64];
+                    std::snprintf(b, sizeof b, "%zu %.9g ", n++, cols[k].get(r));
+                    g << b << "\"" << r.name << "\"\n";
+                }
+            g << "EOD\n";
+            if (n == 0)
+                continue;
+            g << "set output " << gp_str(dir + "/plot" + std::to_string(count++) + ".svg") << "\n"
+              << "set title " << gp_str(cols[k].head) << "\n"
+              << "plot $d" << k << " using 1:2:xtic(3) with boxes lc rgb '#3b6ea8'\n";
+        }
+        return g.str();
+    }, svgs);
+    if (!perr.empty())
+        std::fprintf(stderr, "rtsim compare: warning: compare.html has no plots: %s\n", perr.c_str());
+    std::ostringstream h;
+    h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      << "<title>rtsim compare</title>\n<style>\nbody { font-family: sans-serif; margin: 1.5em; }\n"
+      << "table { border-collapse: collapse; font-size: 90%; margin-bottom: 1em; }\n"
+      << "td, th { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }\n"
+      << "figure { display: inline-block; margin: 0.5em; }\n</style>\n</head>\n<body>\n"
+      << "<h1>rtsim compare</h1>\n<p>" << runs.size() << " runs; "
+      << (rc == 0 && ref ? "the same image in every run (digest " + html_escape(ref->stats.at("image.digest")) + ")"
+                         : std::string("not every run gave the same image, or a run failed"))
+      << ".</p>\n";
+    if (!perr.empty())
+        h << "<p>No plots: " << html_escape(perr) << "</p>\n";
+    for (size_t k = 0; k < svgs.size(); k++)
+        h << "<figure>" << prefix_ids(svgs[k], "c" + std::to_string(k) + "_") << "</figure>\n";
+    auto html_table = [&](const std::string &corner, const std::vector<std::vector<std::string>> &rs,
+                          bool bits) {
+        h << "<table>\n<tr><th>" << html_escape(corner) << "</th>" << (bits ? "<th>state bits</th>" : "");
+        for (const Col &c : cols)
+            h << "<th>" << html_escape(c.head) << "</th>";
+        h << "</tr>\n";
+        for (const auto &row : rs) {
+            h << "<tr>";
+            for (const std::string &cell : row)
+                h << "<td>" << html_escape(cell) << "</td>";
+            h << "</tr>\n";
+        }
+        h << "</table>\n";
+    };
+    html_table("run", rows, true);
+    if (first)
+        html_table("ratio to " + first->name, ratio_rows, false);
+    h << "</body>\n</html>\n";
     for (const auto &f : {std::make_pair(std::string("compare.csv"), csv),
-                          std::make_pair(std::string("compare.json"), json)}) {
+                          std::make_pair(std::string("compare.json"), json),
+                          std::make_pair(std::string("compare.html"), h.str())}) {
         std::string e = write_file_atomic(out + "/" + f.first, f.second.data(), f.second.size());
         if (!e.empty()) {
             std::fprintf(stderr, "rtsim compare: %s\n", e.c_str());
@@ -256,7 +403,8 @@ int compare_main(int argc, char **argv, const std::string &self)
     }
     if (rc == 0 && ref)
         std::printf("rtsim compare: %zu runs, the same image (digest %s); wrote %s/compare.csv, "
-                    "compare.json\n", runs.size(), ref->stats.at("image.digest").c_str(), out.c_str());
+                    "compare.json, compare.html\n", runs.size(), ref->stats.at("image.digest").c_str(),
+                    out.c_str());
     return rc;
 }
 

@@ -536,10 +536,12 @@ std::string Params::load_preset(const std::string &path, const std::string &pres
         if (key == "presets") {
             if (!cJSON_IsObject(m)) return head + "/presets: expected an object, got " + json_kind(m);
             presets = m;
-        } else if (key == "description") {
-            if (!cJSON_IsObject(m)) return head + "/description: expected an object, got " + json_kind(m);
+        } else if (key == "description" || key == "comparisons" || key == "comparison_description") {
+            // (comparisons: rtsim compare --preset reads them)
+            if (!cJSON_IsObject(m)) return head + "/" + key + ": expected an object, got " + json_kind(m);
         } else {
-            return head + "unknown key " + pointer_seg(key) + " (expected presets, description)";
+            return head + "unknown key " + pointer_seg(key) +
+                   " (expected presets, description, comparisons, comparison_description)";
         }
     }
     if (!presets) return head + "no \"presets\" object";

@@ -30,6 +30,22 @@ std::vector<std::string> split_list(const std::string &s)
     return v;
 }
 
+bool option_value(int argc, char **argv, int &i, const char *name, std::string &v)
+{
+    const std::string a = argv[i], n = name, eq = n + "=";
+    if (a == n) {
+        if (i + 1 >= argc)
+            return false;
+        v = argv[++i];
+        return true;
+    }
+    if (a.rfind(eq, 0) == 0) {
+        v = a.substr(eq.size());
+        return true;
+    }
+    return false;
+}
+
 std::map<std::string, std::string> read_stats(const std::string &path)
 {
     std::map<std::string, std::string> m;

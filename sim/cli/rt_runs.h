@@ -13,6 +13,11 @@ namespace rtsim {
 // "a,b,c" -> {"a", "b", "c"} (an empty field stays an empty string).
 std::vector<std::string> split_list(const std::string &s);
 
+// A subcommand's option NAME VALUE or NAME=VALUE at argv[i]: true with the
+// value in v (i moves past a separate value); false when argv[i] is not it
+// or its value is missing.
+bool option_value(int argc, char **argv, int &i, const char *name, std::string &v);
+
 // stats.txt as name -> value; empty when the file is missing.
 std::map<std::string, std::string> read_stats(const std::string &path);
 // The value of stat k as a number, 0 when it is missing.

@@ -298,20 +298,7 @@ int sweep_main(int argc, char **argv, const std::string &self)
     bool quiet = false;
     for (int i = 1; i < argc; i++) {
         std::string a = argv[i], v;
-        auto value = [&](const char *name) -> bool {
-            const std::string n = name, eq = n + "=";
-            if (a == n) {
-                if (i + 1 >= argc)
-                    return false;
-                v = argv[++i];
-                return true;
-            }
-            if (a.rfind(eq, 0) == 0) {
-                v = a.substr(eq.size());
-                return true;
-            }
-            return false;
-        };
+        auto value = [&](const char *name) { return option_value(argc, argv, i, name, v); };
         if (a == "--help" || a == "-h") {
             std::fputs(kUsage, stdout);
             return 0;

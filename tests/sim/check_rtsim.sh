@@ -356,6 +356,28 @@ ok '[ "$cmp_rc" = 0 ] && grep -q "12 runs, the same image" $tmp/cmp.out &&
 cmpf_rc=$?
 ok '[ "$cmpf_rc" = 1 ] && [ "$(grep -c "failed (exit 3): rtsim: accelerator watchdog" $tmp/cmpf.err)" = 2 ]' \
    "rtsim compare with failing runs: want exit 1 and one line per failed run: $(cat $tmp/cmpf.err)"
+# the Barringer & Akenine-Moeller 2013 comparison as one command (a
+# comparison of presets.json): 7 RTL runs, the ratios to the full stack
+# computed from the runs' own stats, compare.html with a bar chart per figure
+"$bin" compare --preset barringer2013 --scene "$scene" --res 16x16 --spp 1 -j 2 --out "$tmp/bar" \
+  > "$tmp/bar.out" 2> "$tmp/bar.err"
+bar_rc=$?
+rcol() {   # rcol CSV RUN COLUMN
+  awk -F, -v p="$2" -v c="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) n = i; next }
+    $1 == p { print $n }' "$1"
+}
+ok '[ "$bar_rc" = 0 ] && grep -q "7 runs, the same image" $tmp/bar.out &&
+    [ -s $tmp/bar/short-stack-4_mimd_bvh2/stats.txt ] && [ -s $tmp/bar/parent-backtrack_mimd_bvh2/stats.txt ] &&
+    [ "$(rcol $tmp/bar/compare.csv restart-trail_mimd_bvh2 "cycles ratio")" = \
+      "$(awk -v a=$(stat $tmp/bar/restart-trail_mimd_bvh2 sim.cycles) -v b=$(stat $tmp/bar/full-stack_mimd_bvh2 sim.cycles) "BEGIN { printf \"%.3f\", a / b }")" ] &&
+    [ "$(rcol $tmp/bar/compare.csv full-stack_mimd_bvh2 "nodes/ray ratio")" = 1.000 ] &&
+    grep -q "ratio to full-stack_mimd_bvh2" $tmp/bar.out' \
+   "rtsim compare --preset barringer2013: want 7 runs, one image and cycle ratios from their stats: $(cat $tmp/bar.out $tmp/bar.err | head -5)"
+ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 10 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
+   "compare.html: want 10 bar charts and the table"
+page_ok "$tmp/bar/compare.html" compare.html
+expect 2 "no comparison \"nope\" in sim/configs/presets.json (it has barringer2013)" compare --preset nope \
+  --scene "$scene" --out "$tmp/cmp4"
 expect 2 "cannot use --traversal parent-backtrack" compare --scene "$scene" --engine golden \
   --traversal parent-backtrack --exec packet:8 --out "$tmp/cmp2"
 expect 2 "out DIR is required" compare --scene "$scene"

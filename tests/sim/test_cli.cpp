@@ -935,7 +935,8 @@ static void test_presets()
                  "rtsim: --config " + uk2 + ":x/y~z: unknown key /presets/x~1y~0z/qqqqqqqq");
     }
     std::string top = temp_file("{\"presets\": {}, \"presetz\": {}}");
-    EXPECT_ERR("rtsim: --config " + top + ": unknown key /presetz (expected presets, description)",
+    EXPECT_ERR("rtsim: --config " + top + ": unknown key /presetz (expected presets, description, comparisons, "
+               "comparison_description)",
                "--config", top);
     std::string nop = temp_file("{\"description\": {}}");
     EXPECT_ERR("rtsim: --config " + nop + ": no \"presets\" object", "--config", nop);
