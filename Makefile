@@ -359,6 +359,7 @@ TEST_SUITES := \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
   "rtl-packet-core|$(BUILD)/tb_packet_core 400" \
+  "rtl-packets|$(BUILD)/tb_packet_core 10082 long" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \
   "rtl-trav-latency|$(BUILD)/tb_trav_latency 64" \
   "rtl-accel|$(BUILD)/tb_accel 300" \

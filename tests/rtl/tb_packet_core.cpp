@@ -16,7 +16,10 @@
 // at random. Corrupt images check the error statuses and that nothing hangs;
 // parent backtrack is refused on every ray.
 //
-// usage: tb_packet_core [rays per launch]   (default 400)
+// usage: tb_packet_core [rays per launch [long]]   (default 400). "long": the
+// suite rtl-packets' run: packet:8 only, no holes, the room and a
+// 5,120-triangle icosphere, each launch at least 5,000 camera and 5,000
+// random rays (closest hit) or shadow and camera rays (any hit).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -274,9 +277,10 @@ rt_trav_cfg base_cfg(const uint8_t *image)
     return cfg;
 }
 
-// Camera rays (coherent, as packets want them), then random and shadow rays.
-void make_rays(rt_scene *sc, rt_rng *r, uint32_t n, std::vector<rt_ray> &closest,
-               std::vector<rt_ray> &any)
+// Camera rays (coherent, as packets want them), then random and shadow rays;
+// returns the number of camera rays.
+uint32_t make_rays(rt_scene *sc, rt_rng *r, uint32_t n, std::vector<rt_ray> &closest,
+                   std::vector<rt_ray> &any)
 {
     uint32_t side = 1;
     while ((side + 1) * (side + 1) <= n / 2)
@@ -291,6 +295,7 @@ void make_rays(rt_scene *sc, rt_rng *r, uint32_t n, std::vector<rt_ray> &closest
     any.resize(n);
     rt_rays_shadow(sc, r, n / 2, any.data());
     std::copy(closest.begin(), closest.begin() + (n - n / 2), any.begin() + n / 2);
+    return side * side;   // camera rays
 }
 
 }  // namespace
@@ -299,14 +304,15 @@ int main(int argc, char **argv)
 {
     Verilated::commandArgs(argc, argv);
     uint32_t n = argc > 1 ? (uint32_t)std::strtoul(argv[1], nullptr, 0) : 400;
+    const bool long_run = argc > 2 && std::strcmp(argv[2], "long") == 0;
     rt_suite s;
-    rt_suite_begin(&s, "rtl-packet-core");
+    rt_suite_begin(&s, long_run ? "rtl-packets" : "rtl-packet-core");
     rt_rng rng;
     rt_rng_seed(&rng, 2027);
 
     rt_scene scenes[2];
     const float centre[3] = {0, 0, 0};
-    if (rt_scene_cornell(&scenes[0]) || rt_scene_icosphere(&scenes[1], 3, centre, 2.0f)) {
+    if (rt_scene_cornell(&scenes[0]) || rt_scene_icosphere(&scenes[1], long_run ? 4 : 3, centre, 2.0f)) {
         std::fprintf(stderr, "tb_packet_core: out of memory building scenes\n");
         return 1;
     }
@@ -315,7 +321,11 @@ int main(int argc, char **argv)
     unsigned launch_no = 0;
     for (rt_scene &sc : scenes) {
         std::vector<rt_ray> closest, any;
-        make_rays(&sc, &rng, n, closest, any);
+        uint32_t camera = make_rays(&sc, &rng, n, closest, any);
+        if (long_run)
+            rt_check(&s, camera >= 5000 && closest.size() - camera >= 5000 && any.size() - camera >= 5000,
+                     "%s: %u camera rays and %zu others per launch, want 5,000 of each", sc.name, camera,
+                     closest.size() - camera);
         for (uint32_t arity : {2u, 4u}) {
             uint8_t *image;
             size_t bytes;
@@ -325,7 +335,9 @@ int main(int argc, char **argv)
             }
             uint32_t spill_base;
             place(tb, image, bytes, &spill_base);
-            for (uint32_t w : {4u, 8u, 16u})
+            const std::vector<uint32_t> widths = long_run ? std::vector<uint32_t>{8u}
+                                                          : std::vector<uint32_t>{4u, 8u, 16u};
+            for (uint32_t w : widths)
                 for (uint32_t scheme : {0u, 1u, 2u})
                     for (uint32_t a = 0; a < 2; a++) {
                         rt_trav_cfg cfg = base_cfg(image);
@@ -335,9 +347,9 @@ int main(int argc, char **argv)
                         const std::vector<rt_ray> &set = a ? any : closest;
                         // a hole now and then, and a whole group of them once
                         std::vector<bool> hole(set.size(), false);
-                        for (size_t i = 0; i < set.size(); i++)
+                        for (size_t i = 0; i < set.size() && !long_run; i++)
                             hole[i] = rt_rng_below(&rng, 23) == 0;
-                        if (launch_no % 5 == 0 && set.size() > 2 * w)
+                        if (!long_run && launch_no % 5 == 0 && set.size() > 2 * w)
                             for (size_t i = w; i < 2 * w; i++)
                                 hole[i] = true;
                         launch_no++;

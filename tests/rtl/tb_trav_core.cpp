@@ -12,7 +12,7 @@
 // that errors are reported with the C model's status and that no slot hangs.
 //
 // usage: tb_trav_core [rays per launch [stencil]]   (default 700; "stencil":
-// the correct-image launches under the stencil only)
+// the correct-image launches of the room and the soup under the stencil only)
 #include <cstdio>
 #include <cstdlib>
 #include <algorithm>
@@ -366,7 +366,12 @@ int main(int argc, char **argv)
     tb.reset();
     uint64_t rays_per_scheme[4] = {0}, rays_stencil = 0, errors = 0;
     unsigned launch_no = 0;
-    for (SceneCase &c : cases) {
+    for (size_t ci = 0; ci < cases.size(); ci++) {
+        // the stencil-only run (suite rtl-stencil): the room and the
+        // 3,000-triangle soup
+        if (only_stencil && (ci == 1 || ci == 3))
+            continue;
+        SceneCase &c = cases[ci];
         const std::vector<rt_ray> &rays = c.rays, &shadow = c.shadow;
         for (uint32_t arity : {2u, 4u}) {
             uint8_t *image;
