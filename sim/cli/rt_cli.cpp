@@ -1,6 +1,7 @@
 // rt_cli.cpp - the rtsim command line (see rt_cli.h).
 #include "rt_cli.h"
 
+#include "rt_message.h"
 #include "rt_read_file.h"
 #include "rt_stats.h"
 
@@ -212,7 +213,7 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
 
     std::vector<Op> ops;
     auto fail = [&](const std::string &m) {
-        err = m;
+        err = message_line(m);   // a flag's text of great length shortened
         return 2;
     };
 

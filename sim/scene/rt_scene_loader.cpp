@@ -6,6 +6,7 @@
 #include "rt_scene_json.h"
 #include "rt_scene_mesh.h"
 
+#include "rt_message.h"
 #include "rt_read_file.h"
 
 #include <cjson/cJSON.h>
@@ -664,19 +665,6 @@ std::string near_text(const std::string &text, size_t pos)
     return t.empty() ? "" : " near \"" + t + "\"";
 }
 
-// A SceneError's message as one line: its keys and strings come from the
-// file, and cJSON takes raw control bytes (a newline included) inside a JSON
-// string, so a key with a newline broke the message into two lines (found
-// by the fuzzer, tests/fuzz/corpus/crash-e75cd07a...). Control bytes become
-// '?', as near_text() and the PLY checks show them.
-std::string one_line(const std::string &text)
-{
-    std::string r = text;
-    for (char &c : r)
-        if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
-    return r;
-}
-
 }  // namespace
 
 std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_tris,
@@ -710,8 +698,13 @@ std::string load_scene(const std::string &path, LoadedScene &out, uint32_t max_t
         out = std::move(b.s);
         return "";
     } catch (const SceneError &e) {
+        // Its keys and strings come from the file: cJSON takes raw control
+        // bytes (a newline included) inside a JSON string, which broke the
+        // message into two lines (found by the fuzzer,
+        // tests/fuzz/corpus/crash-e75cd07a...), and a key of great length
+        // made a message of that length; message_line() mends both.
         out = LoadedScene{};
-        return path + ": " + one_line(e.what());
+        return path + ": " + message_line(e.what());
     } catch (const std::bad_alloc &) {
         out = LoadedScene{};
         return path + ": out of memory";

@@ -671,6 +671,9 @@ static void test_cli_errors()
     // Exact texts of the brief.
     EXPECT_ERR("rtsim: --set cache.ways=abc: not an integer", "--set", "cache.ways=abc");
     EXPECT_ERR("rtsim: --set cache.wayz=4: unknown parameter (did you mean cache.ways?)", "--set", "cache.wayz=4");
+    // a flag's text of great length is shortened in the message
+    const std::string longkey = std::string(3000, 'a') + "=1";
+    EXPECT_ERR("rtsim: --set " + std::string(60, 'a') + "... (3002 bytes): unknown parameter", "--set", longkey);
     EXPECT_ERR("rtsim: --res 128by128: expected WxH with positive integers", "--res", "128by128");
     EXPECT_ERR("rtsim: --res 128by128: expected WxH with positive integers", "--res=128by128");
 

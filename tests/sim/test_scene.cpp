@@ -608,6 +608,14 @@ static void test_schema_errors()
     EXPECT_ERROR(scene_text("\"materials\": {\"m\": {\"type\": \"lam\tb\r\x7f\"}}"),
                  "/materials/m/type: unknown material type \"lam?b??\" (expected lambert, mirror, dielectric, ggx, phong, "
                  "phong-normalized)");
+    // A key or a name of great length is shortened in the message: its
+    // first 60 bytes, "...", and its length.
+    EXPECT_ERROR(scene_text(std::string("\"materials\": {\"m\": {\"type\": \"") + std::string(5000, 'x') + "\"}}"),
+                 "/materials/m/type: unknown material type \"" + std::string(59, 'x') + "...\" (5002 bytes) "
+                 "(expected lambert, mirror, dielectric, ggx, phong, phong-normalized)");
+    EXPECT_ERROR("{\"camera\": {\"" + std::string(3000, 'k') + "\": [0,0,0]}}",
+                 "/camera/" + std::string(52, 'k') + "... (3008 bytes): unknown key (the camera takes eye, target, up, "
+                 "fov, aperture, focus_distance, comment)");
     EXPECT_ERROR(scene_text("\"materials\": {\"m\": {\"type\": \"lambert\", \"albedo\": [1,1,1], \"ior\": 1.5}}"),
                  "/materials/m/ior: unknown key (a lambert material takes type, albedo, emission, comment)");
     EXPECT_ERROR(scene_text("\"materials\": {\"a/b\": {\"type\": \"lambert\", \"albdo\": [1,1,1]}}"),
