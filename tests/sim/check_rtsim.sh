@@ -30,6 +30,15 @@ ok '[ "$(cat $tmp/ref.rc)" = 0 ] && [ -s $tmp/ref/image.exr ] && [ -s $tmp/ref/i
 ref=$(stat "$tmp/ref" image.digest)
 ref_cycles=$(stat "$tmp/ref" sim.cycles)
 ok '[ -n "$ref" ] && [ "$(stat $tmp/ref rays.total)" -gt 500 ]' "no image digest or too few rays"
+# every statistic has a description and a unit: "name value  # what (unit)"
+nodesc() { awk 'NF > 0 && $1 !~ /^#/ && $0 !~ /# [^#]+ \([^()]+\) *$/ { n++ } END { print n + 0 }' "$1/stats.txt"; }
+ok '[ "$(nodesc $tmp/ref)" = 0 ] && [ "$(grep -c "#" $tmp/ref/stats.txt)" -gt 300 ]' \
+   "stats.txt: $(nodesc $tmp/ref) statistics without a description and a unit"
+# without --quiet and with stderr not a terminal: no progress line, nothing on stderr
+"$bin" --scene "$scene" --res 16x16 --spp 3 --engine golden --out "$tmp/noprog" > "$tmp/noprog.out" 2> "$tmp/noprog.err"
+noprog_rc=$?
+ok '[ $noprog_rc = 0 ] && [ ! -s $tmp/noprog.err ] && ! grep -q "ETA" $tmp/noprog.out' \
+   "a run whose stderr is not a terminal printed a progress line: $(head -c 200 $tmp/noprog.err)"
 for v in "golden|--engine golden --traversal short-stack:8" \
          "full|--traversal full-stack --set accel.stack_onchip=2" \
          "short1|--traversal short-stack:1" "restart|--traversal restart-trail" \
