@@ -20,6 +20,7 @@
 // suite rtl-packets' run: packet:8 only, no holes, the room and a
 // 5,120-triangle icosphere, each launch at least 5,000 camera and 5,000
 // random rays (closest hit) or shadow and camera rays (any hit).
+// TB_VERBOSE=1 in the environment prints the failures of each launch.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
