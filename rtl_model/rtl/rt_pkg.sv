@@ -186,4 +186,70 @@ package rt_pkg;
     end
   endfunction
 
+  // A fetched node as the traversal cores read it (docs/memory-formats.md:
+  // boxes at 192 k; BVH2 references at 384, parent 448, meta 480; BVH4
+  // references at 768, parent 896, meta 928 and the octant orders at 960),
+  // with the checks of the C model's rt_node_decode() and
+  // rt_node_sign_order() (rtl_model/cmodel/rt_trav_node.h).
+  typedef struct packed {
+    logic [2:0]   cnt;        // children
+    logic [127:0] refs;       // reference k at 32 k
+    logic [31:0]  parent;
+    logic [7:0]   sord;       // the ray's sign order: the slot at position j at 2 j
+    logic [3:0]   err;        // rt_trav_status of the count and reference checks (0: ok)
+    logic         order_ok;   // the sign order names each child once
+  } node_dec_t;
+
+  // signs: the sign bits {z, y, x} of the ray's inverse direction. The
+  // lowest failing child decides the status, as in the C model: 2 (node) for
+  // a count outside 1 .. arity, 3 (node index) for an interior child at or
+  // past node_count, 4 (triangle index) for a leaf range past tri_count.
+  // BVH2: slot 0 first when the sign on the split axis is clear (no order
+  // for axis 3); BVH4: the order byte of the ray's octant.
+  function automatic node_dec_t node_decode(input logic [1023:0] d, input logic arity4,
+                                            input logic [2:0] signs, input logic [31:0] node_count,
+                                            input logic [31:0] tri_count);
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic [31:0] meta;   // count and axis; the other bits are reserved
+    /* verilator lint_on UNUSEDSIGNAL */
+    logic [1:0] axis;
+    logic [7:0] obyte;
+    logic [3:0] seen;
+    logic       first;
+    node_dec_t  n;
+    meta     = arity4 ? d[928 +: 32] : d[480 +: 32];
+    n.parent = arity4 ? d[896 +: 32] : d[448 +: 32];
+    n.cnt    = meta[2:0];
+    axis     = meta[5:4];
+    for (int k = 0; k < 4; k++) n.refs[32*k +: 32] = arity4 ? d[768 + 32*k +: 32] : d[384 + 32*k +: 32];
+    n.err = 4'd0;
+    if (n.cnt == 3'd0 || n.cnt > (arity4 ? 3'd4 : 3'd2)) begin
+      n.err = 4'd2;
+    end else begin
+      for (int k = 3; k >= 0; k--) begin
+        if (3'(k) < n.cnt) begin
+          if (!n.refs[32*k+31] && {1'b0, n.refs[32*k +: 31]} >= node_count) n.err = 4'd3;
+          if (n.refs[32*k+31] &&
+              ({5'b0, n.refs[32*k+4 +: 27]} + {28'b0, n.refs[32*k +: 4]} + 32'd1) > tri_count)
+            n.err = 4'd4;
+        end
+      end
+    end
+    seen = '0;
+    if (arity4) begin
+      obyte  = d[960 + 8*signs +: 8];
+      n.sord = obyte;
+      for (int j = 0; j < 4; j++) begin
+        if (3'(j) < n.cnt) seen[obyte[2*j +: 2]] = 1'b1;
+      end
+    end else begin
+      obyte  = '0;
+      first  = (n.cnt == 3'd2 && axis != 2'd3) ? signs[axis] : 1'b0;
+      n.sord = {5'b0, !first, 1'b0, first};
+      seen   = (axis == 2'd3) ? 4'b0 : ((n.cnt == 3'd2) ? 4'b0011 : 4'b0001);
+    end
+    n.order_ok = seen == 4'((5'd1 << n.cnt) - 5'd1);
+    return n;
+  endfunction
+
 endpackage

@@ -143,7 +143,6 @@ module rt_trav_packet #(
   localparam logic [3:0] StMem       = 4'd1;
   localparam logic [3:0] StNode      = 4'd2;
   localparam logic [3:0] StNodeIndex = 4'd3;
-  localparam logic [3:0] StTriIndex  = 4'd4;
   localparam logic [3:0] StDepth     = 4'd5;
   localparam logic [3:0] StStack     = 4'd6;
   localparam logic [3:0] StVisits    = 4'd8;
@@ -600,52 +599,16 @@ module rt_trav_packet #(
         end
 
         PNodeWait: if (mem_rsp_i) begin
-          // decode and check the node as rt_node_decode and
-          // rt_node_sign_order do (the leader's sign order)
+          // decode and check the node (rt_pkg::node_decode) with the sign
+          // order of the leader, ray 0, which must name each child once
           /* verilator lint_off UNUSEDSIGNAL */
-          logic [31:0] dmeta;
+          rt_pkg::node_dec_t nd;   // (its parent is for the parent scheme)
           /* verilator lint_on UNUSEDSIGNAL */
-          logic [2:0]  dcnt, doct, arity;
-          logic [3:0]  derr, dseen;
-          logic [7:0]  dord, dobyte;
-          logic [1:0]  daxis;
-          logic        dfirst;
-          logic [127:0] dref;
-          arity  = arity4_q ? 3'd4 : 3'd2;
-          dmeta  = arity4_q ? mem_data_i[928 +: 32] : mem_data_i[480 +: 32];
-          dcnt   = dmeta[2:0];
-          daxis  = dmeta[5:4];
-          doct   = {inv_q[0][95], inv_q[0][63], inv_q[0][31]};
-          dobyte = mem_data_i[960 + 8*doct +: 8];
-          dfirst = (dcnt == 3'd2) ? inv_q[0][32*daxis + 31] : 1'b0;
-          derr   = StOk;
-          dseen  = '0;
-          for (int k = 0; k < 4; k++) begin
-            dref[32*k +: 32] = arity4_q ? mem_data_i[768 + 32*k +: 32] : mem_data_i[384 + 32*k +: 32];
-          end
-          if (dcnt == 3'd0 || dcnt > arity) begin
-            derr = StNode;
-          end else begin
-            for (int k = 3; k >= 0; k--) begin
-              if (3'(k) < dcnt) begin
-                if (!dref[32*k+31] && {1'b0, dref[32*k +: 31]} >= cfg_node_count_i)
-                  derr = StNodeIndex;
-                if (dref[32*k+31] &&
-                    ({5'b0, dref[32*k+4 +: 27]} + {28'b0, dref[32*k +: 4]} + 32'd1) > cfg_tri_count_i)
-                  derr = StTriIndex;
-              end
-            end
-          end
-          if (arity4_q) begin
-            dord = dobyte;
-            for (int j = 0; j < 4; j++) begin
-              if (3'(j) < dcnt) dseen[dobyte[2*j +: 2]] = 1'b1;
-            end
-            if (derr == StOk && dseen != 4'((5'd1 << dcnt) - 5'd1)) derr = StNode;
-          end else begin
-            dord = {5'b0, !dfirst, 1'b0, dfirst};
-            if (derr == StOk && daxis == 2'd3) derr = StNode;
-          end
+          logic [3:0] derr;
+          nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[0][95], inv_q[0][63], inv_q[0][31]},
+                                   cfg_node_count_i, cfg_tri_count_i);
+          derr = nd.err;
+          if (derr == StOk && !nd.order_ok) derr = StNode;
           if (mem_err_i) begin
             status_q <= StMem;
             state_q  <= PDone;
@@ -660,17 +623,17 @@ module rt_trav_packet #(
           /* verilator lint_on UNUSEDSIGNAL */
               g0 = bnext(m_q, '0);
               for (int k = 0; k < 4; k++) begin
-                node_ref_q[k] <= dref[32*k +: 32];
+                node_ref_q[k] <= nd.refs[32*k +: 32];
                 cm_q[k] <= '0;
                 ct_q[k] <= PosInf;
               end
               node_box_q <= mem_data_i[767:0];
-              cnt_q   <= dcnt;
-              ord_q   <= dord;
+              cnt_q   <= nd.cnt;
+              ord_q   <= nd.sord;
               for (int r = 0; r < W; r++) begin
                 if (m_q[r]) begin
                   c_nodes_q[r] <= c_nodes_q[r] + 32'd1;
-                  c_box_q[r]   <= c_box_q[r] + 32'(dcnt);
+                  c_box_q[r]   <= c_box_q[r] + 32'(nd.cnt);
                 end
               end
               bk_q    <= '0;

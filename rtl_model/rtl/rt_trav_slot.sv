@@ -132,7 +132,6 @@ module rt_trav_slot #(
   localparam logic [3:0] StMem       = 4'd1;
   localparam logic [3:0] StNode      = 4'd2;
   localparam logic [3:0] StNodeIndex = 4'd3;
-  localparam logic [3:0] StTriIndex  = 4'd4;
   localparam logic [3:0] StDepth     = 4'd5;
   localparam logic [3:0] StStack     = 4'd6;
   localparam logic [3:0] StParent    = 4'd7;
@@ -549,70 +548,25 @@ module rt_trav_slot #(
         end
 
         SNodeWait: if (mem_rsp_i) begin
-          // Decode the node (docs/memory-formats.md): boxes at 192 k, then
-          // BVH2 refs at 384, parent 448, meta 480; BVH4 refs at 768, parent
-          // 896, meta 928 and the octant orders at 960.
-          /* verilator lint_off UNUSEDSIGNAL */
-          logic [31:0] dec_meta;    // count and axis; the other bits are reserved
-          /* verilator lint_on UNUSEDSIGNAL */
-          logic [31:0] dec_parent;
-          logic [2:0]  dec_cnt, dec_oct, arity;
-          logic [3:0]  dec_err, dec_seen;
-          logic [7:0]  dec_sord, dec_obyte;
-          logic [1:0]  dec_axis;
-          logic        dec_first;
-          logic [127:0] dec_ref;        // reference k at 32 k
-          arity      = arity4_q ? 3'd4 : 3'd2;
-          dec_meta   = arity4_q ? mem_data_i[928 +: 32] : mem_data_i[480 +: 32];
-          dec_parent = arity4_q ? mem_data_i[896 +: 32] : mem_data_i[448 +: 32];
-          dec_cnt    = dec_meta[2:0];
-          dec_axis   = dec_meta[5:4];
-          dec_oct    = {inv_q[95], inv_q[63], inv_q[31]};
-          dec_obyte  = mem_data_i[960 + 8*dec_oct +: 8];
-          dec_first  = (dec_cnt == 3'd2) ? inv_q[32*dec_axis + 31] : 1'b0;
-          dec_err    = StOk;
-          dec_seen   = '0;
-          for (int k = 0; k < 4; k++) begin
-            dec_ref[32*k +: 32] = arity4_q ? mem_data_i[768 + 32*k +: 32] : mem_data_i[384 + 32*k +: 32];
-          end
-          if (dec_cnt == 3'd0 || dec_cnt > arity) begin
-            dec_err = StNode;
-          end else begin
-            // the lowest failing slot decides the code, as in the C model
-            for (int k = 3; k >= 0; k--) begin
-              if (3'(k) < dec_cnt) begin
-                if (!dec_ref[32*k+31] && {1'b0, dec_ref[32*k +: 31]} >= cfg_node_count_i)
-                  dec_err = StNodeIndex;
-                if (dec_ref[32*k+31] &&
-                    ({5'b0, dec_ref[32*k+4 +: 27]} + {28'b0, dec_ref[32*k +: 4]} + 32'd1) > cfg_tri_count_i)
-                  dec_err = StTriIndex;
-              end
-            end
-          end
-          if (arity4_q) begin
-            dec_sord = dec_obyte;
-            for (int j = 0; j < 4; j++) begin
-              if (3'(j) < dec_cnt) dec_seen[dec_obyte[2*j +: 2]] = 1'b1;
-            end
-          end else begin
-            dec_sord = {5'b0, !dec_first, 1'b0, dec_first};
-            dec_seen = (dec_axis == 2'd3) ? 4'b0 : ((dec_cnt == 3'd2) ? 4'b0011 : 4'b0001);
-          end
-          if (dec_err == StOk && scheme_q == Parent &&
-              dec_seen != 4'((5'd1 << dec_cnt) - 5'd1)) begin
-            dec_err = StNode;
-          end
+          // decode and check the node (rt_pkg::node_decode); the sign order
+          // is the parent scheme's, which also needs it to name each child
+          rt_pkg::node_dec_t nd;
+          logic [3:0] dec_err;
+          nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[95], inv_q[63], inv_q[31]},
+                                   cfg_node_count_i, cfg_tri_count_i);
+          dec_err = nd.err;
+          if (dec_err == StOk && scheme_q == Parent && !nd.order_ok) dec_err = StNode;
           if (mem_err_i) begin
             status_q <= StMem;
             state_q  <= SDrain;
           end else begin
             c_nodes_q <= c_nodes_q + 32'd1;
             for (int k = 0; k < 4; k++) begin
-              node_ref_q[k] <= dec_ref[32*k +: 32];
+              node_ref_q[k] <= nd.refs[32*k +: 32];
             end
-            node_parent_q <= dec_parent;
-            cnt_q     <= dec_cnt;
-            sord_q    <= dec_sord;
+            node_parent_q <= nd.parent;
+            cnt_q     <= nd.cnt;
+            sord_q    <= nd.sord;
             if (dec_err != StOk) begin
               status_q <= dec_err;
               state_q  <= SDrain;
