@@ -54,7 +54,13 @@ VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/r
 VL_FLAGS_STAMP := $(BUILD)/vl/flags
 $(VL_FLAGS_STAMP): FORCE
 	@mkdir -p $(@D)
-	@printf '%s\n' '$(VFLAGS) $(VCFLAGS) | $(ACCEL_VFLAGS) | $(ACCEL_LIB_OPT)' > $@.new; \
+	@printf '%s\n' '$(VFLAGS) $(VCFLAGS)' > $@.new; \
+	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
+# the same for rtsim's accelerator library and the RTL cache's builds
+ACCEL_FLAGS_STAMP := $(BUILD)/vl/accel_flags
+$(ACCEL_FLAGS_STAMP): FORCE
+	@mkdir -p $(@D)
+	@printf '%s\n' '$(ACCEL_VFLAGS) | $(ACCEL_PARAMS) | $(ACCEL_LIB_OPT)' > $@.new; \
 	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
 FORCE:
 RTL_SRC   := $(wildcard rtl_model/rtl/*.sv) rtl_model/rtl/rt_files.f rtl_model/rtl/lint_waivers.vlt
@@ -116,10 +122,16 @@ VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_
 # build and test them; docs/execution-schemes.md).
 ACCEL_SLOT_STATS ?= 0
 ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg -fno-table \
-                --x-assign fast --x-initial fast --trace-fst -GSlotStats=$(ACCEL_SLOT_STATS)
-$(ACCEL_LIB): $(RTL_SRC) $(VL_FLAGS_STAMP)
+                --x-assign fast --x-initial fast --trace-fst
+# The parameters of rtsim's linked accelerator (rt_accel.sv's names); any
+# other set is built on demand into the RTL cache (rt_rtl_cache.h), with the
+# same flags.
+ACCEL_PARAMS := NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=1 TriLanes=1 SlotStats=$(ACCEL_SLOT_STATS)
+ACCEL_PARAM_DEFS := -DRT_RTL_SLOTS=16 -DRT_RTL_STACK_DEPTH=8 -DRT_RTL_PACKET_SLOTS=2 -DRT_RTL_BOX_LANES=1 \
+                    -DRT_RTL_TRI_LANES=1 -DRT_RTL_SLOT_STATS=$(ACCEL_SLOT_STATS)
+$(ACCEL_LIB): $(RTL_SRC) $(ACCEL_FLAGS_STAMP)
 	@rm -rf $(ACCEL_DIR)
-	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) \
+	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) $(addprefix -G,$(ACCEL_PARAMS)) \
 	  rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f --top-module rt_accel \
 	  -Mdir $(ACCEL_DIR) > $(BUILD)/vl_accel_lib.log 2>&1 || \
 	  { cat $(BUILD)/vl_accel_lib.log; exit 1; }
@@ -149,7 +161,14 @@ SIM_HDRS := $(wildcard sim/*/*.h firmware/*/*.h rtl_model/cmodel/*.h)
 $(BUILD)/simobj/%.o: %.cpp $(SIM_HDRS) $(ACCEL_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -c $< -o $@
-PLATFORM_OBJ := $(addprefix $(BUILD)/simobj/,sim/platform/rt_platform.o sim/platform/rt_golden.o \
+# The glue of the linked accelerator, told its parameters; the RTL cache,
+# told where the sources are and how the linked one was built.
+$(BUILD)/simobj/sim/platform/rt_rtl_model.o: SIM_CXXFLAGS += $(ACCEL_PARAM_DEFS)
+$(BUILD)/simobj/sim/platform/rt_rtl_model.o $(BUILD)/simobj/sim/platform/rt_rtl_cache.o: $(ACCEL_FLAGS_STAMP)
+$(BUILD)/simobj/sim/platform/rt_rtl_cache.o: SIM_CXXFLAGS += -DRTSIM_SOURCE_DIR='"$(CURDIR)"' \
+  -DRTSIM_ACCEL_VFLAGS='"$(ACCEL_VFLAGS)"' -DRTSIM_ACCEL_OPT='"$(ACCEL_LIB_OPT)"'
+PLATFORM_OBJ := $(addprefix $(BUILD)/simobj/,sim/platform/rt_platform.o sim/platform/rt_rtl_model.o \
+                sim/platform/rt_golden.o \
                 sim/mem/rt_mem_model.o)
 SIM_LIBS := $(ACCEL_LIB) -lsystemc -lpthread -lz
 
@@ -168,11 +187,11 @@ $(BUILD)/test_platform: $(BUILD)/simobj/tests/sim/test_platform.o $(PLATFORM_OBJ
 	$(CXX) $(filter %.o,$^) $(BUILD)/libfw_test.a $(BUILD)/libfw.a $(CMODEL_LIB) $(SIM_LIBS) -o $@
 
 # The rtsim command.
-RTSIM_OBJ := $(BUILD)/simobj/sim/rtsim_main.o $(PLATFORM_OBJ) \
+RTSIM_OBJ := $(BUILD)/simobj/sim/rtsim_main.o $(PLATFORM_OBJ) $(BUILD)/simobj/sim/platform/rt_rtl_cache.o \
              $(patsubst %.cpp,$(BUILD)/simobj/%.o,$(wildcard sim/cli/*.cpp sim/scene/*.cpp sim/image/*.cpp sim/io/*.cpp sim/report/*.cpp))
 $(BUILD)/rtsim: $(RTSIM_OBJ) $(BUILD)/libfw.a $(CMODEL_LIB) $(VL_RUNTIME)
 	$(CXX) $(filter %.o,$^) $(BUILD)/libfw.a $(CMODEL_LIB) $(SIM_LIBS) -lcjson -lassimp \
-	  $(OIIO_LIBS) -o $@
+	  $(OIIO_LIBS) -ldl -o $@
 
 # Bounded reads of every input file and checked writes of every output file.
 IO_SRC := $(wildcard sim/io/*.cpp)
@@ -344,6 +363,7 @@ lint:
 
 # The suites `make test` runs: "name|command".
 TEST_SUITES := \
+  "rtl-cache|tests/sim/check_rtl_cache.sh" \
   "cmodel-fp-vs-host-ieee|$(BUILD)/test_fp_ieee 2000000" \
   "cmodel-isect|$(BUILD)/test_isect" \
   "cmodel-isect-fast|$(BUILD)/test_isect_fast" \

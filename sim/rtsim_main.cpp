@@ -25,6 +25,7 @@
 #include "rt_platform.h"
 #include "rt_regs.h"
 #include "rt_render.h"
+#include "rt_rtl_cache.h"
 #include "rt_report.h"
 #include "rt_scene_loader.h"
 #include "rt_stats.h"
@@ -53,8 +54,32 @@ extern "C" void on_stop_signal(int sig)
 
 const uint32_t kSceneAddr = 0x100;
 const uint32_t kDataAddr = 0x1000;
-const uint32_t kVerilatedSlots = 16;       // rt_accel's NumSlots in this build
-const uint32_t kVerilatedStackDepth = 8;   // and StackDepth
+
+// The build parameters of the Verilated accelerator these parameters ask
+// for: the slots, the lanes, the packets in flight, the slot-cycle counters
+// and, for a full stack deeper than the 8 entries every build holds, the
+// on-chip stack depth.
+rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
+{
+    rtsim::RtlBuildParams p;
+    p.slots = (uint32_t)params.get_int("accel.slots");
+    const uint32_t onchip = (uint32_t)params.get_int("accel.stack_onchip");
+    if (params.get_string("accel.traversal") == "full-stack" && onchip > p.stack_depth)
+        p.stack_depth = onchip;
+    p.packet_slots = (uint32_t)params.get_int("accel.packet_slots");
+    p.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
+    p.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
+    p.slot_stats = params.get_bool("accel.slot_stats");
+    // The linked build's slot-cycle counters cost nothing but speed: a run
+    // that did not ask for them uses it as it is.
+    rtsim::RtlBuildParams linked = rtsim::builtin_rtl_params();
+    if (!p.slot_stats && linked.slot_stats) {
+        p.slot_stats = 1;
+        if (p != linked)
+            p.slot_stats = 0;
+    }
+    return p;
+}
 
 uint64_t align64(uint64_t a) { return (a + 63u) & ~(uint64_t)63u; }
 
@@ -285,6 +310,9 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "ray-triangle tests per issued triangle lane slot", "fraction");
     st.add("exec.box_lanes", pc.box_lanes, "rays a box unit issue carries", "lanes");
     st.add("exec.tri_lanes", pc.tri_lanes, "rays a triangle unit issue carries", "lanes");
+    if (rs.lanes)
+        st.add("exec.hw_slots", rs.lanes >> RT_LANES_SLOTS_SHIFT & 0xffu,
+               "ray slots of the accelerator as its LANES register reports them", "slots");
     st.add("exec.packets", pk, "packets traversed (0 unless --exec packet:W)", "count");
     st.add("exec.node_fetches", nf, "interior node fetches (a packet's serves its rays)", "count");
     st.add("exec.node_fetches_per_ray", ratio((double)nf, (double)rs.rays),
@@ -501,6 +529,68 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                  "stats.json, config.json" + (cycles && pc.sample_cycles ? ", timeline.csv)" : ")"));
 }
 
+const char kRtlBuildUsage[] =
+    "usage: rtsim rtl-build [--dry-run] [rtsim options: --set K=V, --config F, --preset P, --traversal, "
+    "--exec, ...]\n"
+    "  Builds the Verilated accelerator these options ask for into the RTL cache, if it is not\n"
+    "  there yet, and prints its directory; --dry-run only says whether it is there (exit 0 if\n"
+    "  it is, 1 if it must be built). The cache is $RTSIM_CACHE_DIR, else $XDG_CACHE_HOME/rtsim,\n"
+    "  else ~/.cache/rtsim (docs/platform.md).\n";
+
+// rtsim rtl-build: a Verilated build made ahead of the runs that need it
+// (before a sweep on a cluster, whose tasks would otherwise all wait for
+// the first to build it).
+int rtl_build_main(int argc, char **argv)
+{
+    bool dry = false;
+    std::vector<char *> args = {argv[0]};
+    for (int i = 1; i < argc; i++) {
+        if (std::strcmp(argv[i], "--dry-run") == 0)
+            dry = true;
+        else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+            std::fputs(kRtlBuildUsage, stdout);
+            return 0;
+        } else
+            args.push_back(argv[i]);
+    }
+    rtsim::Params params;
+    rtsim::register_default_params(params);
+    rtsim::CliOptions opt;
+    std::string err;
+    if (rtsim::parse_cli((int)args.size(), args.data(), opt, params, err) != 0) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 2;
+    }
+    if (std::string xe = rtsim::exec_conflict(params); !xe.empty()) {
+        std::fprintf(stderr, "%s\n", xe.c_str());
+        return 2;
+    }
+    const rtsim::RtlBuildParams p = rtl_params_of(params);
+    rtsim::RtlCacheOptions co;
+    co.quiet = opt.quiet;
+    std::string entry, state;
+    if (dry) {
+        if (!rtsim::rtl_entry_state(p, co, entry, state, err)) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 1;
+        }
+        if (entry.empty())
+            std::printf("%s: linked into rtsim, no build needed\n", p.verilator_names().c_str());
+        else
+            std::printf("%s: %s\n", entry.c_str(), state.empty() ? "built" : state.c_str());
+        return state.empty() ? 0 : 1;
+    }
+    if (!rtsim::rtl_model_factory(p, co, entry, err)) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 1;
+    }
+    if (entry.empty())
+        std::printf("%s: linked into rtsim, no build needed\n", p.verilator_names().c_str());
+    else
+        std::printf("%s: built\n", entry.c_str());
+    return 0;
+}
+
 }  // namespace
 
 // rtsim's own main: SystemC prints its banner as it starts unless
@@ -516,6 +606,8 @@ int main(int argc, char **argv)
         return std::strcmp(argv[1], "compare") == 0 ? rtsim::compare_main(argc - 1, argv + 1, me)
                                                     : rtsim::sweep_main(argc - 1, argv + 1, me);
     }
+    if (argc > 1 && std::strcmp(argv[1], "rtl-build") == 0)
+        return rtl_build_main(argc - 1, argv + 1);
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
     return sc_core::sc_elab_and_sim(argc, argv);
 }
@@ -545,18 +637,7 @@ int sc_main(int argc, char **argv)
         std::fprintf(stderr, "rtsim: --scene FILE is required (see --help)\n");
         return 2;
     }
-    if (opt.engine == "rtl" && params.get_int("accel.slots") != kVerilatedSlots) {
-        std::fprintf(stderr, "rtsim: --set accel.slots=%lld: the Verilated core is built with %u slots\n",
-                     (long long)params.get_int("accel.slots"), kVerilatedSlots);
-        return 2;
-    }
-    if (params.get_string("accel.traversal") == "full-stack" &&
-        params.get_int("accel.stack_onchip") > kVerilatedStackDepth) {
-        std::fprintf(stderr, "rtsim: --set accel.stack_onchip=%lld: the core holds at most %u entries on chip\n",
-                     (long long)params.get_int("accel.stack_onchip"), kVerilatedStackDepth);
-        return 2;
-    }
-    if (std::string xe = rtsim::exec_conflict(params, opt.engine); !xe.empty()) {
+    if (std::string xe = rtsim::exec_conflict(params); !xe.empty()) {
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
     }
@@ -728,6 +809,19 @@ int sc_main(int argc, char **argv)
     sc.sphere_mode = enum_index(params, "render.sphere_sampling", {"cap", "area"});
     sc.wavefront = enum_index(params, "render.wavefront", {"compact", "stencil"});
     sc.ray_eps = (float)params.get_double("render.ray_eps");
+
+    // Last of the checks: the Verilated build these parameters need, built
+    // now if the cache does not hold it (minutes, once).
+    if (opt.engine == "rtl") {
+        rtsim::RtlCacheOptions co;
+        co.quiet = opt.quiet;
+        std::string entry;
+        pc.rtl_model = rtsim::rtl_model_factory(rtl_params_of(params), co, entry, err);
+        if (!pc.rtl_model) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 1;
+        }
+    }
 
     rt_render_stats rs;
     std::memset(&rs, 0, sizeof rs);

@@ -163,6 +163,7 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
     for (int k = 0; k < 7; k++)
         st->slots[k] += r->slots[k];
     st->slot_stats = r->lanes >> RT_LANES_SLOT_STATS & 1u;
+    st->lanes = r->lanes;
     if (r->status & (1u << RT_STATUS_ERROR)) {
         st->status = RT_RENDER_ERR_ACCEL;
         st->err_status = r->err_status;

@@ -133,6 +133,7 @@ typedef struct {
     uint64_t stencil[12];              /* passes, enabled, occupied slots per pass kind */
     uint64_t slots[7];                 /* slot-cycles: busy, memory, grant, unit, result, held, idle */
     uint32_t slot_stats;               /* the accelerator counts slot-cycles (RT_REG_LANES) */
+    uint32_t lanes;                    /* RT_REG_LANES of the last launch (0 before any) */
     uint32_t deepest;                  /* most extend launches in one pass */
     uint64_t capped;                   /* paths ended at RT_PATH_SEGMENTS_MAX */
     uint32_t status;                   /* 0, or an RT_RENDER_ERR_* code */

@@ -411,7 +411,7 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
     return 0;
 }
 
-std::string exec_conflict(const Params &params, const std::string &engine)
+std::string exec_conflict(const Params &params)
 {
     const std::string exec = params.get_string("accel.exec");
     const int64_t w = starts_with(exec, "packet:") ? std::stoll(exec.substr(7)) : 1;
@@ -422,9 +422,6 @@ std::string exec_conflict(const Params &params, const std::string &engine)
             return set + ": not a power of two";
         if (w > 1 && w % l != 0)
             return set + ": does not divide the packet width of --exec " + exec;
-        if (engine == "rtl" && l != 1)
-            return set + ": the Verilated accelerator is built with one lane per unit "
-                         "(use --engine golden)";
     }
     if (w > 1 && params.get_string("accel.traversal") == "parent-backtrack")
         return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
@@ -446,6 +443,8 @@ std::string cli_help(const Params &params_in)
          "--out DIR [OPTION]...\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
          "--out DIR [OPTION]...\n";
+    o += "       rtsim rtl-build [--dry-run] [OPTION]...   (the Verilated accelerator for OPTIONs, built "
+         "once into the RTL cache)\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
     o += "Each VALUE may be given as --opt VALUE or --opt=VALUE.\n\n";
     o += "Options:\n";

@@ -102,8 +102,8 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
 std::string cli_help(const Params &params);
 
 // "" when the execution scheme, its lanes and the traversal scheme go
-// together on this engine, else the one-line error (rtsim: ...).
-std::string exec_conflict(const Params &params, const std::string &engine);
+// together, else the one-line error (rtsim: ...).
+std::string exec_conflict(const Params &params);
 
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or

@@ -185,7 +185,7 @@ int compare_main(int argc, char **argv, const std::string &self)
                     return fail2(err);
                 if (opt.scene.empty())
                     return fail2("rtsim compare: --scene FILE is required");
-                if (std::string e = exec_conflict(params, opt.engine); !e.empty())
+                if (std::string e = exec_conflict(params); !e.empty())
                     return fail2(e + " (in rtsim compare's " + r.name + ")");
                 r.clock_mhz = params.get_double("accel.clock_mhz");
                 r.stats["state_bits"] = state_bits(r, params);

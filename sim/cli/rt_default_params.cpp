@@ -39,6 +39,10 @@ void register_default_params(Params &p)
               "rays a box unit issue carries (a power of two dividing the packet width)");
     p.add_int("accel.tri_lanes", 1, 1, 16, "rays",
               "rays a triangle unit issue carries (a power of two dividing the packet width)");
+    p.add_int("accel.packet_slots", 2, 1, 32, "packets",
+              "packets in flight in the packet engine (RTL; the golden engine is untimed)");
+    p.add_bool("accel.slot_stats", false, "",
+               "build the RTL's slot-cycle counters (slots.* statistics; the simulation runs slower)");
     p.add_int("accel.pass_switch_cycles", 2, 0, 255, "cycles",
               "stencil: cycles from the end of a pass to the next tally of the slots' tags");
     p.add_double("accel.clock_mhz", 1000, 1, 100000, "MHz",

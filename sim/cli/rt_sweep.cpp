@@ -392,7 +392,7 @@ int sweep_main(int argc, char **argv, const std::string &self)
                 made.push_back(p.dir);
             if (prc != 0)
                 return refuse(err + " (in rtsim sweep's point " + p.name + ")");
-            if (std::string e = exec_conflict(params, opt.engine); !e.empty())
+            if (std::string e = exec_conflict(params); !e.empty())
                 return refuse(e + " (in rtsim sweep's point " + p.name + ")");
             p.clock_mhz = params.get_double("accel.clock_mhz");
             points.push_back(p);

@@ -1,19 +1,14 @@
 // rt_platform.cpp - see rt_platform.h.
-#include <systemc.h>  // before verilated.h (Verilator 5.006 needs sc_time_stamp)
-
 #include "rt_platform.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 
-#include "Vrt_accel.h"
 #include "rt_bvh.h"
 #include "rt_golden.h"
 #include "rt_hal.h"
 #include "rt_regs.h"
-#include "verilated.h"
-#include "verilated_fst_c.h"
 
 namespace rtsim {
 
@@ -89,28 +84,20 @@ bool DeviceMemory::get_direct_mem_ptr(tlm::tlm_generic_payload &, tlm::tlm_dmi &
 Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg,
                          DeviceMemory &mem)
     : sc_module(name), csr_socket("csr_socket"), cfg_(cfg), mem_(mem), model_mem_(cfg.mem),
-      m_(new Vrt_accel), period_(1000.0 / cfg.clock_mhz, SC_NS)
+      model_((cfg.rtl_model ? cfg.rtl_model : rt_rtl_model_create)()), m_(model_->ports),
+      period_(1000.0 / cfg.clock_mhz, SC_NS)
 {
     csr_socket.register_b_transport(this, &Accelerator::b_transport);
     qk_.reset();
-    if (!cfg.trace_path.empty()) {
-        Verilated::traceEverOn(true);
-        trace_ = new VerilatedFstC;
-        m_->trace(trace_, 99);
-        trace_->open(cfg.trace_path.c_str());
-        if (!trace_->isOpen()) {
-            error_ = "cannot write the trace " + cfg.trace_path;
-            delete trace_;
-            trace_ = nullptr;
-        }
-    }
-    m_->csr_valid_i = 0;
-    m_->mem_req_ready_i = 1;
-    m_->mem_rsp_valid_i = 0;
-    m_->rst_ni = 0;
+    if (!cfg.trace_path.empty())
+        tracing_ = model_->open_trace(cfg.trace_path, error_);
+    *m_.csr_valid_i = 0;
+    *m_.mem_req_ready_i = 1;
+    *m_.mem_rsp_valid_i = 0;
+    *m_.rst_ni = 0;
     tick();
     tick();
-    m_->rst_ni = 1;
+    *m_.rst_ni = 1;
     tick();
     trace_t0_ = cycle_;   // the reset's cycles stay at the start of the trace
     cycle_ = 0;
@@ -121,31 +108,23 @@ Accelerator::Accelerator(sc_core::sc_module_name name, const PlatformConfig &cfg
     SC_THREAD(run);
 }
 
-Accelerator::~Accelerator()
-{
-    if (trace_) {
-        trace_->close();
-        delete trace_;
-    }
-    m_->final();
-    delete m_;
-}
+Accelerator::~Accelerator() { delete model_; }
 
-bool Accelerator::irq() const { return m_->irq_o; }
+bool Accelerator::irq() const { return *m_.irq_o; }
 
 // One accelerator cycle: offer the oldest due response, evaluate, take the
 // memory request (its ready cycle from the timing model), clock edge.
 void Accelerator::tick()
 {
-    Vrt_accel &m = *m_;
+    const RtlPorts &m = m_;
     bool offer = !pending_.empty() && pending_.top().ready <= cycle_;
-    m.mem_rsp_valid_i = offer;
-    m.mem_rsp_err_i = 0;
+    *m.mem_rsp_valid_i = offer;
+    *m.mem_rsp_err_i = 0;
     if (offer) {
         const Pending &p = pending_.top();
         bool ok = (uint64_t)p.addr + p.size <= mem_.bytes.size() && p.size <= 128;
-        m.mem_rsp_tag_i = p.tag;
-        m.mem_rsp_err_i = !ok;
+        *m.mem_rsp_tag_i = p.tag;
+        *m.mem_rsp_err_i = !ok;
         if (ok && p.we)
             std::memcpy(mem_.bytes.data() + p.addr, p.wdata, p.size > 32 ? 32 : p.size);
         // A read's bytes, little-endian words (byte b at bits 8 * (b % 4) of
@@ -161,18 +140,18 @@ void Accelerator::tick()
         for (uint32_t w = words; w < 32; w++)
             m.mem_rsp_data_i[w] = w == words ? tail : 0;
     }
-    m.mem_req_ready_i = 1;
-    m.clk_i = 0;
-    m.eval();
+    *m.mem_req_ready_i = 1;
+    *m.clk_i = 0;
+    model_->eval();
     dump(2 * (trace_t0_ + cycle_));
-    if (offer && m.mem_rsp_ready_o)
+    if (offer && *m.mem_rsp_ready_o)
         pending_.pop();
-    if (m.mem_req_valid_o) {
+    if (*m.mem_req_valid_o) {
         Pending p;
-        p.tag = m.mem_req_tag_o;
-        p.addr = m.mem_req_addr_o;
-        p.size = m.mem_req_size_o;
-        p.we = m.mem_req_we_o;
+        p.tag = *m.mem_req_tag_o;
+        p.addr = *m.mem_req_addr_o;
+        p.size = *m.mem_req_size_o;
+        p.we = *m.mem_req_we_o;
         for (unsigned w = 0; w < 8; w++)
             rt_put_le32(p.wdata + 4 * w, m.mem_req_wdata_o[w]);
         p.ready = model_mem_.access(cycle_, p.addr, p.size, p.we, port_kind(p.tag, p.we, p.size));
@@ -193,8 +172,8 @@ void Accelerator::tick()
         if (cfg_.check && p.we && (p.tag & 0xc0u) == 0xc0u)
             check_hit(p);   // a hit record of the launch engine
     }
-    m.clk_i = 1;
-    m.eval();
+    *m.clk_i = 1;
+    model_->eval();
     dump(2 * (trace_t0_ + cycle_) + 1);
     cycle_++;
     if (cfg_.sample_cycles && cycle_ % cfg_.sample_cycles == 0) {
@@ -208,14 +187,14 @@ void Accelerator::tick()
 // which comes after the port is released.
 uint32_t Accelerator::peek_csr(uint32_t offset)
 {
-    Vrt_accel &m = *m_;
-    m.csr_valid_i = 1;
-    m.csr_we_i = 0;
-    m.csr_addr_i = offset;
-    m.eval();
-    const uint32_t v = m.csr_rdata_o;
-    m.csr_valid_i = 0;
-    m.eval();
+    const RtlPorts &m = m_;
+    *m.csr_valid_i = 1;
+    *m.csr_we_i = 0;
+    *m.csr_addr_i = offset;
+    model_->eval();
+    const uint32_t v = *m.csr_rdata_o;
+    *m.csr_valid_i = 0;
+    model_->eval();
     return v;
 }
 
@@ -258,8 +237,8 @@ std::vector<TimelineSample> Accelerator::timeline() const
 // Waveform samples at both clock phases, inside the trace window.
 void Accelerator::dump(uint64_t t)
 {
-    if (trace_ && cycle_ >= cfg_.trace_begin && (cfg_.trace_end == 0 || cycle_ < cfg_.trace_end))
-        trace_->dump(t);
+    if (tracing_ && cycle_ >= cfg_.trace_begin && (cfg_.trace_end == 0 || cycle_ < cfg_.trace_end))
+        model_->dump_trace(t);
 }
 
 void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
@@ -275,23 +254,23 @@ void Accelerator::b_transport(tlm::tlm_generic_payload &gp, sc_time &delay)
         gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return;
     }
-    Vrt_accel &m = *m_;
+    const RtlPorts &m = m_;
     uint32_t value = 0;
     if (gp.is_write())
         std::memcpy(&value, gp.get_data_ptr(), 4);
-    m.csr_valid_i = 1;
-    m.csr_we_i = gp.is_write();
-    m.csr_addr_i = (uint32_t)addr;
-    m.csr_wdata_i = value;
-    m.clk_i = 0;
-    m.eval();
-    bool err = m.csr_err_o;
-    uint32_t rdata = m.csr_rdata_o;
+    *m.csr_valid_i = 1;
+    *m.csr_we_i = gp.is_write();
+    *m.csr_addr_i = (uint32_t)addr;
+    *m.csr_wdata_i = value;
+    *m.clk_i = 0;
+    model_->eval();
+    bool err = *m.csr_err_o;
+    uint32_t rdata = *m.csr_rdata_o;
     if (gp.is_write() && !err)
         tick();   // a write takes effect at a clock edge
-    m.csr_valid_i = 0;
-    m.clk_i = 0;
-    m.eval();
+    *m.csr_valid_i = 0;
+    *m.clk_i = 0;
+    model_->eval();
     if (err) {
         char msg[96];
         std::snprintf(msg, sizeof msg, "accelerator CSR %s at 0x%03llx: no such register%s",
@@ -395,12 +374,12 @@ void Accelerator::check_hit(const Pending &p)
 void Accelerator::run()
 {
     for (;;) {
-        if (!m_->busy_o && pending_.empty()) {
+        if (!*m_.busy_o && pending_.empty()) {
             // Idle. The sync may itself wait, and a launch started meanwhile
             // (its kick_ then already fired) shows as busy_o: look again
             // before sleeping until the next start.
             qk_.sync();
-            if (!m_->busy_o && pending_.empty())
+            if (!*m_.busy_o && pending_.empty())
                 wait(kick_);
             qk_.reset();
             continue;
@@ -408,14 +387,14 @@ void Accelerator::run()
         tick();
         qk_.inc(period_);
         // A launch's last busy cycles, before the next start clears the registers.
-        if (cfg_.sample_cycles && busy_prev_ && !m_->busy_o)
+        if (cfg_.sample_cycles && busy_prev_ && !*m_.busy_o)
             read_busy();
-        busy_prev_ = m_->busy_o;
-        bool irq = m_->irq_o;
+        busy_prev_ = *m_.busy_o;
+        bool irq = *m_.irq_o;
         if (irq && !irq_prev_)
             irq_event_.notify(qk_.get_local_time());
         irq_prev_ = irq;
-        if (cfg_.max_cycles && m_->busy_o && cycle_ - launch_start_ > cfg_.max_cycles) {
+        if (cfg_.max_cycles && *m_.busy_o && cycle_ - launch_start_ > cfg_.max_cycles) {
             char msg[128];
             std::snprintf(msg, sizeof msg,
                           "accelerator watchdog: launch still busy after %llu cycles (--max-cycles)",

@@ -34,9 +34,7 @@
 #include <sys/mman.h>   // the device memory's pages
 
 #include "rt_mem_model.h"
-
-class Vrt_accel;
-class VerilatedFstC;
+#include "rt_rtl_model.h"
 
 namespace rtsim {
 
@@ -51,8 +49,10 @@ struct PlatformConfig {
     std::string trace_path;                     // rtl: FST waveform file, "" = none
     uint64_t trace_begin = 0, trace_end = 0;    // trace cycles [begin, end); end 0 = no end
     MemConfig mem;                              // cache and DRAM timing
-    // The accelerator's build parameters as the golden engine models them
-    // (the Verilated core is built with 16 slots and one lane per unit).
+    // rtl: the Verilated build to run (rt_rtl_cache.h); nullptr = the one
+    // linked into the binary
+    RtlModelFactory rtl_model = nullptr;
+    // The accelerator's build parameters as the golden engine models them.
     uint32_t slots = 16;                        // ray slots (stencil schedule)
     uint32_t box_lanes = 1, tri_lanes = 1;      // rays per box / triangle unit issue
     uint64_t sample_cycles = 0;                 // rtl: timeline sample period (cycles), 0 = none
@@ -175,8 +175,9 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     DeviceMemory &mem_;
     MemModel model_mem_;
     sc_core::sc_event irq_event_;
-    Vrt_accel *m_;
-    VerilatedFstC *trace_ = nullptr;
+    RtlModel *model_;
+    RtlPorts m_;   // model_'s ports
+    bool tracing_ = false;
     tlm_utils::tlm_quantumkeeper qk_;
     sc_core::sc_time period_;
     sc_core::sc_event kick_;

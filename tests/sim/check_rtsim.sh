@@ -174,7 +174,7 @@ ok '[ "$(stat $tmp/ref image.passes)" = 1 ] && [ "$(stat $tmp/ref pt.deepest)" -
 "$bin" --scene "$scene" --res 16x16 --spp 65536 --engine golden --checkpoint-every 1 \
   --out "$tmp/int" --quiet > "$tmp/int.log" 2>&1 &
 pid=$!
-for _ in $(seq 900); do [ -s "$tmp/int/image.exr" ] && break; sleep 0.1; done
+for _ in $(seq 900); do [ -s "$tmp/int/image.exr" ] && [ -s "$tmp/int/image.png" ] && break; sleep 0.1; done
 ok '[ -s $tmp/int/image.exr ] && [ -s $tmp/int/image.png ]' "--checkpoint-every 1: no image while the render runs"
 kill -INT "$pid"
 wait "$pid"
@@ -289,7 +289,10 @@ ok '[ "$(cat $tmp/trfull.rc)" = 0 ] && [ -s $tmp/waves/full.fst ] && ! grep -q "
    "--trace without a window: want a trace and no warnings: $(cat $tmp/trfull.log)"
 expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
   --traversal parent-backtrack
-expect 2 "built with one lane per unit" --scene "$scene" --exec packet:8 --set accel.box_lanes=8
+# an accelerator that needs a build, without the sources to build it from
+RTSIM_SOURCE_DIR=$tmp/nosrc RTSIM_CACHE_DIR=$tmp/rtlcache expect 1 \
+  "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 SlotStats=0 needs a build, but" \
+  --scene "$scene" --exec packet:8 --set accel.box_lanes=8 --out "$tmp/nosrc_out"
 expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
   --set accel.tri_lanes=8
 expect 2 "needs --engine rtl" --scene "$scene" --trace "$tmp/g.fst" --engine golden

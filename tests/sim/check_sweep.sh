@@ -67,15 +67,16 @@ nohost() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "host_seconds"
 ok 'grep -q "8 points (1 run, 7 kept" $tmp/c.out && [ "$(nohost $csv)" = "$(nohost $tmp/first.csv)" ]' \
    "sweep: a point without its record runs again (the same figures but host time), the rest are kept: $(cat $tmp/c.out)"
 
-# a failing point is reported with its error; the others finish
-"$bin" sweep --scene scenes/cornell.json --grid accel.slots=16,8 --res 16x16 --spp 1 --engine rtl \
+# a failing point (here the watchdog stops its launch) is reported with its
+# error; the others finish
+"$bin" sweep --scene scenes/cornell.json --grid sim.max_cycles=0,50 --res 16x16 --spp 1 --engine rtl \
   --out "$tmp/sf" > "$tmp/f.out" 2> "$tmp/f.err"
 rc=$?
 ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
-    grep -q "rtsim sweep: point cornell_accel.slots=8 failed (exit 2): rtsim: --set accel.slots=8" $tmp/f.err &&
-    [ "$(col $tmp/sf/sweep.csv cornell_accel.slots=16 exit)" = 0 ] &&
-    [ "$(col $tmp/sf/sweep.csv cornell_accel.slots=8 exit)" = 2 ] &&
-    grep -q "\"exit\": 2, \"error\": \"rtsim: --set accel.slots=8" $tmp/sf/sweep.json' \
+    grep -q "rtsim sweep: point cornell_sim.max_cycles=50 failed (exit 3): rtsim: accelerator watchdog" $tmp/f.err &&
+    [ "$(col $tmp/sf/sweep.csv cornell_sim.max_cycles=0 exit)" = 0 ] &&
+    [ "$(col $tmp/sf/sweep.csv cornell_sim.max_cycles=50 exit)" = 3 ] &&
+    grep -q "\"exit\": 3, \"error\": \"rtsim: accelerator watchdog" $tmp/sf/sweep.json' \
    "sweep with a failing point: want exit 1, one line naming it, the other point done: $(cat $tmp/f.err)"
 
 # bad command lines: one line, exit 2, nothing run

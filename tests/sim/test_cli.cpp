@@ -251,6 +251,8 @@ static void test_registry()
         {"accel.exec", "mimd", ""},
         {"accel.box_lanes", "1", "rays"},
         {"accel.tri_lanes", "1", "rays"},
+        {"accel.packet_slots", "2", "packets"},
+        {"accel.slot_stats", "false", ""},
         {"accel.pass_switch_cycles", "2", "cycles"},
         {"accel.clock_mhz", "1000", "MHz"},
         {"cache.enabled", "true", ""},
@@ -557,35 +559,34 @@ static void test_cli_good()
         CHECK_EQ(r.params.source("accel.exec"), "--exec");
     }
 
-    // The execution scheme against its lanes, the traversal and the engine.
-    struct Conflict { std::vector<std::string> args; const char *engine, *want; };
+    // The execution scheme against its lanes and the traversal (either
+    // engine: the RTL is built on demand for any lane count).
+    struct Conflict { std::vector<std::string> args; const char *want; };
     const Conflict conflicts[] = {
-        {{"--exec", "packet:8"}, "golden", ""},
-        {{"--exec", "packet:8", "--set", "accel.box_lanes=8", "--set", "accel.tri_lanes=4"}, "golden", ""},
-        {{"--exec", "stencil", "--set", "accel.box_lanes=4"}, "golden", ""},
-        {{"--exec", "mimd"}, "rtl", ""},
-        {{"--exec", "packet:4", "--set", "accel.box_lanes=8"}, "golden",
+        {{"--exec", "packet:8"}, ""},
+        {{"--exec", "packet:8", "--set", "accel.box_lanes=8", "--set", "accel.tri_lanes=4"}, ""},
+        {{"--exec", "stencil", "--set", "accel.box_lanes=4"}, ""},
+        {{"--exec", "mimd"}, ""},
+        {{"--exec", "packet:4", "--set", "accel.box_lanes=8"},
          "rtsim: --set accel.box_lanes=8: does not divide the packet width of --exec packet:4"},
-        {{"--set", "accel.tri_lanes=6"}, "golden", "rtsim: --set accel.tri_lanes=6: not a power of two"},
-        {{"--exec", "packet:16", "--traversal", "parent-backtrack"}, "golden",
+        {{"--set", "accel.tri_lanes=6"}, "rtsim: --set accel.tri_lanes=6: not a power of two"},
+        {{"--exec", "packet:16", "--traversal", "parent-backtrack"},
          "rtsim: --exec packet:16 cannot use --traversal parent-backtrack (a packet keeps no masks for "
          "the climb; use full-stack, short-stack or restart-trail)"},
-        {{"--exec", "packet:8", "--traversal", "restart-trail"}, "golden", ""},
-        {{"--exec", "stencil", "--traversal", "parent-backtrack"}, "golden", ""},
-        {{"--exec", "stencil"}, "rtl", ""},
-        {{"--exec", "packet:4"}, "rtl", ""},
-        {{"--exec", "packet:16", "--traversal", "restart-trail"}, "rtl", ""},
-        {{"--exec", "packet:8", "--traversal", "parent-backtrack"}, "rtl",
+        {{"--exec", "packet:8", "--traversal", "restart-trail"}, ""},
+        {{"--exec", "stencil", "--traversal", "parent-backtrack"}, ""},
+        {{"--exec", "stencil"}, ""},
+        {{"--exec", "packet:4"}, ""},
+        {{"--exec", "packet:16", "--traversal", "restart-trail"}, ""},
+        {{"--exec", "packet:8", "--traversal", "parent-backtrack"},
          "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (a packet keeps no masks for "
          "the climb; use full-stack, short-stack or restart-trail)"},
-        {{"--set", "accel.box_lanes=2"}, "rtl",
-         "rtsim: --set accel.box_lanes=2: the Verilated accelerator is built with one lane per unit "
-         "(use --engine golden)"},
+        {{"--exec", "packet:8", "--set", "accel.box_lanes=2"}, ""},
     };
     for (const Conflict &c : conflicts) {
         Run rc = run(c.args);
         check(rc.rc == 0, c.want, __LINE__);
-        CHECK_EQ(rtsim::exec_conflict(rc.params, c.engine), c.want);
+        CHECK_EQ(rtsim::exec_conflict(rc.params), c.want);
     }
 
     // --trace, --trace-window.

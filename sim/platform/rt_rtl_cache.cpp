@@ -1,0 +1,430 @@
+// rt_rtl_cache.cpp - see rt_rtl_cache.h.
+#include "rt_rtl_cache.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "rt_atomic_file.h"
+#include "rt_read_file.h"
+
+// Set by the Makefile: the tree rtsim was built in, and the Verilator flags
+// and C++ optimisation of its accelerator build, which the cache's builds
+// repeat (the default build's -GSlotStats is a parameter here).
+#ifndef RTSIM_SOURCE_DIR
+#define RTSIM_SOURCE_DIR "."
+#endif
+#ifndef RTSIM_ACCEL_VFLAGS
+#define RTSIM_ACCEL_VFLAGS ""
+#endif
+#ifndef RTSIM_ACCEL_OPT
+#define RTSIM_ACCEL_OPT "-O2"
+#endif
+
+extern "C" void rt_rtl_model_params(rtsim::RtlBuildParams *p);
+
+namespace rtsim {
+
+namespace fs = std::filesystem;
+
+std::string RtlBuildParams::verilator_names() const
+{
+    return "NumSlots=" + std::to_string(slots) + " StackDepth=" + std::to_string(stack_depth) +
+           " PacketSlots=" + std::to_string(packet_slots) + " BoxLanes=" + std::to_string(box_lanes) +
+           " TriLanes=" + std::to_string(tri_lanes) + " SlotStats=" + std::to_string(slot_stats);
+}
+
+RtlBuildParams builtin_rtl_params()
+{
+    RtlBuildParams p;
+    rt_rtl_model_params(&p);
+    return p;
+}
+
+namespace {
+
+const char kLibName[] = "rt_accel_model.so";
+const char kManifest[] = "manifest";
+const uint64_t kMaxSource = 16u << 20;   // bytes of one RTL source file, at most
+const uint64_t kMaxLib = 1u << 30;
+
+// FNV-1a, 64 bits: a cache key and a check of a library's bytes, not a
+// defence against anyone.
+struct Fnv {
+    uint64_t h = 1469598103934665603ull;
+    void add(const void *p, size_t n)
+    {
+        const unsigned char *b = static_cast<const unsigned char *>(p);
+        for (size_t i = 0; i < n; i++)
+            h = (h ^ b[i]) * 1099511628211ull;
+    }
+    void add(const std::string &s)
+    {
+        add(s.data(), s.size());
+        add("\0", 1);   // so that ("ab","c") and ("a","bc") differ
+    }
+};
+
+std::string hex64(uint64_t v)
+{
+    char b[17];
+    std::snprintf(b, sizeof b, "%016llx", (unsigned long long)v);
+    return b;
+}
+
+std::vector<std::string> words(const std::string &s)
+{
+    std::vector<std::string> w;
+    std::istringstream in(s);
+    for (std::string x; in >> x;)
+        w.push_back(x);
+    return w;
+}
+
+// The first line a command prints, "" if it cannot run.
+std::string first_line(const char *cmd)
+{
+    std::string out;
+    if (FILE *f = popen(cmd, "r")) {
+        char buf[256];
+        if (std::fgets(buf, sizeof buf, f))
+            out = buf;
+        pclose(f);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
+        out.pop_back();
+    return out;
+}
+
+// The files a build reads, relative to the source tree: the RTL as
+// rt_files.f lists it, the file list, the lint waivers and the glue.
+std::string build_inputs(const std::string &src, std::vector<std::string> &files)
+{
+    files = {"rtl_model/rtl/rt_files.f", "rtl_model/rtl/lint_waivers.vlt", "sim/platform/rt_rtl_model.h",
+             "sim/platform/rt_rtl_model.cpp", "sim/platform/rt_rtl_model.map"};
+    std::string list;
+    std::string e = read_regular_file(src + "/rtl_model/rtl/rt_files.f", kMaxSource, list);
+    if (!e.empty())
+        return src + "/rtl_model/rtl/rt_files.f: " + e;
+    std::istringstream in(list);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> w = words(line);
+        if (!w.empty() && w[0].compare(0, 2, "//") != 0)
+            files.push_back(w[0]);
+    }
+    return "";
+}
+
+struct Entry {
+    std::string name, dir, key_text;
+};
+
+std::string make_entry(const RtlBuildParams &p, const std::string &src, const std::string &root, Entry &e)
+{
+    std::vector<std::string> files;
+    std::string err = build_inputs(src, files);
+    if (!err.empty())
+        return err;
+    Fnv h;
+    h.add(std::to_string(kRtlModelAbi));
+    h.add(p.verilator_names());
+    h.add(RTSIM_ACCEL_VFLAGS);
+    h.add(RTSIM_ACCEL_OPT);
+    const std::string vl = first_line("verilator --version 2>/dev/null");
+    if (vl.empty())
+        return "cannot run verilator (the RTL for these parameters is built with it)";
+    h.add(vl);
+    for (const std::string &f : files) {
+        std::string bytes;
+        err = read_regular_file(src + "/" + f, kMaxSource, bytes);
+        if (!err.empty())
+            return src + "/" + f + ": " + err;
+        h.add(f);
+        h.add(bytes);
+    }
+    e.name = "rt_accel-slots" + std::to_string(p.slots) + "-stack" + std::to_string(p.stack_depth) + "-pkt" +
+             std::to_string(p.packet_slots) + "-box" + std::to_string(p.box_lanes) + "-tri" +
+             std::to_string(p.tri_lanes) + "-stats" + std::to_string(p.slot_stats) + "-" + hex64(h.h);
+    e.dir = root + "/" + e.name;
+    e.key_text = p.verilator_names() + "\n" + vl + "\n";
+    return "";
+}
+
+std::string lib_digest(const std::string &path, std::string &digest)
+{
+    std::string bytes;
+    std::string e = read_regular_file(path, kMaxLib, bytes);
+    if (!e.empty())
+        return e;
+    Fnv h;
+    h.add(bytes.data(), bytes.size());
+    digest = std::to_string(bytes.size()) + " " + hex64(h.h);
+    return "";
+}
+
+// "" when the entry's library matches its manifest, else why not.
+std::string entry_problem(const Entry &e)
+{
+    std::error_code ec;
+    if (!fs::exists(e.dir, ec))
+        return "missing";
+    std::string manifest, digest;
+    std::string err = read_regular_file(e.dir + "/" + kManifest, 1 << 16, manifest);
+    if (!err.empty())
+        return "manifest: " + err;
+    err = lib_digest(e.dir + "/" + kLibName, digest);
+    if (!err.empty())
+        return std::string(kLibName) + ": " + err;
+    if (manifest != e.key_text + "library " + digest + "\n")
+        return "the library does not match its manifest";
+    return "";
+}
+
+// Loads the entry's library: its factory, or nullptr and why.
+RtlModelFactory load(const Entry &e, const RtlBuildParams &p, std::string &why)
+{
+    const std::string lib = e.dir + "/" + kLibName;
+    void *h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *d = dlerror();
+        why = std::string("cannot load it: ") + (d ? d : "unknown error");
+        return nullptr;
+    }
+    auto abi = reinterpret_cast<uint32_t (*)()>(dlsym(h, "rt_rtl_model_abi"));
+    auto params = reinterpret_cast<void (*)(RtlBuildParams *)>(dlsym(h, "rt_rtl_model_params"));
+    auto create = reinterpret_cast<RtlModelFactory>(dlsym(h, "rt_rtl_model_create"));
+    if (!abi || !params || !create) {
+        why = "not a model library (rt_rtl_model_* missing)";
+        dlclose(h);
+        return nullptr;
+    }
+    if (abi() != kRtlModelAbi) {
+        why = "interface version " + std::to_string(abi()) + ", not " + std::to_string(kRtlModelAbi);
+        dlclose(h);
+        return nullptr;
+    }
+    RtlBuildParams got;
+    params(&got);
+    if (got != p) {
+        why = "built with " + got.verilator_names();
+        dlclose(h);
+        return nullptr;
+    }
+    return create;   // the library stays loaded for the process's life
+}
+
+// Runs argv in `cwd` with stdout and stderr to `log` (appended to, or
+// truncated first): its exit status, or -1.
+int run_logged(const std::vector<std::string> &argv, const std::string &cwd, const std::string &log, bool append)
+{
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        int fd = open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
+        if (fd < 0 || chdir(cwd.c_str()) != 0)
+            _exit(127);
+        dup2(fd, 1);
+        dup2(fd, 2);
+        close(fd);
+        std::vector<char *> a;
+        for (const std::string &s : argv)
+            a.push_back(const_cast<char *>(s.c_str()));
+        a.push_back(nullptr);
+        execvp(a[0], a.data());
+        std::fprintf(stderr, "cannot run %s: %s\n", a[0], std::strerror(errno));
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+}
+
+// Builds the entry into a directory beside it, then renames it into place.
+std::string build(const Entry &e, const RtlBuildParams &p, const std::string &src, const std::string &root)
+{
+    const std::string tmp = e.dir + ".build";
+    std::error_code ec;
+    fs::remove_all(tmp, ec);   // a build that was killed (we hold the lock)
+    fs::create_directories(tmp, ec);
+    if (ec)
+        return "cannot create " + tmp + ": " + ec.message();
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    std::vector<std::string> argv = {"verilator", "--cc", "--exe", "-Wall"};
+    for (const std::string &w : words(RTSIM_ACCEL_VFLAGS))
+        argv.push_back(w);
+    for (const std::string &g : words(p.verilator_names()))
+        argv.push_back("-G" + g);
+    const std::string defs = " -DRT_RTL_SLOTS=" + std::to_string(p.slots) +
+                             " -DRT_RTL_STACK_DEPTH=" + std::to_string(p.stack_depth) +
+                             " -DRT_RTL_PACKET_SLOTS=" + std::to_string(p.packet_slots) +
+                             " -DRT_RTL_BOX_LANES=" + std::to_string(p.box_lanes) +
+                             " -DRT_RTL_TRI_LANES=" + std::to_string(p.tri_lanes) +
+                             " -DRT_RTL_SLOT_STATS=" + std::to_string(p.slot_stats);
+    for (const char *a : {"rtl_model/rtl/lint_waivers.vlt", "-f", "rtl_model/rtl/rt_files.f", "--top-module",
+                          "rt_accel"})
+        argv.push_back(a);
+    argv.insert(argv.end(), {"-Mdir", tmp, "-o", kLibName, "-CFLAGS", "-fPIC -I" + src + "/sim/platform" + defs,
+                             "-LDFLAGS", "-shared -Wl,--version-script=" + src + "/sim/platform/rt_rtl_model.map",
+                             src + "/sim/platform/rt_rtl_model.cpp"});
+    // Verilator writes the C++ and its makefile; make compiles them (the
+    // model with the linked build's optimisation) and links the library.
+    const std::vector<std::string> make = {"make", "-C", tmp, "-f", "Vrt_accel.mk", "-j",
+                                           std::to_string(cores > 0 ? cores : 1),
+                                           std::string("OPT_FAST=") + RTSIM_ACCEL_OPT, kLibName};
+    const std::string log = root + "/" + e.name + ".log";
+    int rc = run_logged(argv, src, log, false);
+    if (rc == 0)
+        rc = run_logged(make, src, log, true);
+    if (rc != 0) {
+        fs::remove_all(tmp, ec);
+        return "building the RTL with " + p.verilator_names() + " failed (exit " + std::to_string(rc) +
+               "; its log: " + log + ")";
+    }
+    // Keep the library and its manifest; the build's objects go.
+    const std::string staged = e.dir + ".new";
+    fs::remove_all(staged, ec);
+    fs::create_directories(staged, ec);
+    fs::rename(tmp + "/" + kLibName, staged + "/" + kLibName, ec);
+    std::error_code ec2;
+    fs::remove_all(tmp, ec2);
+    std::string digest;
+    std::string err = ec ? ec.message() : lib_digest(staged + "/" + kLibName, digest);
+    if (!err.empty())
+        return "the RTL build left no library: " + err;
+    const std::string manifest = e.key_text + "library " + digest + "\n";
+    err = write_file_atomic(staged + "/" + kManifest, manifest.data(), manifest.size());
+    if (!err.empty())
+        return err;
+    fs::remove_all(e.dir, ec);
+    fs::rename(staged, e.dir, ec);
+    if (ec)
+        return "cannot move the RTL build into " + e.dir + ": " + ec.message();
+    return "";
+}
+
+}  // namespace
+
+std::string rtl_cache_dir(const RtlCacheOptions &o)
+{
+    if (!o.dir.empty())
+        return o.dir;
+    if (const char *d = std::getenv("RTSIM_CACHE_DIR"); d && *d)
+        return d;
+    if (const char *d = std::getenv("XDG_CACHE_HOME"); d && *d)
+        return std::string(d) + "/rtsim";
+    const char *home = std::getenv("HOME");
+    return std::string(home && *home ? home : ".") + "/.cache/rtsim";
+}
+
+namespace {
+
+std::string source_dir(const RtlCacheOptions &o)
+{
+    if (!o.source_dir.empty())
+        return o.source_dir;
+    const char *s = std::getenv("RTSIM_SOURCE_DIR");
+    return s && *s ? s : RTSIM_SOURCE_DIR;
+}
+
+// Names the entry of `p` (creating the cache directory): "" or the error.
+std::string name_entry(const RtlBuildParams &p, const RtlCacheOptions &o, Entry &e)
+{
+    const std::string root = rtl_cache_dir(o);
+    std::error_code ec;
+    fs::create_directories(root, ec);
+    if (ec)
+        return "rtsim: cannot create the RTL cache " + root + ": " + ec.message();
+    std::string err = make_entry(p, source_dir(o), root, e);
+    if (!err.empty())
+        return "rtsim: the RTL with " + p.verilator_names() + " needs a build, but " + err +
+               " (set RTSIM_SOURCE_DIR to rtsim's source tree)";
+    return "";
+}
+
+}  // namespace
+
+bool rtl_entry_state(const RtlBuildParams &p, const RtlCacheOptions &o, std::string &entry, std::string &state,
+                     std::string &error)
+{
+    entry.clear();
+    state.clear();
+    if (p == builtin_rtl_params())
+        return true;
+    Entry e;
+    error = name_entry(p, o, e);
+    if (!error.empty())
+        return false;
+    entry = e.dir;
+    state = entry_problem(e);
+    if (state.empty())
+        load(e, p, state);
+    return true;
+}
+
+RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions &o, std::string &entry,
+                                  std::string &error)
+{
+    entry.clear();
+    if (p == builtin_rtl_params())
+        return rt_rtl_model_create;
+    const std::string src = source_dir(o), root = rtl_cache_dir(o);
+    Entry e;
+    error = name_entry(p, o, e);
+    if (!error.empty())
+        return nullptr;
+    std::string err;
+    entry = e.dir;
+    // One builder at a time; the others wait here, then find the entry built.
+    const std::string lock_path = e.dir + ".lock";
+    int lock = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock < 0) {
+        error = "rtsim: cannot open " + lock_path + ": " + std::strerror(errno);
+        return nullptr;
+    }
+    if (flock(lock, LOCK_EX | LOCK_NB) != 0) {
+        if (!o.quiet)
+            std::fprintf(stderr, "rtsim: waiting for another rtsim building %s\n", e.dir.c_str());
+        while (flock(lock, LOCK_EX) != 0 && errno == EINTR) {
+        }
+    }
+    RtlModelFactory f = nullptr;
+    std::string problem = entry_problem(e);
+    if (problem.empty())
+        f = load(e, p, problem);
+    if (!f) {
+        if (!o.quiet) {
+            if (problem != "missing")
+                std::fprintf(stderr, "rtsim: the cached RTL build %s is stale or corrupt (%s); rebuilding\n",
+                             e.dir.c_str(), problem.c_str());
+            std::fprintf(stderr, "rtsim: building the RTL with %s (once; a few minutes) into %s\n",
+                         p.verilator_names().c_str(), e.dir.c_str());
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        err = build(e, p, src, root);
+        if (err.empty() && !(f = load(e, p, err)))
+            err = "the RTL just built in " + e.dir + ": " + err;
+        if (!f)
+            error = "rtsim: " + err;
+        else if (!o.quiet)
+            std::fprintf(stderr, "rtsim: built the RTL in %.0f s\n",
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    close(lock);   // releases the lock
+    return f;
+}
+
+}  // namespace rtsim
