@@ -445,7 +445,8 @@ std::string cli_help(const Params &params_in)
     o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] [-j N] "
          "--out DIR [OPTION]...\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
-         "--out DIR [OPTION]...\n";
+         "--out DIR [--slurm] [OPTION]...\n";
+    o += "       rtsim sweep --collect DIR\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
     o += "Each VALUE may be given as --opt VALUE or --opt=VALUE.\n\n";
     o += "Options:\n";

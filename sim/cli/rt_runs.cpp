@@ -86,7 +86,7 @@ std::string run_children(std::vector<ChildRun> &runs, long jobs,
                 for (std::string &s : r.argv)
                     av.push_back(&s[0]);
                 av.push_back(nullptr);
-                execv(r.argv[0].c_str(), av.data());
+                execvp(r.argv[0].c_str(), av.data());
                 std::fprintf(stderr, "rtsim: cannot run %s: %s\n", r.argv[0].c_str(), std::strerror(errno));
                 _exit(127);
             }

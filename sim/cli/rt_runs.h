@@ -25,6 +25,7 @@ double stat_num(const std::map<std::string, std::string> &m, const std::string &
 
 // One child run: argv (argv[0] the program), its log file (stdout and
 // stderr); after run_children, its exit code (128 + signal when killed).
+// argv[0] without a slash is looked up on PATH.
 struct ChildRun {
     std::vector<std::string> argv;
     std::string log;

@@ -7,11 +7,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <cjson/cJSON.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,6 +22,7 @@
 #include "rt_params.h"
 #include "rt_report.h"
 #include "rt_runs.h"
+#include "rt_slurm.h"
 
 namespace rtsim {
 
@@ -27,10 +30,17 @@ namespace {
 
 const char *const kUsage =
     "usage: rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N]\n"
-    "                   [--quiet] --out DIR [rtsim options ...]\n"
+    "                   [--quiet] --out DIR [--slurm] [--slurm-script FILE] [--partition P]\n"
+    "                   [--time T] [--mem M] [rtsim options ...]\n"
+    "       rtsim sweep --collect DIR [--quiet]\n"
     "Runs every scene under every combination of the grids' values (--set KEY=V each), one rtsim\n"
     "run per point in DIR/<point>/, up to N at once (default: the cores); points already done\n"
-    "with the same command line are kept. Writes DIR/sweep.csv and DIR/sweep.json.\n";
+    "with the same command line are kept. Writes DIR/sweep.csv, sweep.json and sweep.html.\n"
+    "--slurm writes DIR/sweep.sbatch, a Slurm job array with one task per point not yet done\n"
+    "(at most N running at once with -j N; sbatch's --partition, --time and --mem), and submits\n"
+    "it with sbatch; --slurm-script FILE without --slurm only writes it (to FILE). --collect DIR\n"
+    "merges the points done into DIR/sweep.csv, sweep.json and sweep.html and lists those that\n"
+    "failed or are missing: exit 0 when every point is done, 1 otherwise.\n";
 
 struct Grid {
     std::string key;
@@ -272,7 +282,7 @@ std::string sweep_html(const std::vector<std::string> &scenes, const std::vector
           << html_escape(p.scene) << "</td>";
         for (const std::string &v : p.values)
             h << "<td>" << html_escape(v) << "</td>";
-        h << "<td>" << p.status << "</td>";
+        h << "<td>" << (p.status < 0 ? std::string("missing") : std::to_string(p.status)) << "</td>";
         for (const Col &c : kCols) {
             char b[64];
             std::snprintf(b, sizeof b, c.fmt, p.status == 0 ? c.get(p) : 0.0);
@@ -287,210 +297,285 @@ std::string sweep_html(const std::vector<std::string> &scenes, const std::vector
     return h.str();
 }
 
-}  // namespace
-
-int sweep_main(int argc, char **argv, const std::string &self)
-{
-    std::vector<std::string> scenes, pass;
+// What the points follow from. DIR/sweep-spec.txt records it with the
+// sweep's working directory and rtsim's path, so that a Slurm array task
+// and --collect make the same points, in the same order, with the same
+// command lines.
+struct Sweep {
+    std::vector<std::string> scenes, pass;   // pass: the options every point gets
     std::vector<Grid> grids;
     std::string out;
-    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
-    bool quiet = false;
-    for (int i = 1; i < argc; i++) {
-        std::string a = argv[i], v;
-        auto value = [&](const char *name) { return option_value(argc, argv, i, name, v); };
-        if (a == "--help" || a == "-h") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        } else if (value("--scene")) {
-            scenes.push_back(v);
-        } else if (value("--grid")) {
-            const size_t eq = v.find('=');
-            if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
-                return fail2("rtsim sweep: --grid " + v + ": expected KEY=V1,V2,...");
-            Grid g{v.substr(0, eq), split_list(v.substr(eq + 1))};
-            for (const std::string &x : g.values)
-                if (x.empty())
-                    return fail2("rtsim sweep: --grid " + v + ": an empty value");
-            for (const Grid &o : grids)
-                if (o.key == g.key)
-                    return fail2("rtsim sweep: --grid " + g.key + " given twice");
-            grids.push_back(g);
-        } else if (value("--out")) {
-            out = v;
-        } else if (value("-j") || value("--jobs")) {
-            char *end = nullptr;
-            jobs = std::strtol(v.c_str(), &end, 10);
-            if (v.empty() || *end || jobs < 1 || jobs > 256)
-                return fail2("rtsim sweep: -j " + v + ": expected a count of 1..256");
-        } else if (a == "--quiet" || a == "-q") {
-            quiet = true;
-        } else if (a == "--out" || a == "--scene" || a == "--grid" || a == "-j") {
-            return fail2("rtsim sweep: " + a + " needs a value");
-        } else {
-            pass.push_back(a);
-        }
-    }
-    if (out.empty())
-        return fail2("rtsim sweep: --out DIR is required (see rtsim sweep --help)");
-    if (scenes.empty())
-        return fail2("rtsim sweep: --scene FILE is required");
-    if (grids.empty())
-        return fail2("rtsim sweep: at least one --grid KEY=V1,V2,... is required");
-    if (jobs < 1)
-        jobs = 1;
+};
 
-    // Every point, checked as rtsim would check it before anything runs
-    // (which creates its directory: a refused sweep removes those it made).
-    struct stat st0;
-    const bool out_existed = ::stat(out.c_str(), &st0) == 0;
-    std::vector<std::string> made;
-    auto refuse = [&](const std::string &msg) {
-        for (size_t k = made.size(); k-- > 0;)
-            ::rmdir(made[k].c_str());
-        if (!out_existed)
-            ::rmdir(out.c_str());
-        return fail2(msg);
-    };
+const char *const kSpecFile = "sweep-spec.txt";
+const char *const kSpecHead = "# rtsim sweep spec 1";
+
+// --grid KEY=V1,V2,...: "" or why it is refused.
+std::string add_grid(std::vector<Grid> &grids, const std::string &v)
+{
+    const size_t eq = v.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
+        return "--grid " + v + ": expected KEY=V1,V2,...";
+    Grid g{v.substr(0, eq), split_list(v.substr(eq + 1))};
+    for (const std::string &x : g.values)
+        if (x.empty())
+            return "--grid " + v + ": an empty value";
+    for (const Grid &o : grids)
+        if (o.key == g.key)
+            return "--grid " + g.key + " given twice";
+    grids.push_back(g);
+    return "";
+}
+
+// Every scene times the cross product of the grids, the last grid varying
+// fastest; a point's index is its Slurm array task's.
+std::vector<Point> make_points(const Sweep &s, const std::string &self)
+{
     std::vector<Point> points;
     size_t combos = 1;
-    for (const Grid &g : grids)
+    for (const Grid &g : s.grids)
         combos *= g.values.size();
     std::map<std::string, int> names;
-    for (const std::string &sc : scenes)
+    for (const std::string &sc : s.scenes)
         for (size_t c = 0; c < combos; c++) {
             Point p;
             p.scene = sc;
             p.name = clean(stem(sc));
             size_t rest = c;
-            p.values.resize(grids.size());
-            for (size_t gi = grids.size(); gi-- > 0;) {
-                p.values[gi] = grids[gi].values[rest % grids[gi].values.size()];
-                rest /= grids[gi].values.size();
+            p.values.resize(s.grids.size());
+            for (size_t gi = s.grids.size(); gi-- > 0;) {
+                p.values[gi] = s.grids[gi].values[rest % s.grids[gi].values.size()];
+                rest /= s.grids[gi].values.size();
             }
-            for (size_t gi = 0; gi < grids.size(); gi++)
-                p.name += "_" + clean(grids[gi].key + "=" + p.values[gi]);
+            for (size_t gi = 0; gi < s.grids.size(); gi++)
+                p.name += "_" + clean(s.grids[gi].key + "=" + p.values[gi]);
             if (names[p.name]++)
                 p.name += "_" + std::to_string(names[p.name]);
-            p.dir = out + "/" + p.name;
+            p.dir = s.out + "/" + p.name;
             p.args = {self};
-            p.args.insert(p.args.end(), pass.begin(), pass.end());
+            p.args.insert(p.args.end(), s.pass.begin(), s.pass.end());
             p.args.insert(p.args.end(), {"--scene", sc});
-            for (size_t gi = 0; gi < grids.size(); gi++)
-                p.args.insert(p.args.end(), {"--set", grids[gi].key + "=" + p.values[gi]});
+            for (size_t gi = 0; gi < s.grids.size(); gi++)
+                p.args.insert(p.args.end(), {"--set", s.grids[gi].key + "=" + p.values[gi]});
             p.args.insert(p.args.end(), {"--out", p.dir, "--quiet"});
-            std::vector<char *> av;
-            for (std::string &s : p.args)
-                av.push_back(&s[0]);
-            CliOptions opt;
-            Params params;
-            std::string err;
-            struct stat st;
-            const bool existed = ::stat(p.dir.c_str(), &st) == 0;
-            const int prc = parse_cli((int)av.size(), av.data(), opt, params, err);
-            if (!existed && ::stat(p.dir.c_str(), &st) == 0)
-                made.push_back(p.dir);
-            if (prc != 0)
-                return refuse(err + " (in rtsim sweep's point " + p.name + ")");
-            if (std::string e = exec_conflict(params, opt.engine); !e.empty())
-                return refuse(e + " (in rtsim sweep's point " + p.name + ")");
-            p.clock_mhz = params.get_double("accel.clock_mhz");
             points.push_back(p);
         }
+    return points;
+}
 
-    std::string err;
-    if (!make_dir(out, err))
-        return fail2("rtsim sweep: " + err);
-    // Points done before with the same command line are kept.
-    std::vector<size_t> todo;
-    size_t kept = 0;
-    for (size_t i = 0; i < points.size(); i++) {
-        Point &p = points[i];
-        if (read_file(p.dir + "/sweep-point.txt") == record_text(p, 0) &&
-            !read_stats(p.dir + "/stats.txt").empty()) {
-            p.kept = true;
-            p.status = 0;
-            p.stats = read_stats(p.dir + "/stats.txt");
-            kept++;
+// Every point's command line checked as rtsim checks it (which creates its
+// --out directory): "" or the first refusal, with the directories the
+// check made (and DIR, if it made it) removed.
+std::string check_points(const std::vector<Point> &points, const std::string &out)
+{
+    struct stat st;
+    const bool out_existed = ::stat(out.c_str(), &st) == 0;
+    std::vector<std::string> made;
+    std::string why;
+    for (const Point &p : points) {
+        std::vector<std::string> args = p.args;
+        std::vector<char *> av;
+        for (std::string &a : args)
+            av.push_back(&a[0]);
+        CliOptions opt;
+        Params params;
+        std::string err;
+        const bool existed = ::stat(p.dir.c_str(), &st) == 0;
+        const int prc = parse_cli((int)av.size(), av.data(), opt, params, err);
+        if (!existed && ::stat(p.dir.c_str(), &st) == 0)
+            made.push_back(p.dir);
+        if (prc == 0)
+            err = exec_conflict(params, opt.engine);
+        if (!err.empty()) {
+            why = err + " (in rtsim sweep's point " + p.name + ")";
+            break;
+        }
+    }
+    if (!why.empty()) {
+        for (size_t k = made.size(); k-- > 0;)
+            ::rmdir(made[k].c_str());
+        if (!out_existed)
+            ::rmdir(out.c_str());
+    }
+    return why;
+}
+
+std::string spec_text(const Sweep &s, const std::string &self, const std::string &cwd)
+{
+    std::string t = std::string(kSpecHead) + ": working directory, rtsim, --out, scenes, grids, options\n";
+    t += "cwd " + cwd + "\nrtsim " + self + "\nout " + s.out + "\n";
+    for (const std::string &sc : s.scenes)
+        t += "scene " + sc + "\n";
+    for (const Grid &g : s.grids) {
+        t += "grid " + g.key + "=";
+        for (size_t v = 0; v < g.values.size(); v++)
+            t += (v ? "," : "") + g.values[v];
+        t += "\n";
+    }
+    for (const std::string &a : s.pass)
+        t += "arg " + a + "\n";
+    return t;
+}
+
+// "" or why `path` is not a spec spec_text wrote.
+std::string read_spec(const std::string &path, Sweep &s, std::string &self, std::string &cwd)
+{
+    std::ifstream f(path);
+    if (!f)
+        return "cannot read " + path + ": " + std::strerror(errno);
+    std::string line;
+    for (int n = 1; std::getline(f, line); n++) {
+        const std::string where = path + ":" + std::to_string(n) + ": ";
+        if (n == 1) {
+            if (line.rfind(kSpecHead, 0) != 0)
+                return where + "not an rtsim sweep spec (it starts \"" + kSpecHead + "\")";
             continue;
         }
-        if (!make_dir(p.dir, err))
-            return fail2("rtsim sweep: " + err);
-        ::unlink((p.dir + "/sweep-point.txt").c_str());
-        todo.push_back(i);
+        const size_t sp = line.find(' ');
+        const std::string k = line.substr(0, sp), v = sp == std::string::npos ? "" : line.substr(sp + 1);
+        std::string e;
+        if (k == "cwd")
+            cwd = v;
+        else if (k == "rtsim")
+            self = v;
+        else if (k == "out")
+            s.out = v;
+        else if (k == "scene")
+            s.scenes.push_back(v);
+        else if (k == "grid")
+            e = add_grid(s.grids, v);
+        else if (k == "arg")
+            s.pass.push_back(v);
+        else
+            e = "unknown entry " + k;
+        if (!e.empty())
+            return where + e;
     }
+    if (cwd.empty() || self.empty() || s.out.empty() || s.scenes.empty() || s.grids.empty())
+        return path + ": incomplete (it needs cwd, rtsim, out, a scene and a grid)";
+    return "";
+}
 
+// The clock a finished run used (its config.json), for simulated Mrays/s;
+// the registered default when config.json does not say.
+double run_clock_mhz(const std::string &dir)
+{
+    const std::string text = read_file(dir + "/config.json");
+    cJSON *root = cJSON_ParseWithLength(text.data(), text.size());
+    const cJSON *ps = root ? cJSON_GetObjectItemCaseSensitive(root, "params") : nullptr;
+    const cJSON *c = ps ? cJSON_GetObjectItemCaseSensitive(ps, "accel.clock_mhz") : nullptr;
+    double mhz = 0;
+    if (cJSON_IsNumber(c)) {
+        mhz = c->valuedouble;
+    } else {
+        Params defaults;
+        register_default_params(defaults);
+        mhz = defaults.get_double("accel.clock_mhz");
+    }
+    cJSON_Delete(root);
+    return mhz;
+}
+
+// A finished point's results in dir: statistics and clock, or its error.
+void read_results(Point &p, const std::string &dir)
+{
+    if (p.status == 0) {
+        p.stats = read_stats(dir + "/stats.txt");
+        p.clock_mhz = run_clock_mhz(dir);
+    } else {
+        p.error = run_error(dir + "/rtsim.log");
+    }
+}
+
+// True when dir holds a finished run of this point's command line (its
+// record), with p.status its exit code and the results read; a record of
+// exit 0 whose stats.txt is gone does not count.
+bool load_record(Point &p, const std::string &dir)
+{
+    const std::string rec = read_file(dir + "/sweep-point.txt"), head = record_text(p, 0);
+    const size_t args = head.size() - std::strlen("exit 0\n");
+    if (rec.size() <= args + 6 || rec.compare(0, args + 5, head, 0, args + 5) != 0 || rec.back() != '\n')
+        return false;
+    const std::string code = rec.substr(args + 5, rec.size() - args - 6);
+    char *end = nullptr;
+    const long status = std::strtol(code.c_str(), &end, 10);
+    if (code.empty() || *end || !std::isdigit((unsigned char)code[0]) || status > 255)
+        return false;
+    p.status = (int)status;
+    read_results(p, dir);
+    if (p.status == 0 && p.stats.empty()) {
+        p.status = -1;
+        return false;
+    }
+    return true;
+}
+
+// Runs points[todo[k]], up to `jobs` at once, each in its directory with
+// its log; as one ends its record is written, its results read and
+// ended(point) called. Returns "" or why a run could not be started.
+std::string run_points(std::vector<Point> &points, const std::vector<size_t> &todo, long jobs,
+                       const std::function<void(Point &)> &ended)
+{
     std::vector<ChildRun> kids(todo.size());
     for (size_t k = 0; k < todo.size(); k++) {
         kids[k].argv = points[todo[k]].args;
         kids[k].log = points[todo[k]].dir + "/rtsim.log";
     }
-    size_t done = 0, failed = 0;
-    const bool progress = !quiet && isatty(2);
-    auto show = [&]() {
-        if (progress)
-            std::fprintf(stderr, "\rrtsim sweep: %zu of %zu points done, %zu failed, %zu kept from before",
-                         done + kept, points.size(), failed, kept);
-    };
-    show();
-    err = run_children(kids, jobs, [&](size_t k) {
+    return run_children(kids, jobs, [&](size_t k) {
         Point &p = points[todo[k]];
         p.status = kids[k].status;
-        p.stats = read_stats(p.dir + "/stats.txt");
-        done++;
-        if (p.status != 0) {
-            failed++;
-            p.error = run_error(kids[k].log);
-            std::fprintf(stderr, "%srtsim sweep: point %s failed (exit %d): %s\n", progress ? "\r\033[K" : "",
-                         p.name.c_str(), p.status, p.error.c_str());
-        }
+        read_results(p, p.dir);
         const std::string rec = record_text(p, p.status);
         std::string e = write_file_atomic(p.dir + "/sweep-point.txt", rec.data(), rec.size());
         if (!e.empty())
             std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
-        show();
+        ended(p);
     });
-    if (progress)
-        std::fprintf(stderr, "\n");
-    int rc = failed ? 1 : 0;
-    if (!err.empty()) {
-        std::fprintf(stderr, "rtsim sweep: %s\n", err.c_str());
-        rc = 1;
-    }
+}
 
-    // sweep.csv and sweep.json: one row per point.
+std::string failed_line(const Point &p)
+{
+    return "rtsim sweep: point " + p.name + " failed (exit " + std::to_string(p.status) + "): " + p.error;
+}
+
+// sweep.csv, sweep.json and sweep.html into dir, one row per point (a
+// missing point, status -1: no exit code, its reason as the error).
+// Returns 0, or 1 when a file could not be written.
+int write_results(const Sweep &s, const std::vector<Point> &points, const std::string &dir, size_t &plots)
+{
     std::string csv = "point,scene";
-    for (const Grid &g : grids)
+    for (const Grid &g : s.grids)
         csv += "," + csv_field(g.key);
     csv += ",exit";
     for (const Col &c : kCols)
         csv += std::string(",") + c.name;
     csv += ",image_digest\n";
     std::string json = "{\n  \"scenes\": [";
-    for (size_t i = 0; i < scenes.size(); i++)
-        json += (i ? ", " : "") + json_str(scenes[i]);
+    for (size_t i = 0; i < s.scenes.size(); i++)
+        json += (i ? ", " : "") + json_str(s.scenes[i]);
     json += "],\n  \"grid\": {";
-    for (size_t gi = 0; gi < grids.size(); gi++) {
-        json += (gi ? ", " : "") + json_str(grids[gi].key) + ": [";
-        for (size_t v = 0; v < grids[gi].values.size(); v++)
-            json += (v ? ", " : "") + json_str(grids[gi].values[v]);
+    for (size_t gi = 0; gi < s.grids.size(); gi++) {
+        json += (gi ? ", " : "") + json_str(s.grids[gi].key) + ": [";
+        for (size_t v = 0; v < s.grids[gi].values.size(); v++)
+            json += (v ? ", " : "") + json_str(s.grids[gi].values[v]);
         json += "]";
     }
     json += "},\n  \"points\": [";
     for (size_t i = 0; i < points.size(); i++) {
         const Point &p = points[i];
         const bool ok = p.status == 0;
+        const std::string exit_code = p.status < 0 ? "" : std::to_string(p.status);
         auto dig = p.stats.find("image.digest");
         const std::string digest = ok && dig != p.stats.end() ? dig->second : "";
         csv += csv_field(p.name) + "," + csv_field(p.scene);
         json += std::string(i ? "," : "") + "\n    {\"point\": " + json_str(p.name) +
                 ", \"scene\": " + json_str(p.scene) + ", \"params\": {";
-        for (size_t gi = 0; gi < grids.size(); gi++) {
+        for (size_t gi = 0; gi < s.grids.size(); gi++) {
             csv += "," + csv_field(p.values[gi]);
-            json += (gi ? ", " : "") + json_str(grids[gi].key) + ": " + json_str(p.values[gi]);
+            json += (gi ? ", " : "") + json_str(s.grids[gi].key) + ": " + json_str(p.values[gi]);
         }
-        csv += "," + std::to_string(p.status);
-        json += "}, \"exit\": " + std::to_string(p.status) +
+        csv += "," + exit_code;
+        json += "}, \"exit\": " + (exit_code.empty() ? "null" : exit_code) +
                 (ok ? std::string() : ", \"error\": " + json_str(p.error));
         for (const Col &c : kCols) {
             char b[64];
@@ -504,24 +589,334 @@ int sweep_main(int argc, char **argv, const std::string &self)
     json += "\n  ]\n}\n";
     std::vector<std::string> svgs, titles;
     const std::string perr = gnuplot_svgs(
-        [&](const std::string &dir, int &count) { return sweep_script(grids, points, dir, count, titles); },
+        [&](const std::string &tmp, int &count) { return sweep_script(s.grids, points, tmp, count, titles); },
         svgs);
     if (!perr.empty())
         std::fprintf(stderr, "rtsim sweep: warning: sweep.html has no plots: %s\n", perr.c_str());
-    const std::string html = sweep_html(scenes, grids, points, svgs, titles, perr);
+    plots = svgs.size();
+    const std::string html = sweep_html(s.scenes, s.grids, points, svgs, titles, perr);
+    int rc = 0;
     for (const auto &f : {std::make_pair(std::string("sweep.csv"), csv),
                           std::make_pair(std::string("sweep.json"), json),
                           std::make_pair(std::string("sweep.html"), html)}) {
-        std::string e = write_file_atomic(out + "/" + f.first, f.second.data(), f.second.size());
+        std::string e = write_file_atomic(dir + "/" + f.first, f.second.data(), f.second.size());
         if (!e.empty()) {
             std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
             rc = 1;
         }
     }
+    return rc;
+}
+
+// --slurm / --slurm-script: the job array of the points not done yet,
+// written to `script` (default DIR/sweep.sbatch) and submitted unless
+// only_write.
+int slurm_sweep(const Sweep &s, std::vector<Point> &points, const std::vector<size_t> &todo,
+                const SlurmOptions &so, std::string script, bool only_write, bool quiet, const std::string &self)
+{
+    if (todo.empty()) {
+        size_t plots = 0;
+        const int rc = write_results(s, points, s.out, plots);
+        if (!quiet)
+            std::printf("rtsim sweep: all %zu points were done before, nothing for Slurm; wrote %s/sweep.csv, "
+                        "sweep.json, sweep.html (%zu plots)\n", points.size(), s.out.c_str(), plots);
+        return rc;
+    }
+    char *abs = ::realpath(s.out.c_str(), nullptr);
+    const std::string dir = abs ? abs : s.out;
+    std::free(abs);
+    if (dir.find_first_of(" \t'\"\\%#") != std::string::npos)
+        return fail2("rtsim sweep: " + dir + ": a space, quote, % or # in the sweep's path, which an #SBATCH "
+                     "line cannot carry");
+    const std::string command = "exec " + sh_quote(self) + " sweep --spec " + sh_quote(dir + "/" + kSpecFile) +
+                                " --task \"$SLURM_ARRAY_TASK_ID\"";
+    const std::string array = slurm_array(todo, so.throttle);
+    const std::string text = slurm_script(so, array, dir + "/slurm-task-%a.log", command);
+    if (script.empty())
+        script = s.out + "/sweep.sbatch";
+    std::string e = write_file_atomic(script, text.data(), text.size());
+    if (!e.empty()) {
+        std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
+        return 1;
+    }
+    if (only_write) {
+        if (!quiet)
+            std::printf("rtsim sweep: wrote %s, a Slurm job array of %zu tasks (%s) of %zu points; submit it "
+                        "with sbatch %s, then rtsim sweep --collect %s\n", script.c_str(), todo.size(),
+                        array.c_str(), points.size(), script.c_str(), s.out.c_str());
+        return 0;
+    }
+    std::string job;
+    e = slurm_submit(script, s.out + "/sbatch.log", job);
+    if (!e.empty()) {
+        std::fprintf(stderr, "rtsim sweep: --slurm: %s (the script is %s)\n", e.c_str(), script.c_str());
+        return 1;
+    }
+    if (!quiet)
+        std::printf("rtsim sweep: submitted Slurm job %s: %zu array tasks (%s) of %zu points, logs "
+                    "%s/slurm-task-N.log; when it has ended: rtsim sweep --collect %s\n", job.c_str(),
+                    todo.size(), array.c_str(), points.size(), s.out.c_str(), s.out.c_str());
+    return 0;
+}
+
+// --spec FILE --task I: one array task, point I of the spec, run in the
+// sweep's working directory with the local sweep's command line. Exit 0
+// when the point is done (now or before), 1 when it failed, 2 for a bad
+// spec or index.
+int task_main(const std::string &spec, const std::string &task)
+{
+    Sweep s;
+    std::string self, cwd;
+    std::string e = read_spec(spec, s, self, cwd);
+    if (!e.empty())
+        return fail2("rtsim sweep: --spec " + e);
+    if (::chdir(cwd.c_str()) != 0)
+        return fail2("rtsim sweep: --spec " + spec + ": cannot enter the sweep's directory " + cwd + ": " +
+                     std::strerror(errno));
+    std::vector<Point> points = make_points(s, self);
+    char *end = nullptr;
+    const unsigned long i = std::strtoul(task.c_str(), &end, 10);
+    if (task.empty() || *end || !std::isdigit((unsigned char)task[0]) || i >= points.size())
+        return fail2("rtsim sweep: --task " + task + ": expected a point's index, 0.." +
+                     std::to_string(points.size() - 1));
+    Point &p = points[i];
+    if (load_record(p, p.dir) && p.status == 0) {
+        std::printf("rtsim sweep: task %lu: point %s was done before\n", i, p.name.c_str());
+        return 0;
+    }
+    p.status = -1;
+    p.error.clear();
+    if (!make_dir(p.dir, e))
+        return fail2("rtsim sweep: " + e);
+    ::unlink((p.dir + "/sweep-point.txt").c_str());
+    e = run_points(points, {i}, 1, [](Point &q) {
+        if (q.status != 0)
+            std::fprintf(stderr, "%s\n", failed_line(q).c_str());
+    });
+    if (!e.empty()) {
+        std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
+        return 1;
+    }
+    const char *job = std::getenv("SLURM_ARRAY_JOB_ID");
+    std::printf("rtsim sweep: task %lu%s%s: point %s: exit %d\n", i, job ? " of Slurm job " : "", job ? job : "",
+                p.name.c_str(), p.status);
+    return p.status == 0 ? 0 : 1;
+}
+
+// Why a point of a collected sweep has no record: its Slurm task's log
+// says how it ended, if it has one.
+std::string missing_reason(const std::string &dir, size_t task, const std::string &point_dir)
+{
+    const std::string log = dir + "/slurm-task-" + std::to_string(task) + ".log";
+    std::ifstream f(log);
+    std::string line, last;
+    while (std::getline(f, line))
+        if (!line.empty())
+            last = line;
+    if (f.eof())
+        return last.empty() ? "its Slurm task has not ended (" + log + " is empty)"
+                            : "its Slurm task ended without it: " + last;
+    struct stat st;
+    if (::stat((point_dir + "/sweep-point.txt").c_str(), &st) == 0)
+        return "its record " + point_dir + "/sweep-point.txt is of another command line";
+    return "never ran (no " + point_dir + "/sweep-point.txt, no " + log + ")";
+}
+
+// --collect DIR: the points done merged into DIR's sweep.csv, sweep.json
+// and sweep.html; the failed and missing ones listed, one line each.
+int collect_main(const std::string &dir, bool quiet)
+{
+    struct stat st;
+    if (::stat(dir.c_str(), &st) != 0)
+        return fail2("rtsim sweep: --collect " + dir + ": " + std::strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return fail2("rtsim sweep: --collect " + dir + ": not a directory");
+    const std::string spec = dir + "/" + kSpecFile;
+    if (::stat(spec.c_str(), &st) != 0)
+        return fail2("rtsim sweep: --collect " + dir + ": no " + kSpecFile + " (not the directory of a sweep)");
+    Sweep s;
+    std::string self, cwd;
+    std::string e = read_spec(spec, s, self, cwd);
+    if (!e.empty())
+        return fail2("rtsim sweep: --collect " + e);
+    std::vector<Point> points = make_points(s, self);
+    size_t failed = 0, missing = 0;
+    for (size_t i = 0; i < points.size(); i++) {
+        Point &p = points[i];
+        const std::string pd = dir + "/" + p.name;
+        if (!load_record(p, pd)) {
+            missing++;
+            p.status = -1;
+            p.error = missing_reason(dir, i, pd);
+            std::fprintf(stderr, "rtsim sweep: point %s (task %zu) missing: %s\n", p.name.c_str(), i,
+                         p.error.c_str());
+        } else if (p.status != 0) {
+            failed++;
+            std::fprintf(stderr, "%s\n", failed_line(p).c_str());
+        }
+    }
+    size_t plots = 0;
+    const int rc = write_results(s, points, dir, plots);
+    if (!quiet)
+        std::printf("rtsim sweep: collected %zu points (%zu done, %zu failed, %zu missing); wrote %s/sweep.csv, "
+                    "sweep.json, sweep.html (%zu plots)\n", points.size(), points.size() - failed - missing,
+                    failed, missing, dir.c_str(), plots);
+    return failed || missing || rc ? 1 : 0;
+}
+
+}  // namespace
+
+int sweep_main(int argc, char **argv, const std::string &self)
+{
+    Sweep s;
+    SlurmOptions so;
+    std::string collect, spec, task, script, other, slurm_opt;
+    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+    bool quiet = false, slurm = false, jobs_given = false;
+    for (int i = 1; i < argc; i++) {
+        std::string a = argv[i], v;
+        auto value = [&](const char *name) { return option_value(argc, argv, i, name, v); };
+        if (a.find('\n') != std::string::npos)
+            return fail2("rtsim sweep: an argument holds a line break, which " + std::string(kSpecFile) +
+                         " cannot record");
+        const std::string name = a.substr(0, a.find('='));
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (value("--collect")) {
+            collect = v;
+            continue;
+        } else if (value("--spec")) {
+            spec = v;
+            continue;
+        } else if (value("--task")) {
+            task = v;
+            continue;
+        } else if (a == "--quiet" || a == "-q") {
+            quiet = true;
+            continue;
+        } else if (value("--scene")) {
+            s.scenes.push_back(v);
+        } else if (value("--grid")) {
+            const std::string e = add_grid(s.grids, v);
+            if (!e.empty())
+                return fail2("rtsim sweep: " + e);
+        } else if (value("--out")) {
+            s.out = v;
+        } else if (value("-j") || value("--jobs")) {
+            char *end = nullptr;
+            jobs = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end || jobs < 1 || jobs > 256)
+                return fail2("rtsim sweep: -j " + v + ": expected a count of 1..256");
+            jobs_given = true;
+        } else if (a == "--slurm") {
+            slurm = true;
+        } else if (value("--slurm-script")) {
+            script = v;
+        } else if (value("--partition") || value("--time") || value("--mem")) {
+            (name == "--partition" ? so.partition : name == "--time" ? so.time : so.mem) = v;
+            if (slurm_opt.empty())
+                slurm_opt = name;
+        } else if (a == "--out" || a == "--scene" || a == "--grid" || a == "-j" || a == "--collect" ||
+                   a == "--spec" || a == "--task" || a == "--slurm-script" || a == "--partition" ||
+                   a == "--time" || a == "--mem") {
+            return fail2("rtsim sweep: " + a + " needs a value");
+        } else {
+            s.pass.push_back(a);
+        }
+        if (other.empty())
+            other = name;
+    }
+    if (!spec.empty() || !task.empty()) {
+        if (spec.empty() || task.empty() || !collect.empty() || !other.empty())
+            return fail2("rtsim sweep: --spec FILE --task I (a Slurm array task's command) go together, alone");
+        return task_main(spec, task);
+    }
+    if (!collect.empty()) {
+        if (!other.empty())
+            return fail2("rtsim sweep: --collect DIR takes no other option (" + other + " given)");
+        return collect_main(collect, quiet);
+    }
+    const bool cluster = slurm || !script.empty();
+    if (!slurm_opt.empty() && !cluster)
+        return fail2("rtsim sweep: " + slurm_opt + " needs --slurm or --slurm-script");
+    if (s.out.empty())
+        return fail2("rtsim sweep: --out DIR is required (see rtsim sweep --help)");
+    if (s.scenes.empty())
+        return fail2("rtsim sweep: --scene FILE is required");
+    if (s.grids.empty())
+        return fail2("rtsim sweep: at least one --grid KEY=V1,V2,... is required");
+    if (std::string e = slurm_check(so); !e.empty())
+        return fail2("rtsim sweep: " + e);
+    so.throttle = jobs_given ? jobs : 0;
+    if (jobs < 1)
+        jobs = 1;
+
+    std::vector<Point> points = make_points(s, self);
+    if (std::string why = check_points(points, s.out); !why.empty())
+        return fail2(why);
+    std::string err;
+    if (!make_dir(s.out, err))
+        return fail2("rtsim sweep: " + err);
+    char cwd[4096];
+    if (!::getcwd(cwd, sizeof cwd))
+        return fail2(std::string("rtsim sweep: cannot read the working directory: ") + std::strerror(errno));
+    const std::string spec_body = spec_text(s, self, cwd);
+    if (std::string e = write_file_atomic(s.out + "/" + kSpecFile, spec_body.data(), spec_body.size());
+        !e.empty()) {
+        std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
+        return 1;
+    }
+    // Points done before with the same command line are kept.
+    std::vector<size_t> todo;
+    size_t kept = 0;
+    for (size_t i = 0; i < points.size(); i++) {
+        Point &p = points[i];
+        if (load_record(p, p.dir) && p.status == 0) {
+            p.kept = true;
+            kept++;
+            continue;
+        }
+        p.status = -1;
+        p.error.clear();
+        if (!make_dir(p.dir, err))
+            return fail2("rtsim sweep: " + err);
+        ::unlink((p.dir + "/sweep-point.txt").c_str());
+        todo.push_back(i);
+    }
+    if (cluster)
+        return slurm_sweep(s, points, todo, so, script, !slurm, quiet, self);
+
+    size_t done = 0, failed = 0;
+    const bool progress = !quiet && isatty(2);
+    auto show = [&]() {
+        if (progress)
+            std::fprintf(stderr, "\rrtsim sweep: %zu of %zu points done, %zu failed, %zu kept from before",
+                         done + kept, points.size(), failed, kept);
+    };
+    show();
+    err = run_points(points, todo, jobs, [&](Point &p) {
+        done++;
+        if (p.status != 0) {
+            failed++;
+            std::fprintf(stderr, "%s%s\n", progress ? "\r\033[K" : "", failed_line(p).c_str());
+        }
+        show();
+    });
+    if (progress)
+        std::fprintf(stderr, "\n");
+    int rc = failed ? 1 : 0;
+    if (!err.empty()) {
+        std::fprintf(stderr, "rtsim sweep: %s\n", err.c_str());
+        rc = 1;
+    }
+    size_t plots = 0;
+    if (write_results(s, points, s.out, plots))
+        rc = 1;
     if (!quiet)
         std::printf("rtsim sweep: %zu points (%zu run, %zu kept from before, %zu failed); wrote %s/sweep.csv, "
-                    "sweep.json, sweep.html (%zu plots)\n", points.size(), done, kept, failed, out.c_str(),
-                    svgs.size());
+                    "sweep.json, sweep.html (%zu plots)\n", points.size(), done, kept, failed, s.out.c_str(),
+                    plots);
     return rc;
 }
 
