@@ -17,7 +17,7 @@ ROOT  := $(abspath .)
 DEB_PACKAGES := build-essential pkg-config verilator yosys libsystemc-dev \
                 libopenimageio-dev libassimp-dev libcjson-dev clang \
                 gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
-                gnuplot-nox chromium openimageio-tools
+                gnuplot-nox chromium openimageio-tools slurm-wlm munge
 
 CC     := gcc
 CXX    := g++
@@ -373,6 +373,7 @@ TEST_SUITES := \
   "scenes-spd|$(BUILD)/test_spd $(BUILD)/spd_gen" \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
   "rtsim-sweep|tests/sim/check_sweep.sh" \
+  "rtsim-slurm|tests/sim/check_slurm.sh" \
   "rtsim-report|tests/sim/check_report.sh" \
   "timing-goldens|tests/sim/check_timing_goldens.sh" \
   "render-physics|$(BUILD)/test_render"

@@ -1,7 +1,7 @@
 # check_lib.sh - what the rtsim shell suites share; source it with the
 # suite's name in $suite. A scratch directory $tmp (removed on exit), check
 # counting (ok EXPR MESSAGE: a failed EXPR prints "FAIL suite: MESSAGE"),
-# and stat DIR NAME: a value of DIR/stats.txt.
+# stat DIR NAME: a value of DIR/stats.txt, and expect (rtsim sweep refusals).
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 checks=0
@@ -29,4 +29,17 @@ page_ok() {
   local sd
   sd=$(oiiotool --stats "$tmp/$name.png" 2>/dev/null | awk '/Stats StdDev/ { print $3 }')
   ok 'awk "BEGIN { exit !(${sd:-0} > 20) }"' "$name: the screenshot looks blank (standard deviation ${sd:-none} of 255)"
+}
+
+# expect PATTERN ARGS...: `$bin sweep ARGS` is refused with one line holding
+# PATTERN (a fixed string) and exit 2 (a bad command line).
+expect() {
+  local pat=$1; shift
+  local out rc
+  out=$("$bin" sweep "$@" 2>&1 >/dev/null)
+  rc=$?
+  checks=$((checks + 1))
+  if [ "$rc" != 2 ] || ! echo "$out" | grep -qF -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
+    fail "rtsim sweep $*: exit $rc (want 2), message: $out"
+  fi
 }

@@ -79,16 +79,6 @@ ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
    "sweep with a failing point: want exit 1, one line naming it, the other point done: $(cat $tmp/f.err)"
 
 # bad command lines: one line, exit 2, nothing run
-expect() {   # expect PATTERN ARGS...
-  local pat=$1; shift
-  local out rc
-  out=$("$bin" sweep "$@" 2>&1 >/dev/null)
-  rc=$?
-  checks=$((checks + 1))
-  if [ "$rc" != 2 ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
-    fail "rtsim sweep $*: exit $rc (want 2), message: $out"
-  fi
-}
 expect "unknown parameter (did you mean accel.slots?) (in rtsim sweep's point cornell_accel.slotz=4)" \
   --scene scenes/cornell.json --grid accel.slotz=4 --out "$tmp/bad"
 expect "expected KEY=V1,V2" --scene scenes/cornell.json --grid accel.slots --out "$tmp/bad"
