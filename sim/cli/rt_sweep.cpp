@@ -641,9 +641,10 @@ int slurm_sweep(const Sweep &s, std::vector<Point> &points, const std::vector<si
     }
     if (only_write) {
         if (!quiet)
-            std::printf("rtsim sweep: wrote %s, a Slurm job array of %zu tasks (%s) of %zu points; submit it "
+            std::printf("rtsim sweep: wrote %s, a Slurm job array of %zu task%s (%s) of %zu points; submit it "
                         "with sbatch %s, then rtsim sweep --collect %s\n", script.c_str(), todo.size(),
-                        array.c_str(), points.size(), script.c_str(), s.out.c_str());
+                        todo.size() == 1 ? "" : "s", array.c_str(), points.size(), script.c_str(),
+                        s.out.c_str());
         return 0;
     }
     std::string job;
@@ -653,9 +654,10 @@ int slurm_sweep(const Sweep &s, std::vector<Point> &points, const std::vector<si
         return 1;
     }
     if (!quiet)
-        std::printf("rtsim sweep: submitted Slurm job %s: %zu array tasks (%s) of %zu points, logs "
+        std::printf("rtsim sweep: submitted Slurm job %s: %zu array task%s (%s) of %zu points, logs "
                     "%s/slurm-task-N.log; when it has ended: rtsim sweep --collect %s\n", job.c_str(),
-                    todo.size(), array.c_str(), points.size(), s.out.c_str(), s.out.c_str());
+                    todo.size(), todo.size() == 1 ? "" : "s", array.c_str(), points.size(), s.out.c_str(),
+                    s.out.c_str());
     return 0;
 }
 
