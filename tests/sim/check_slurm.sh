@@ -56,26 +56,39 @@ ok '[ "$rc" = 1 ] && [ "$(echo "$out" | wc -l)" = 1 ] &&
 sl=$tmp/slurm
 mkdir -p "$sl/state" "$sl/spool"
 conf=$sl/slurm.conf
-pids=()
+munge_pid= ctld_pid= slurmd_pid=
 alive() { local p; for p; do kill -0 "$p" 2>/dev/null && return 0; done; return 1; }
+stop() {   # stop PID...: SIGTERM, SIGKILL after 5 s
+  local end=$((SECONDS + 5))
+  kill "$@" 2>/dev/null
+  while alive "$@" && [ $SECONDS -lt $end ]; do sleep 0.1; done
+  kill -9 "$@" 2>/dev/null
+  wait "$@" 2>/dev/null
+}
+cluster_jobs() {   # the processes of this cluster's jobs: their environment names its slurm.conf
+  local p
+  for p in /proc/[0-9]*; do
+    p=${p#/proc/}
+    [ "$p" != $$ ] && [ "$p" != "$ctld_pid" ] && [ "$p" != "$slurmd_pid" ] &&
+      tr '\0' '\n' 2>/dev/null < "/proc/$p/environ" | grep -qxF "SLURM_CONF=$conf" && echo "$p"
+  done
+}
+# the controller first (nothing more is scheduled), then the node, what is
+# left of the jobs, and munged
 stop_cluster() {
-  if [ "${#pids[@]}" -gt 0 ]; then
-    timeout 5 env SLURM_CONF="$conf" scancel --quiet --state=PENDING,RUNNING --user=root > /dev/null 2>&1
-    # jobs or steps still running from this cluster carry its slurm.conf in their environment
-    local p end=$((SECONDS + 5))
-    for p in /proc/[0-9]*; do
-      [ "${p#/proc/}" != $$ ] && tr '\0' '\n' 2>/dev/null < "$p/environ" | grep -qxF "SLURM_CONF=$conf" &&
-        ! printf '%s\n' "${pids[@]}" | grep -qx "${p#/proc/}" && kill "${p#/proc/}" 2>/dev/null
-    done
-    kill "${pids[@]}" 2>/dev/null
-    while alive "${pids[@]}" && [ $SECONDS -lt $end ]; do sleep 0.1; done
-    kill -9 "${pids[@]}" 2>/dev/null
-    wait "${pids[@]}" 2>/dev/null
+  if [ -n "$ctld_pid" ]; then
+    timeout 5 scancel --quiet --state=PENDING,RUNNING --user=root > /dev/null 2>&1
+    stop "$ctld_pid"
   fi
+  [ -n "$slurmd_pid" ] && stop "$slurmd_pid"
+  local left
+  left=$(cluster_jobs)
+  [ -n "$left" ] && stop $left
+  [ -n "$munge_pid" ] && stop "$munge_pid"
   rm -rf "$tmp"
 }
 trap stop_cluster EXIT
-trap 'exit 1' INT TERM
+trap 'fail "interrupted by a signal"; summary; exit 1' INT TERM
 die() {   # die MESSAGE: one failure with the daemons' last log lines; the suite ends
   local f tails=""
   for f in munged slurmctld slurmd; do
@@ -106,7 +119,7 @@ dd if=/dev/urandom of="$sl/munge.key" bs=1024 count=1 2> /dev/null
 chmod 400 "$sl/munge.key"
 munged --foreground --force --socket="$sl/munge.sock" --key-file="$sl/munge.key" --pid-file="$sl/munged.pid" \
   --seed-file="$sl/munged.seed" --log-file="$sl/munged.log" > "$sl/munged.log" 2>&1 &
-pids+=($!)
+munge_pid=$!
 wait_for 10 bash -c "munge -n -S '$sl/munge.sock' | unmunge -S '$sl/munge.sock'" ||
   die "munged did not answer on $sl/munge.sock within 10 s"
 
@@ -143,10 +156,10 @@ PartitionName=rtsim Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF=$conf
 slurmctld -D -f "$conf" > "$sl/slurmctld.log" 2>&1 &
-pids+=($!)
+ctld_pid=$!
 wait_for 20 bash -c 'scontrol ping | grep -q UP' || die "slurmctld did not answer on port $port within 20 s"
 slurmd -D -f "$conf" -N "$node" > "$sl/slurmd.log" 2>&1 &
-pids+=($!)
+slurmd_pid=$!
 wait_for 20 bash -c "sinfo -h -n '$node' -o %T | grep -qx idle" ||
   die "node $node not idle within 20 s (sinfo: $(sinfo -h -o '%T %E' 2>&1))"
 
