@@ -33,6 +33,7 @@ const char *const kUsage =
     "                   [--quiet] --out DIR [--slurm] [--slurm-script FILE] [--partition P]\n"
     "                   [--time T] [--mem M] [rtsim options ...]\n"
     "       rtsim sweep --collect DIR [--quiet]\n"
+    "       rtsim sweep --spec DIR/sweep-spec.txt --task I   (a Slurm array task: point I)\n"
     "Runs every scene under every combination of the grids' values (--set KEY=V each), one rtsim\n"
     "run per point in DIR/<point>/, up to N at once (default: the cores); points already done\n"
     "with the same command line are kept. Writes DIR/sweep.csv, sweep.json and sweep.html.\n"

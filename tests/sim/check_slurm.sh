@@ -213,6 +213,15 @@ done
 rc=$?
 ok '[ "$rc" = 0 ] && grep -q "all 4 points were done before, nothing for Slurm" $tmp/r.out' \
    "--slurm on a finished sweep: want nothing submitted: $(cat $tmp/r.out)"
+# points whose records are gone are the only tasks of a new array, -j N its throttle
+for p in full-stack_dram.latency=40 restart-trail_dram.latency=40 restart-trail_dram.latency=160; do
+  rm "$tmp/cl/cornell_accel.traversal=$p/sweep-point.txt"   # points 0, 2 and 3
+done
+"$bin" sweep "${sw[@]}" -j 2 --slurm-script "$tmp/again.sbatch" --out "$tmp/cl" > "$tmp/a.out" 2>&1
+rc=$?
+ok '[ "$rc" = 0 ] && grep -q "a Slurm job array of 3 tasks (0,2-3%2) of 4 points" $tmp/a.out &&
+    grep -qx "#SBATCH --array=0,2-3%2" $tmp/again.sbatch' \
+   "--slurm-script after 3 records removed: want tasks 0,2-3 at most 2 at once: $(cat $tmp/a.out)"
 
 # A sweep only written (--slurm-script): every point missing; submitted by
 # hand, one point fails (the RTL build has 16 slots) and is listed with its error.
