@@ -494,10 +494,10 @@ void read_results(Point &p, const std::string &dir)
 bool load_record(Point &p, const std::string &dir)
 {
     const std::string rec = read_file(dir + "/sweep-point.txt"), head = record_text(p, 0);
-    const size_t args = head.size() - std::strlen("exit 0\n");
-    if (rec.size() <= args + 6 || rec.compare(0, args + 5, head, 0, args + 5) != 0 || rec.back() != '\n')
+    const std::string prefix = head.substr(0, head.size() - std::strlen("0\n"));   // ... "exit "
+    if (rec.size() < prefix.size() + 2 || rec.compare(0, prefix.size(), prefix) != 0 || rec.back() != '\n')
         return false;
-    const std::string code = rec.substr(args + 5, rec.size() - args - 6);
+    const std::string code = rec.substr(prefix.size(), rec.size() - prefix.size() - 1);
     char *end = nullptr;
     const long status = std::strtol(code.c_str(), &end, 10);
     if (code.empty() || *end || !std::isdigit((unsigned char)code[0]) || status > 255)
