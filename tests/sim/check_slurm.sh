@@ -171,9 +171,6 @@ wait_job() {   # wait_job ID: until the job has left the queue (60 s at most)
 # The same sweep locally and through the cluster.
 sw=(--scene scenes/cornell.json --grid accel.traversal=full-stack,restart-trail --grid dram.latency=40,160
     --res 16x16 --spp 1 --engine rtl)
-"$bin" sweep "${sw[@]}" -j 2 --out "$tmp/local" > "$tmp/l.out" 2>&1
-rc=$?
-ok '[ "$rc" = 0 ] && grep -q "4 points (4 run" $tmp/l.out' "local sweep: $(cat $tmp/l.out)"
 "$bin" sweep "${sw[@]}" --slurm --partition rtsim --time 5 --mem 200M --out "$tmp/cl" > "$tmp/s.out" 2>&1
 rc=$?
 job=$(job_of "$tmp/s.out")
@@ -185,6 +182,28 @@ ok 'grep -qx "#SBATCH --array=0-3" $script && grep -qx "#SBATCH --partition=rtsi
     grep -qx "#SBATCH --output=$(realpath $tmp/cl)/slurm-task-%a.log" $script &&
     grep -qx "exec $bin sweep --spec $(realpath $tmp/cl)/sweep-spec.txt --task \"\$SLURM_ARRAY_TASK_ID\"" $script' \
    "sweep.sbatch: want the array, partition, time, memory, logs and the task command: $(grep -v '^#!' $script | tr '\n' '|')"
+# while the cluster runs it: the local run, and a second sweep written,
+# collected as missing and submitted
+"$bin" sweep "${sw[@]}" -j 2 --out "$tmp/local" > "$tmp/l.out" 2>&1
+rc=$?
+ok '[ "$rc" = 0 ] && grep -q "4 points (4 run" $tmp/l.out' "local sweep: $(cat $tmp/l.out)"
+# The second sweep, only written (--slurm-script): every point missing; submitted by
+# hand, one point fails (the RTL build has 16 slots) and is listed with its error.
+fw=(--scene scenes/cornell.json --grid accel.slots=16,8 --res 16x16 --spp 1 --engine rtl --out "$tmp/cf")
+"$bin" sweep "${fw[@]}" --slurm-script "$tmp/f.sbatch" > "$tmp/w.out" 2>&1
+rc=$?
+ok '[ "$rc" = 0 ] && grep -q "wrote $tmp/f.sbatch, a Slurm job array of 2 tasks (0-1)" $tmp/w.out &&
+    [ -z "$(squeue -h -o %F | grep -vx "$job")" ]' \
+   "--slurm-script: want the script written and nothing submitted: $(cat $tmp/w.out)"
+"$bin" sweep --collect "$tmp/cf" > "$tmp/m.out" 2> "$tmp/m.err"
+rc=$?
+ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/m.err)" = 2 ] &&
+    grep -qF "rtsim sweep: point cornell_accel.slots=8 (task 1) missing: never ran (no $tmp/cf/cornell_accel.slots=8/sweep-point.txt, no $tmp/cf/slurm-task-1.log)" $tmp/m.err &&
+    grep -q "collected 2 points (0 done, 0 failed, 2 missing)" $tmp/m.out &&
+    [ "$(col $tmp/cf/sweep.csv cornell_accel.slots=16 exit)" = "" ] && grep -q "\"exit\": null, \"error\": \"never ran" $tmp/cf/sweep.json' \
+   "--collect before the job: want 2 missing points, exit 1: rc $rc, $(cat $tmp/m.out $tmp/m.err)"
+job2=$(sbatch --parsable "$tmp/f.sbatch" 2>&1)
+[[ "$job2" =~ ^[0-9]+$ ]] || die "sbatch $tmp/f.sbatch: $job2"
 [ -n "$job" ] || die "no job to wait for"
 wait_job "$job"
 for i in 0 1 2 3; do
@@ -223,23 +242,7 @@ ok '[ "$rc" = 0 ] && grep -q "a Slurm job array of 3 tasks (0,2-3%2) of 4 points
     grep -qx "#SBATCH --array=0,2-3%2" $tmp/again.sbatch' \
    "--slurm-script after 3 records removed: want tasks 0,2-3 at most 2 at once: $(cat $tmp/a.out)"
 
-# A sweep only written (--slurm-script): every point missing; submitted by
-# hand, one point fails (the RTL build has 16 slots) and is listed with its error.
-fw=(--scene scenes/cornell.json --grid accel.slots=16,8 --res 16x16 --spp 1 --engine rtl --out "$tmp/cf")
-"$bin" sweep "${fw[@]}" --slurm-script "$tmp/f.sbatch" > "$tmp/w.out" 2>&1
-rc=$?
-ok '[ "$rc" = 0 ] && grep -q "wrote $tmp/f.sbatch, a Slurm job array of 2 tasks (0-1)" $tmp/w.out && [ -z "$(squeue -h)" ]' \
-   "--slurm-script: want the script written and nothing submitted: $(cat $tmp/w.out)"
-"$bin" sweep --collect "$tmp/cf" > "$tmp/m.out" 2> "$tmp/m.err"
-rc=$?
-ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/m.err)" = 2 ] &&
-    grep -qF "rtsim sweep: point cornell_accel.slots=8 (task 1) missing: never ran (no $tmp/cf/cornell_accel.slots=8/sweep-point.txt, no $tmp/cf/slurm-task-1.log)" $tmp/m.err &&
-    grep -q "collected 2 points (0 done, 0 failed, 2 missing)" $tmp/m.out &&
-    [ "$(col $tmp/cf/sweep.csv cornell_accel.slots=16 exit)" = "" ] && grep -q "\"exit\": null, \"error\": \"never ran" $tmp/cf/sweep.json' \
-   "--collect before the job: want 2 missing points, exit 1: rc $rc, $(cat $tmp/m.out $tmp/m.err)"
-job=$(sbatch --parsable "$tmp/f.sbatch" 2>&1)
-[[ "$job" =~ ^[0-9]+$ ]] || die "sbatch $tmp/f.sbatch: $job"
-wait_job "$job"
+wait_job "$job2"
 "$bin" sweep --collect "$tmp/cf" > "$tmp/f.out" 2> "$tmp/f.err"
 rc=$?
 ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
