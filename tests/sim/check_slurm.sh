@@ -200,7 +200,8 @@ rc=$?
 ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/m.err)" = 2 ] &&
     grep -qF "rtsim sweep: point cornell_accel.slots=8 (task 1) missing: never ran (no $tmp/cf/cornell_accel.slots=8/sweep-point.txt, no $tmp/cf/slurm-task-1.log)" $tmp/m.err &&
     grep -q "collected 2 points (0 done, 0 failed, 2 missing)" $tmp/m.out &&
-    [ "$(col $tmp/cf/sweep.csv cornell_accel.slots=16 exit)" = "" ] && grep -q "\"exit\": null, \"error\": \"never ran" $tmp/cf/sweep.json' \
+    [ "$(col $tmp/cf/sweep.csv cornell_accel.slots=16 exit)" = "" ] && grep -q "\"exit\": null, \"error\": \"never ran" $tmp/cf/sweep.json &&
+    [ "$(grep -c "<td>missing</td>" $tmp/cf/sweep.html)" = 2 ]' \
    "--collect before the job: want 2 missing points, exit 1: rc $rc, $(cat $tmp/m.out $tmp/m.err)"
 job2=$(sbatch --parsable "$tmp/f.sbatch" 2>&1)
 [[ "$job2" =~ ^[0-9]+$ ]] || die "sbatch $tmp/f.sbatch: $job2"
