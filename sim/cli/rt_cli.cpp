@@ -442,7 +442,8 @@ std::string cli_help(const Params &params_in)
     o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] [-j N] "
          "--out DIR [OPTION]...\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
-         "--out DIR [OPTION]...\n";
+         "--out DIR [--slurm] [OPTION]...\n";
+    o += "       rtsim sweep --collect DIR\n";
     o += "       rtsim rtl-build [--dry-run] [OPTION]...   (the Verilated accelerator for OPTIONs, built "
          "once into the RTL cache)\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
