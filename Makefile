@@ -77,7 +77,7 @@ C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUI
               $(BUILD)/test_trav $(BUILD)/test_pt_math
 BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
 SIM_TESTS  := $(BUILD)/test_mem_model $(BUILD)/test_platform $(BUILD)/test_cli $(BUILD)/test_image \
-              $(BUILD)/test_scene $(BUILD)/test_spd $(BUILD)/test_render
+              $(BUILD)/test_scene $(BUILD)/test_spd $(BUILD)/test_render $(BUILD)/test_dump
 
 .PHONY: all deps build run test bench area clean lint asan-build fuzz FORCE
 all: build
@@ -192,6 +192,15 @@ $(BUILD)/test_scene: tests/sim/test_scene.cpp tests/sim/sim_check.h $(wildcard s
 	@mkdir -p $(@D)
 	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Itests/sim $(wildcard sim/scene/*.cpp) \
 	  $(IO_SRC) tests/sim/test_scene.cpp -lcjson -lassimp -o $@
+
+# rtsim's hit and geometry dumps against the scene loader, the BVH builder
+# and the C model (suite rtsim-dumps).
+$(BUILD)/test_dump: tests/sim/test_dump.cpp tests/sim/sim_check.h sim/report/rt_hit_dump.h \
+                    $(wildcard sim/scene/*.cpp sim/scene/*.h) $(IO_DEPS) $(CMODEL_LIB)
+	@mkdir -p $(@D)
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Isim/report -Itests/sim -Irtl_model/cmodel \
+	  -Ifirmware/bvh $(wildcard sim/scene/*.cpp) $(IO_SRC) tests/sim/test_dump.cpp $(CMODEL_LIB) -lcjson -lassimp \
+	  -lm -o $@
 
 # Haines' Standard Procedural Databases as scenes (scenes/spd/), and its test,
 # which runs it and loads what it writes.
@@ -374,6 +383,7 @@ TEST_SUITES := \
   "rtsim-end-to-end|tests/sim/check_rtsim.sh" \
   "rtsim-sweep|tests/sim/check_sweep.sh" \
   "rtsim-report|tests/sim/check_report.sh" \
+  "rtsim-dumps|tests/sim/check_dumps.sh" \
   "timing-goldens|tests/sim/check_timing_goldens.sh" \
   "render-physics|$(BUILD)/test_render"
 

@@ -18,6 +18,7 @@
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_compare.h"
+#include "rt_dump.h"
 #include "rt_sweep.h"
 #include "rt_exec.h"
 #include "rt_image.h"
@@ -587,6 +588,16 @@ int sc_main(int argc, char **argv)
         return 1;
     }
 
+    // The triangles as loaded, in the order hits name them (before the run:
+    // they do not depend on it).
+    if (!opt.dump_geometry.empty()) {
+        err = rtsim::write_geometry(opt.dump_geometry, scene.tris);
+        if (!err.empty()) {
+            std::fprintf(stderr, "rtsim: --dump-geometry %s\n", err.c_str());
+            return 1;
+        }
+    }
+
     rtsim::PlatformConfig pc;
     pc.engine = opt.engine;
     pc.device_memory_bytes = (uint32_t)params.get_int("platform.device_memory_bytes");
@@ -781,6 +792,51 @@ int sc_main(int argc, char **argv)
         }
         return g_stop_signal || !ckpt_err.empty() ? 1 : 0;
     };
+    // The hit dump, streamed as the firmware hands over each launch's rays
+    // (its kinds are the firmware's ray kinds).
+    static_assert((int)RT_HIT_DUMP_CAMERA == RT_RAY_CAMERA && (int)RT_HIT_DUMP_EXTEND == RT_RAY_SECONDARY &&
+                      (int)RT_HIT_DUMP_SHADOW == RT_RAY_SHADOW && (int)RT_HIT_DUMP_KINDS == RT_RAY_KINDS,
+                  "rt_hit_dump.h's kinds are rt_render.h's RT_RAY_*");
+    rtsim::HitDump hit_dump;
+    if (!opt.dump_hits.empty()) {
+        rt_hit_dump_header dh;
+        std::memset(&dh, 0, sizeof dh);
+        dh.kinds = opt.dump_kinds;
+        dh.tri_count = n;
+        dh.width = sc.width;
+        dh.height = sc.height;
+        dh.spp = sc.spp;
+        dh.seed = sc.seed;
+        dh.engine = opt.engine == "golden" ? 1 : 0;
+        dh.arity = sc.arity;
+        dh.bins = sc.bins;
+        dh.leaf_max = sc.leaf_max;
+        dh.scheme = sc.scheme;
+        dh.short_k = sc.short_k;
+        dh.stack_onchip = sc.stack_onchip;
+        dh.stack_capacity = sc.stack_capacity;
+        dh.max_visits = sc.max_visits;
+        dh.exec = sc.exec;
+        dh.packet_w = sc.packet_w;
+        dh.box_lanes = pc.box_lanes;
+        dh.tri_lanes = pc.tri_lanes;
+        dh.wavefront = sc.wavefront;
+        err = hit_dump.open(opt.dump_hits, dh);
+        if (!err.empty()) {
+            std::fprintf(stderr, "rtsim: --dump-hits %s\n", err.c_str());
+            return 1;
+        }
+        p.cpu.dump_kinds = opt.dump_kinds;
+        p.cpu.on_ray = [&](const rt_hal_ray_info &r, uint32_t cycles) {
+            if ((uint64_t)r.ray_addr + 32 <= m.size() && (uint64_t)r.hit_addr + 32 <= m.size())
+                hit_dump.add(m.data() + r.ray_addr, m.data() + r.hit_addr, r, cycles);
+        };
+        auto on_pass = p.cpu.on_pass;
+        p.cpu.on_pass = [&hit_dump, on_pass](uint32_t passes) {
+            hit_dump.flush();   // the file holds every pass done
+            return on_pass(passes);
+        };
+    }
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
 
@@ -873,6 +929,9 @@ int sc_main(int argc, char **argv)
     } else if (exit_code == 0 || (interrupted && rs.passes > 0)) {
         write_err = write_image(rs.passes, fb);
     }
+    // The hit dump keeps the rays of every launch done, whatever happened.
+    if (const std::string de = hit_dump.close(); !de.empty())
+        write_err += (write_err.empty() ? "" : "; ") + de;
     // The camera rays' heatmaps: the sums over the passes done (EXR), per
     // camera ray in the PNGs' legends.
     // The cycles from issue to result only where they are simulated (RTL).

@@ -2,7 +2,7 @@
  * rt_hal.h - what the firmware may touch of the hardware: the accelerator's
  * CSRs (rt_regs.h), its completion interrupt, device memory, the host's
  * mailbox (progress of a render, a request to stop it) and the simulator's
- * per-ray cycle probe. The platform
+ * per-ray probes (cycles, the ray dump). The platform
  * (sim/platform) implements these as TLM-2.0 transactions on the control
  * CPU's bus (CSRs) and a direct memory pointer (device memory); nothing else
  * in the firmware reaches hardware.
@@ -40,6 +40,27 @@ int rt_hal_pass_done(uint32_t passes);
  * that ray's hit record, in the last launch; 0 on an untimed engine, for a
  * ray outside the launch, or one whose hit record was not written. */
 uint32_t rt_hal_ray_cycles(uint32_t ray);
+
+/* ---- the simulator's ray dump (rtsim --dump-hits), no hardware ---- */
+
+/* What the firmware says of one ray of the last launch once its hit record
+ * is in device memory: the host may copy the ray and hit records out (with
+ * the ray's cycles), which neither the hardware's state nor its time sees. */
+typedef struct {
+    uint32_t kind;             /* 0 camera, 1 extend (bounce >= 1), 2 shadow */
+    uint32_t pass, bounce;     /* the pass (sample) and the path's bounce */
+    uint32_t pixel;            /* the path's pixel, y * width + x */
+    uint32_t launch;           /* the launch's number in the render, from 0 */
+    uint32_t ray;              /* the ray's index in the launch */
+    uint32_t any_hit;          /* the launch's MODE.any_hit */
+    uint32_t ray_addr, hit_addr;   /* device addresses of its ray and hit records */
+} rt_hal_ray_info;
+
+/* Whether the host wants rays of `kind` (a bit mask, bit k = kind k), asked
+ * once per render; 0 = no dump. */
+uint32_t rt_hal_dump_kinds(void);
+
+void rt_hal_ray_done(const rt_hal_ray_info *ray);
 
 #ifdef __cplusplus
 }

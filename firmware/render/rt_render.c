@@ -69,6 +69,7 @@ typedef struct {
     int shadow_closest;      /* sphere lights: shadow rays are closest-hit launches */
     rt_launch_desc d;
     rt_render_stats *st;
+    uint32_t dump_kinds;     /* rt_hal_dump_kinds(): the ray kinds the host dumps */
 } pt_ctx;
 
 /* Device memory from the heap, 64-byte aligned; 0 when it is exhausted. */
@@ -450,6 +451,18 @@ static uint32_t count_ray(rt_render_stats *st, uint32_t kind, const uint8_t *h, 
     return cycles;
 }
 
+/* The host's ray dump (rt_hal_ray_done) of ray `ray` of the last launch,
+ * when it asked for rays of this kind. */
+static void dump_ray(const pt_ctx *c, uint32_t kind, uint32_t pass, uint32_t bounce, uint32_t pixel,
+                     uint32_t ray, uint32_t rays_addr, uint32_t hits_addr)
+{
+    if (!(c->dump_kinds >> kind & 1u))
+        return;
+    rt_hal_ray_info info = {kind, pass, bounce, pixel, c->st->launches - 1u, ray, c->d.any_hit,
+                            rays_addr + 32u * ray, hits_addr + 32u * ray};
+    rt_hal_ray_done(&info);
+}
+
 /* One pass: every pixel's path to its end. */
 static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live, uint8_t *rays,
                        uint8_t *hits, uint8_t *srays, uint8_t *shits, pt_shadow *shadows,
@@ -509,7 +522,9 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         for (uint32_t j = 0; j < nlive; j++) {
             uint32_t slot = stencil ? live[j] : j;
             const uint8_t *h = hits + 32ull * slot;
-            uint32_t cycles = count_ray(st, bounce == 0 ? RT_RAY_CAMERA : RT_RAY_SECONDARY, h, slot);
+            const uint32_t kind = bounce == 0 ? RT_RAY_CAMERA : RT_RAY_SECONDARY;
+            uint32_t cycles = count_ray(st, kind, h, slot);
+            dump_ray(c, kind, pass, bounce, paths[live[j]].pixel, slot, rays_addr, hits_addr);
             if (bounce == 0) {
                 uint32_t px = paths[live[j]].pixel;
                 heat[3ull * px] += rt_le32(h + 20);
@@ -550,6 +565,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                     continue;
                 const uint8_t *h = shits + 32ull * s;
                 count_ray(st, RT_RAY_SHADOW, h, s);
+                dump_ray(c, RT_RAY_SHADOW, pass, bounce, paths[sh->path].pixel, s, srays_addr, shits_addr);
                 int visible = !(rt_le32(h + 16) & 1u);
                 if (!visible && c->shadow_closest) {
                     uint32_t prim = rt_le32(h + 12);
@@ -614,6 +630,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     heap_t heap = {mem, sc->heap_addr, sc->heap_addr + sc->heap_bytes};
     c.mem = mem;
     c.st = st;
+    c.dump_kinds = rt_hal_dump_kinds();
 
     /* ---- BVH ---- */
     rt_bvh_build_cfg bc;

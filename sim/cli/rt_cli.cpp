@@ -1,6 +1,7 @@
 // rt_cli.cpp - the rtsim command line (see rt_cli.h).
 #include "rt_cli.h"
 
+#include "rt_hit_dump.h"
 #include "rt_message.h"
 #include "rt_read_file.h"
 #include "rt_stats.h"
@@ -50,6 +51,9 @@ enum OptId {
     O_TRACE_WINDOW,
     O_CHECK,
     O_CHECKPOINT,
+    O_DUMP_HITS,
+    O_DUMP_KINDS,
+    O_DUMP_GEOMETRY,
 };
 
 struct OptSpec {
@@ -81,6 +85,12 @@ const OptSpec kOpts[] = {
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
     {"trace", O_TRACE, "FILE.fst", nullptr, "none", "write an FST waveform trace"},
     {"trace-window", O_TRACE_WINDOW, "A:B", nullptr, "whole run", "trace cycles A to B only (A < B); needs --trace"},
+    {"dump-hits", O_DUMP_HITS, "FILE", nullptr, "none",
+     "write every ray of --dump-kinds and its hit record to FILE (binary, docs/reports.md)"},
+    {"dump-kinds", O_DUMP_KINDS, "LIST", nullptr, "camera,extend,shadow",
+     "the ray kinds --dump-hits writes: camera, extend (bounce 1 and up), shadow"},
+    {"dump-geometry", O_DUMP_GEOMETRY, "FILE.obj|.ply", nullptr, "none",
+     "write the scene's triangles as loaded, in the order hits name them"},
     {"check", O_CHECK, nullptr, nullptr, "off", "check every result against the golden model"},
     {"quiet", O_QUIET, nullptr, nullptr, "off", "no progress output (-q)"},
     {"help", O_HELP, nullptr, nullptr, nullptr, "print this help and exit (-h)"},
@@ -158,6 +168,48 @@ std::string json_str(const std::string &s)
     cJSON_free(t);
     cJSON_Delete(j);
     return r;
+}
+
+// Ray kinds from "camera,extend,shadow" (a non-empty subset, any order)
+// into a bit mask (bit k = rt_hit_dump.h's kind k); "" or the problem.
+std::string parse_dump_kinds(const std::string &list, uint32_t &mask)
+{
+    uint32_t m = 0;
+    size_t at = 0;
+    while (true) {
+        const size_t comma = list.find(',', at);
+        const std::string k = list.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+        uint32_t i = 0;
+        while (i < RT_HIT_DUMP_KINDS && k != rt_hit_dump_kind_name(i))
+            i++;
+        if (i == RT_HIT_DUMP_KINDS)
+            return (k.empty() ? std::string("an empty ray kind") : "unknown ray kind " + k) +
+                   " (expected camera, extend or shadow)";
+        m |= 1u << i;
+        if (comma == std::string::npos)
+            break;
+        at = comma + 1;
+    }
+    mask = m;
+    return "";
+}
+
+// An output file the run will write (--trace, --dump-hits, --dump-geometry):
+// its directory exists and is writable, and an existing path is a regular
+// file the run may replace. "" or the problem.
+std::string check_output_path(const std::string &path)
+{
+    struct stat st;
+    const std::string dir = parent_dir(path);
+    if (::stat(dir.c_str(), &st) != 0)
+        return "directory " + dir + ": " + errno_text(errno);
+    if (!S_ISDIR(st.st_mode))
+        return dir + " is not a directory";
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        return "directory " + dir + " not writable: " + errno_text(errno);
+    if (::stat(path.c_str(), &st) == 0 && (!S_ISREG(st.st_mode) || ::access(path.c_str(), W_OK) != 0))
+        return S_ISREG(st.st_mode) ? "not writable: " + errno_text(errno) : std::string("not a regular file");
+    return "";
 }
 
 std::string unknown_option(const std::string &arg)
@@ -338,6 +390,26 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
             }
             break;
         }
+        case O_DUMP_HITS:
+            if (ends_with(val, "/"))
+                e = "rtsim: " + fv + ": expected a file name";
+            else
+                o.dump_hits = val;
+            break;
+        case O_DUMP_KINDS: {
+            std::string problem = parse_dump_kinds(val, o.dump_kinds);
+            if (!problem.empty())
+                e = "rtsim: " + fv + ": " + problem;
+            o.dump_kinds_text = val;
+            break;
+        }
+        case O_DUMP_GEOMETRY:
+            if (!(ends_with(val, ".obj") || ends_with(val, ".ply")) || val.size() == 4 ||
+                ends_with(val, "/.obj") || ends_with(val, "/.ply"))
+                e = "rtsim: " + fv + ": expected a file name ending in .obj or .ply";
+            else
+                o.dump_geometry = val;
+            break;
         case O_CHECK: o.check = true; break;
         case O_QUIET: o.quiet = true; break;
         case O_HELP: o.help = true; stop = true; break;
@@ -359,6 +431,8 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
     if (o.trace_window && o.trace.empty())
         return fail("rtsim: --trace-window " + std::to_string(o.trace_begin) + ":" +
                     std::to_string(o.trace_end) + ": needs --trace FILE.fst");
+    if (!o.dump_kinds_text.empty() && o.dump_hits.empty())
+        return fail("rtsim: --dump-kinds " + o.dump_kinds_text + ": needs --dump-hits FILE");
     if (!o.scene.empty()) {
         // The loader's own checks, without its limit (it reports that).
         const std::string problem = check_regular_file(o.scene, UINT64_MAX);
@@ -388,27 +462,23 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
     if (::access(o.out_dir.c_str(), W_OK | X_OK) != 0)
         return fail("rtsim: --out " + o.out_dir + ": not writable: " + errno_text(errno));
 
-    // The trace may go into the output directory, so it is checked after.
-    if (!o.trace.empty()) {
-        std::string dir = parent_dir(o.trace);
-        if (::stat(dir.c_str(), &st) != 0)
-            return fail("rtsim: --trace " + o.trace + ": directory " + dir + ": " + errno_text(errno));
-        if (!S_ISDIR(st.st_mode))
-            return fail("rtsim: --trace " + o.trace + ": " + dir + " is not a directory");
-        if (::access(dir.c_str(), W_OK | X_OK) != 0)
-            return fail("rtsim: --trace " + o.trace + ": directory " + dir + " not writable: " +
-                        errno_text(errno));
-        // an existing path must be a file the run may replace
-        if (::stat(o.trace.c_str(), &st) == 0 &&
-            (!S_ISREG(st.st_mode) || ::access(o.trace.c_str(), W_OK) != 0))
-            return fail("rtsim: --trace " + o.trace + ": " +
-                        (S_ISREG(st.st_mode) ? "not writable: " + errno_text(errno)
-                                             : std::string("not a regular file")));
-    }
+    // The output files may go into the output directory, so they are checked after.
+    for (const auto &f : {std::make_pair("--trace", &o.trace), std::make_pair("--dump-hits", &o.dump_hits),
+                          std::make_pair("--dump-geometry", &o.dump_geometry)})
+        if (!f.second->empty()) {
+            const std::string problem = check_output_path(*f.second);
+            if (!problem.empty()) return fail(std::string("rtsim: ") + f.first + " " + *f.second + ": " + problem);
+        }
 
     out = o;
     params = work;
     return 0;
+}
+
+std::string single_run_output(const CliOptions &opt)
+{
+    return !opt.trace.empty() ? "--trace" : !opt.dump_hits.empty() ? "--dump-hits"
+         : !opt.dump_geometry.empty() ? "--dump-geometry" : "";
 }
 
 std::string exec_conflict(const Params &params, const std::string &engine)
@@ -442,8 +512,8 @@ std::string cli_help(const Params &params_in)
     }
     std::string o;
     o += "Usage: rtsim [OPTION]...\n";
-    o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] [-j N] "
-         "--out DIR [OPTION]...\n";
+    o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] "
+         "[--vary KEY=V1,V2,...] [-j N] --out DIR [OPTION]...\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
          "--out DIR [OPTION]...\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
@@ -495,6 +565,11 @@ std::string config_json(const CliOptions &opt, const Params &params)
     run += "    \"trace_window\": " +
            (opt.trace_window ? "[" + std::to_string(opt.trace_begin) + ", " + std::to_string(opt.trace_end) + "]"
                              : std::string("null")) + ",\n";
+    run += "    \"dump_hits\": " + json_str(opt.dump_hits) + ",\n";
+    run += "    \"dump_kinds\": " + json_str(opt.dump_hits.empty() ? "" : opt.dump_kinds_text.empty()
+                                                                        ? "camera,extend,shadow"
+                                                                        : opt.dump_kinds_text) + ",\n";
+    run += "    \"dump_geometry\": " + json_str(opt.dump_geometry) + ",\n";
     run += std::string("    \"check\": ") + (opt.check ? "true" : "false") + ",\n";
     run += std::string("    \"quiet\": ") + (opt.quiet ? "true" : "false") + "\n  }";
     // The parameters another setting switched off: what the run used, and why.

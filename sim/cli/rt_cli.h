@@ -23,6 +23,12 @@
 //   --trace FILE.fst          waveform trace (name must end in .fst, its
 //                             directory must exist once --out is created)
 //   --trace-window A:B        trace cycles [A, B) only, A < B; needs --trace
+//   --dump-hits FILE          every ray of --dump-kinds with its hit record,
+//                             streamed to FILE (format: rt_hit_dump.h)
+//   --dump-kinds LIST         camera,extend,shadow or a subset (default all
+//                             three); needs --dump-hits
+//   --dump-geometry FILE      the scene's triangles as loaded, in scene order
+//                             (name must end in .obj or .ply)
 //   --check                   compare against the golden model
 //   --quiet                   no progress output
 //   --help, --version
@@ -53,6 +59,10 @@
 //   rtsim: --scene x.obj: cannot open: No such file or directory
 //   rtsim: --scene /dev/zero: not a regular file (a character device)
 //   rtsim: --trace-window 10:20: needs --trace FILE.fst
+//   rtsim: --dump-kinds camera,bounce: unknown ray kind bounce (expected camera, extend or shadow)
+//   rtsim: --dump-kinds shadow: needs --dump-hits FILE
+//   rtsim: --dump-geometry g.stl: expected a file name ending in .obj or .ply
+//   rtsim: --dump-hits /nonexistent/h.rthd: directory /nonexistent: No such file or directory
 // and the --config errors of Params::load_preset().
 #ifndef RT_CLI_H
 #define RT_CLI_H
@@ -78,6 +88,10 @@ struct CliOptions {
     std::string trace;                 // --trace, "" = no trace
     bool trace_window = false;         // --trace-window given
     uint64_t trace_begin = 0, trace_end = 0; // its A and B
+    std::string dump_hits;             // --dump-hits, "" = no hit dump
+    uint32_t dump_kinds = 7;           // --dump-kinds as a mask: bit k = rt_hit_dump.h's kind k
+    std::string dump_kinds_text;       // --dump-kinds as given, "" when not given
+    std::string dump_geometry;         // --dump-geometry, "" = none
     bool check = false;
     bool quiet = false;
     bool help = false;                 // caller prints cli_help() and exits 0
@@ -101,13 +115,18 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
 // its default, unit, range and description (from `params`).
 std::string cli_help(const Params &params);
 
+// The first option of `opt` that names one output file for the run
+// (--trace, --dump-hits, --dump-geometry), "" when none: rtsim compare and
+// sweep refuse them, as their runs would all write that one file.
+std::string single_run_output(const CliOptions &opt);
+
 // "" when the execution scheme, its lanes and the traversal scheme go
 // together on this engine, else the one-line error (rtsim: ...).
 std::string exec_conflict(const Params &params, const std::string &engine);
 
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or
-// null), check and quiet, and an "effective" object with every parameter
+// null), dump_hits, dump_kinds, dump_geometry, check and quiet, and an "effective" object with every parameter
 // that another setting switches off (effective_bool()), as the run uses it:
 //   "effective": {"render.mis": {"value": false, "because": "render.nee=false"}}
 // ({} when there is none; "params" keeps the value as set).

@@ -27,12 +27,15 @@ namespace {
 
 const char *const kUsage =
     "usage: rtsim compare --scene S [--preset [FILE:]NAME] [--traversal A,B,...] [--exec X,Y,...]\n"
-    "                     [--bvh 2,4] [-j N] --out DIR [rtsim options ...]\n"
+    "                     [--bvh 2,4] [--vary KEY=V1,V2,...] [-j N] --out DIR [rtsim options ...]\n"
     "Runs the same workload under every combination (default: the four traversal schemes, mimd,\n"
     "BVH2), each in DIR/<combination>/, checks that the images are bit-identical and prints the\n"
     "figures side by side, and as ratios to the first run (also DIR/compare.csv, compare.json and\n"
     "compare.html). --preset takes the lists from a comparison of the presets file\n"
-    "(\"comparisons\" in sim/configs/presets.json, e.g. barringer2013).\n";
+    "(\"comparisons\" in sim/configs/presets.json, e.g. barringer2013). --vary adds a parameter\n"
+    "as one more axis (--set KEY=V per run): one that leaves the image alone (cache.*, dram.*,\n"
+    "bvh.*, accel.*) compares like the schemes; one that changes it (render.seed, render.spp)\n"
+    "makes compare name the runs whose images differ and exit 1.\n";
 
 // A comparison of a presets file: its lists into the arguments. "" or the
 // problem in one line.
@@ -80,7 +83,7 @@ std::string load_comparison(const std::string &spec, std::vector<std::string> &t
 }
 
 struct Run {
-    std::string name, traversal, exec, bvh, dir;
+    std::string name, traversal, exec, bvh, vary, dir;   // vary: "KEY=V" or ""
     std::vector<std::string> args;
     double clock_mhz = 1000;
     int status = -1;                       // exit code, -1 not run
@@ -121,7 +124,8 @@ int compare_main(int argc, char **argv, const std::string &self)
     std::vector<std::string> traversals = {"full-stack", "short-stack", "restart-trail",
                                            "parent-backtrack"};
     std::vector<std::string> execs = {"mimd"}, bvhs = {"2"}, pass;
-    std::string out;
+    std::string out, vary_key;
+    std::vector<std::string> vary_values = {""};
     long jobs = sysconf(_SC_NPROCESSORS_ONLN);
     bool quiet = false;
     for (int i = 1; i < argc; i++) {
@@ -139,6 +143,17 @@ int compare_main(int argc, char **argv, const std::string &self)
             execs = split_list(v);
         } else if (value("--bvh")) {
             bvhs = split_list(v);
+        } else if (value("--vary")) {
+            const size_t eq = v.find('=');
+            if (!vary_key.empty())
+                return fail2("rtsim compare: --vary " + v + ": one --vary only (rtsim sweep takes several grids)");
+            if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
+                return fail2("rtsim compare: --vary " + v + ": expected KEY=V1,V2,...");
+            vary_key = v.substr(0, eq);
+            vary_values = split_list(v.substr(eq + 1));
+            for (const std::string &x : vary_values)
+                if (x.empty())
+                    return fail2("rtsim compare: --vary " + v + ": an empty value");
         } else if (value("--out")) {
             out = v;
         } else if (value("-j") || value("--jobs")) {
@@ -159,6 +174,7 @@ int compare_main(int argc, char **argv, const std::string &self)
 
     // Every combination, checked as rtsim would check it before anything runs.
     std::vector<Run> runs;
+    for (const std::string &y : vary_values)
     for (const std::string &b : bvhs)
         for (const std::string &x : execs)
             for (const std::string &t : traversals) {
@@ -166,15 +182,18 @@ int compare_main(int argc, char **argv, const std::string &self)
                 r.traversal = t;
                 r.exec = x;
                 r.bvh = b;
-                r.name = t + "_" + x + "_bvh" + b;
+                r.vary = vary_key.empty() ? "" : vary_key + "=" + y;
+                r.name = t + "_" + x + "_bvh" + b + (r.vary.empty() ? "" : "_" + r.vary);
                 for (char &c : r.name)
-                    if (c == ':')
+                    if (c == ':' || c == '/')
                         c = '-';
                 r.dir = out + "/" + r.name;
                 r.args = {self};
                 r.args.insert(r.args.end(), pass.begin(), pass.end());
                 r.args.insert(r.args.end(), {"--traversal", t, "--exec", x, "--bvh", b, "--out", r.dir,
                                              "--quiet"});
+                if (!r.vary.empty())
+                    r.args.insert(r.args.end(), {"--set", r.vary});
                 std::vector<char *> av;
                 for (std::string &s : r.args)
                     av.push_back(&s[0]);
@@ -182,9 +201,12 @@ int compare_main(int argc, char **argv, const std::string &self)
                 Params params;
                 std::string err;
                 if (parse_cli((int)av.size(), av.data(), opt, params, err) != 0)
-                    return fail2(err);
+                    return fail2(r.vary.empty() ? err : err + " (in rtsim compare's --vary)");
                 if (opt.scene.empty())
                     return fail2("rtsim compare: --scene FILE is required");
+                if (std::string f = single_run_output(opt); !f.empty())
+                    return fail2("rtsim compare: " + f + ": every run would write the same file (give it to "
+                                 "one rtsim run)");
                 if (std::string e = exec_conflict(params, opt.engine); !e.empty())
                     return fail2(e + " (in rtsim compare's " + r.name + ")");
                 r.clock_mhz = params.get_double("accel.clock_mhz");
@@ -267,7 +289,7 @@ int compare_main(int argc, char **argv, const std::string &self)
         std::snprintf(b, n, "%.3f", c.get(r) / base);
         return true;
     };
-    std::string csv = "run,traversal,exec,bvh,state_bits,image_digest";
+    std::string csv = "run,traversal,exec,bvh,vary,state_bits,image_digest";
     for (const Col &c : cols)
         csv += std::string(",") + c.head;
     for (const Col &c : cols)
@@ -281,9 +303,10 @@ int compare_main(int argc, char **argv, const std::string &self)
         const std::string digest = dig == r.stats.end() ? "" : dig->second;
         const std::string sb = r.stats.count("state_bits") ? r.stats.at("state_bits") : "-";
         std::vector<std::string> row = {r.name, sb}, rrow = {r.name};
-        csv += r.name + "," + r.traversal + "," + r.exec + "," + r.bvh + "," + sb + "," + digest;
+        csv += r.name + "," + r.traversal + "," + r.exec + "," + r.bvh + "," + r.vary + "," + sb + "," + digest;
         json += std::string(i ? "," : "") + "\n    {\"run\": \"" + r.name + "\", \"traversal\": \"" +
                 r.traversal + "\", \"exec\": \"" + r.exec + "\", \"bvh\": " + r.bvh +
+                ", \"vary\": " + (r.vary.empty() ? std::string("null") : "\"" + r.vary + "\"") +
                 ", \"exit\": " + std::to_string(r.status) + ", \"state_bits\": " +
                 (sb == "-" ? "null" : sb) + ", \"image_digest\": \"" + digest + "\"";
         std::string rj = ", \"ratio\": {";

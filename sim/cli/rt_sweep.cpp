@@ -394,6 +394,9 @@ int sweep_main(int argc, char **argv, const std::string &self)
                 return refuse(err + " (in rtsim sweep's point " + p.name + ")");
             if (std::string e = exec_conflict(params, opt.engine); !e.empty())
                 return refuse(e + " (in rtsim sweep's point " + p.name + ")");
+            if (std::string f = single_run_output(opt); !f.empty())
+                return refuse("rtsim sweep: " + f + ": every point would write the same file (give it to "
+                              "one rtsim run)");
             p.clock_mhz = params.get_double("accel.clock_mhz");
             points.push_back(p);
         }

@@ -557,4 +557,8 @@ uint32_t rt_hal_mem_size(void) { return rtsim::g_cpu->mem_size(); }
 int rt_hal_pass_done(uint32_t passes) { return rtsim::g_cpu->pass_done(passes); }
 
 uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray); }
+
+uint32_t rt_hal_dump_kinds(void) { return rtsim::g_cpu->dump_kinds; }
+
+void rt_hal_ray_done(const rt_hal_ray_info *ray) { rtsim::g_cpu->ray_done(*ray); }
 }

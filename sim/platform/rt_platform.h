@@ -33,6 +33,7 @@
 
 #include <sys/mman.h>   // the device memory's pages
 
+#include "rt_hal.h"
 #include "rt_mem_model.h"
 
 class Vrt_accel;
@@ -242,6 +243,16 @@ class ControlCpu : public sc_core::sc_module {
     uint8_t *mem();
     uint32_t mem_size();
     uint32_t ray_cycles(uint32_t ray) const { return accel_.ray_cycles(ray); }
+    // The host's ray dump (rt_hal_dump_kinds, rt_hal_ray_done): the ray
+    // kinds wanted (bit k = kind k; 0 = none) and what takes each ray with
+    // its cycles from issue to result (ray_cycles). Unset: nothing.
+    uint32_t dump_kinds = 0;
+    std::function<void(const rt_hal_ray_info &, uint32_t)> on_ray;
+    void ray_done(const rt_hal_ray_info &r)
+    {
+        if (on_ray)
+            on_ray(r, accel_.ray_cycles(r.ray));
+    }
 
   private:
     const PlatformConfig cfg_;

@@ -1,7 +1,8 @@
 # check_lib.sh - what the rtsim shell suites share; source it with the
 # suite's name in $suite. A scratch directory $tmp (removed on exit), check
 # counting (ok EXPR MESSAGE: a failed EXPR prints "FAIL suite: MESSAGE"),
-# and stat DIR NAME: a value of DIR/stats.txt.
+# stat DIR NAME: a value of DIR/stats.txt, and expect CODE PATTERN ARGS...:
+# $bin ARGS exits with CODE and prints one line on stderr that holds PATTERN.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 checks=0
@@ -9,6 +10,16 @@ failures=0
 fail() { echo "FAIL $suite: $*"; failures=$((failures + 1)); }
 ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
 stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
+expect() {
+  local code=$1 pat=$2; shift 2
+  local out rc
+  out=$(timeout 60 "$bin" "$@" 2>&1 >/dev/null)
+  rc=$?
+  checks=$((checks + 1))
+  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
+    fail "$(basename "$bin") $*: exit $rc (want $code), message: $out"
+  fi
+}
 
 # shot PAGE PNG LOG: headless Chromium loads PAGE and screenshots it, its
 # console into LOG; page_ok PAGE NAME: the checks every self-contained page

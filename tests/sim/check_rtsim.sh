@@ -254,16 +254,6 @@ ok '! echo "$out" | grep -qi copyright && echo "$out" | grep -q "exec packet:4"'
    "a run prints the SystemC banner or does not name its execution scheme: $out"
 
 # bad input: one line naming the problem, the documented exit code
-expect() {   # expect CODE PATTERN ARGS...
-  local code=$1 pat=$2; shift 2
-  local out rc
-  out=$(timeout 60 "$bin" "$@" 2>&1 >/dev/null)
-  rc=$?
-  checks=$((checks + 1))
-  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
-    fail "rtsim $*: exit $rc (want $code), message: $out"
-  fi
-}
 expect 2 "unknown option --quite" --scene "$scene" --quite
 expect 2 "not an integer" --scene "$scene" --set cache.ways=abc
 expect 2 "render.rr=off needs render.max_depth" --scene "$scene" --set render.rr=off

@@ -598,6 +598,32 @@ static void test_cli_good()
     r = RUN_OK("--trace", g_tmp + "/w.fst");
     CHECK(!r.opt.trace_window);
 
+    // --dump-hits, --dump-kinds (a mask, bit k = kind k), --dump-geometry.
+    r = RUN_OK("--dump-hits", g_tmp + "/h.rthd", "--dump-kinds", "shadow,camera", "--dump-geometry",
+               g_tmp + "/g.ply");
+    CHECK_EQ(r.opt.dump_hits, g_tmp + "/h.rthd");
+    CHECK_NUM((int64_t)r.opt.dump_kinds, (int64_t)5);
+    CHECK_EQ(r.opt.dump_geometry, g_tmp + "/g.ply");
+    CHECK_EQ(rtsim::single_run_output(r.opt), "--dump-hits");
+    r = RUN_OK("--dump-hits=h.rthd", "--dump-kinds=extend");
+    CHECK_NUM((int64_t)r.opt.dump_kinds, (int64_t)2);
+    r = RUN_OK("--dump-hits", "h.rthd");
+    CHECK_NUM((int64_t)r.opt.dump_kinds, (int64_t)7);
+    CHECK_EQ(rtsim::single_run_output(RUN_OK().opt), "");
+    EXPECT_ERR("rtsim: --dump-kinds camera,secondary: unknown ray kind secondary (expected camera, extend or "
+               "shadow)", "--dump-hits", "h.rthd", "--dump-kinds", "camera,secondary");
+    EXPECT_ERR("rtsim: --dump-kinds Camera: unknown ray kind Camera (expected camera, extend or shadow)",
+               "--dump-hits", "h.rthd", "--dump-kinds", "Camera");
+    EXPECT_ERR("rtsim: --dump-kinds shadow,: an empty ray kind (expected camera, extend or shadow)", "--dump-hits",
+               "h.rthd", "--dump-kinds", "shadow,");
+    EXPECT_ERR("rtsim: --dump-kinds camera: needs --dump-hits FILE", "--dump-kinds", "camera");
+    EXPECT_ERR("rtsim: --dump-geometry g.stl: expected a file name ending in .obj or .ply", "--dump-geometry",
+               "g.stl");
+    EXPECT_ERR("rtsim: --dump-geometry .obj: expected a file name ending in .obj or .ply", "--dump-geometry", ".obj");
+    EXPECT_ERR("rtsim: --dump-hits " + g_tmp + "/: expected a file name", "--dump-hits", g_tmp + "/");
+    EXPECT_ERR("rtsim: --dump-hits /nonexistent/h.rthd: directory /nonexistent: No such file or directory",
+               "--dump-hits", "/nonexistent/h.rthd");
+
     // Flags.
     r = RUN_OK("--check", "--quiet");
     CHECK(r.opt.check && r.opt.quiet);
@@ -1253,8 +1279,8 @@ static void test_help()
     const char *opts[] = {"--scene FILE", "--res WxH", "--spp N", "--seed N", "--out DIR",
                           "--config FILE[:PRESET]", "--set NAME=VALUE", "--engine rtl|golden",
                           "--traversal SCHEME", "--exec mimd|packet:W|stencil", "--bvh 2|4", "--max-cycles N",
-                          "--trace FILE.fst", "--trace-window A:B", "--check", "--quiet", "--help",
-                          "--version"};
+                          "--trace FILE.fst", "--trace-window A:B", "--dump-hits FILE", "--dump-kinds LIST",
+                          "--dump-geometry FILE.obj|.ply", "--check", "--quiet", "--help", "--version"};
     for (const char *o : opts) check(h.find(o) != std::string::npos, o, __LINE__);
     CHECK(h.find("(default: 128x128)") != std::string::npos);
     CHECK(h.find("(default: rtl)") != std::string::npos);
