@@ -387,6 +387,9 @@ std::string check_points(const std::vector<Point> &points, const std::string &ou
             made.push_back(p.dir);
         if (prc == 0)
             err = exec_conflict(params);
+        if (prc == 0 && err.empty())
+            if (std::string f = single_run_output(opt); !f.empty())
+                err = "rtsim sweep: " + f + ": every point would write the same file (give it to one rtsim run)";
         if (!err.empty()) {
             why = err + " (in rtsim sweep's point " + p.name + ")";
             break;

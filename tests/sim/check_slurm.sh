@@ -34,14 +34,14 @@ nohost_stats() { grep -Ev '^sim\.(host_seconds|cycles_per_host_second|rays_per_h
 # bad command lines: one line, exit 2, nothing submitted
 one=(--scene scenes/cornell.json --grid dram.latency=40 --res 16x16 --spp 1)
 pt=("${one[@]}" --out "$tmp/bad")
-expect "rtsim sweep: --partition needs --slurm or --slurm-script" "${pt[@]}" --partition rtsim
-expect "rtsim sweep: --collect DIR takes no other option (--grid given)" --collect "$tmp" --grid dram.latency=40
-expect "rtsim sweep: --collect $tmp/none: No such file or directory" --collect "$tmp/none"
-expect "rtsim sweep: --collect $tmp: no sweep-spec.txt (not the directory of a sweep)" --collect "$tmp"
-expect "rtsim sweep: --time 1h: expected minutes" "${pt[@]}" --slurm --time 1h
-expect "rtsim sweep: --mem lots: expected a size" "${pt[@]}" --slurm --mem lots
-expect "rtsim sweep: --partition a;b: expected partition names" "${pt[@]}" --slurm --partition 'a;b'
-expect "rtsim sweep: --spec FILE --task I (a Slurm array task's command) go together" --spec "$tmp/x"
+refused "rtsim sweep: --partition needs --slurm or --slurm-script" "${pt[@]}" --partition rtsim
+refused "rtsim sweep: --collect DIR takes no other option (--grid given)" --collect "$tmp" --grid dram.latency=40
+refused "rtsim sweep: --collect $tmp/none: No such file or directory" --collect "$tmp/none"
+refused "rtsim sweep: --collect $tmp: no sweep-spec.txt (not the directory of a sweep)" --collect "$tmp"
+refused "rtsim sweep: --time 1h: expected minutes" "${pt[@]}" --slurm --time 1h
+refused "rtsim sweep: --mem lots: expected a size" "${pt[@]}" --slurm --mem lots
+refused "rtsim sweep: --partition a;b: expected partition names" "${pt[@]}" --slurm --partition 'a;b'
+refused "rtsim sweep: --spec FILE --task I (a Slurm array task's command) go together" --spec "$tmp/x"
 ok '[ ! -e $tmp/bad ]' "a refused sweep created its output directory"
 # sbatch missing: one line, exit 1, the script kept
 out=$(PATH=/nonexistent "$bin" sweep "${one[@]}" --out "$tmp/nosb" --slurm 2>&1 >/dev/null)
@@ -254,6 +254,6 @@ ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
    "--collect with a failed point: want it listed with its error, exit 1: rc $rc, $(cat $tmp/f.out $tmp/f.err)"
 ok 'grep -q "rtsim sweep: point cornell_sim.max_cycles=50 failed (exit 3)" $tmp/cf/slurm-task-1.log' \
    "the failing task's Slurm log: want its error: $(head -3 $tmp/cf/slurm-task-1.log 2>&1)"
-expect "rtsim sweep: --task 7: expected a point's index, 0..1" --spec "$tmp/cf/sweep-spec.txt" --task 7
+refused "rtsim sweep: --task 7: expected a point's index, 0..1" --spec "$tmp/cf/sweep-spec.txt" --task 7
 
 summary

@@ -80,14 +80,14 @@ ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/f.err)" = 1 ] &&
    "sweep with a failing point: want exit 1, one line naming it, the other point done: $(cat $tmp/f.err)"
 
 # bad command lines: one line, exit 2, nothing run
-expect "unknown parameter (did you mean accel.slots?) (in rtsim sweep's point cornell_accel.slotz=4)" \
+refused "unknown parameter (did you mean accel.slots?) (in rtsim sweep's point cornell_accel.slotz=4)" \
   --scene scenes/cornell.json --grid accel.slotz=4 --out "$tmp/bad"
-expect "expected KEY=V1,V2" --scene scenes/cornell.json --grid accel.slots --out "$tmp/bad"
-expect "an empty value" --scene scenes/cornell.json --grid accel.slots=4,,8 --out "$tmp/bad"
-expect "given twice" --scene scenes/cornell.json --grid accel.slots=4 --grid accel.slots=8 --out "$tmp/bad"
-expect "at least one --grid" --scene scenes/cornell.json --out "$tmp/bad"
-expect "out DIR is required" --scene scenes/cornell.json --grid accel.slots=4
-expect "cannot use --traversal parent-backtrack" --scene scenes/cornell.json --engine golden \
+refused "expected KEY=V1,V2" --scene scenes/cornell.json --grid accel.slots --out "$tmp/bad"
+refused "an empty value" --scene scenes/cornell.json --grid accel.slots=4,,8 --out "$tmp/bad"
+refused "given twice" --scene scenes/cornell.json --grid accel.slots=4 --grid accel.slots=8 --out "$tmp/bad"
+refused "at least one --grid" --scene scenes/cornell.json --out "$tmp/bad"
+refused "out DIR is required" --scene scenes/cornell.json --grid accel.slots=4
+refused "cannot use --traversal parent-backtrack" --scene scenes/cornell.json --engine golden \
   --grid accel.exec=mimd,packet:8 --traversal parent-backtrack --out "$tmp/bad"
 ok '[ ! -e $tmp/bad ]' "a refused sweep created its output directory"
 
