@@ -566,6 +566,10 @@ int rtl_build_main(int argc, char **argv)
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
     }
+    if (opt.engine != "rtl") {
+        std::printf("--engine %s: no RTL build needed\n", opt.engine.c_str());
+        return 0;
+    }
     const rtsim::RtlBuildParams p = rtl_params_of(params);
     rtsim::RtlCacheOptions co;
     co.quiet = opt.quiet;

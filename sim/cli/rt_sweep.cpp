@@ -537,6 +537,76 @@ std::string run_points(std::vector<Point> &points, const std::vector<size_t> &to
     });
 }
 
+// The first line of a file, "" when there is none.
+std::string first_line_of(const std::string &path)
+{
+    const std::string t = read_file(path);
+    return t.substr(0, t.find('\n'));
+}
+
+// Before the points of `todo` run: every Verilated accelerator they need
+// that the RTL cache does not hold yet (platform.md, "RTL configurations on
+// demand") is built, each once, up to `jobs` at once, so that the points
+// do not wait for one another's builds (and a cluster's tasks find them
+// built). `rtsim rtl-build --dry-run` with a point's command line names its
+// entry; one point of each missing entry builds it. A point whose build
+// fails is failed with that error (and not run). Returns "" or why a build
+// could not be started.
+std::string prebuild_rtl(std::vector<Point> &points, std::vector<size_t> &todo, long jobs, bool quiet)
+{
+    auto rtl_build = [&](const Point &p, bool dry) {
+        ChildRun r;
+        r.argv = {p.args[0], "rtl-build"};
+        if (dry)
+            r.argv.push_back("--dry-run");
+        r.argv.insert(r.argv.end(), p.args.begin() + 1, p.args.end());
+        r.log = p.dir + (dry ? "/rtl-entry.txt" : "/rtl-build.log");
+        return r;
+    };
+    std::vector<ChildRun> dry;
+    for (size_t i : todo)
+        dry.push_back(rtl_build(points[i], true));
+    std::string err = run_children(dry, jobs, [](size_t) {});
+    if (!err.empty())
+        return err;
+    std::map<std::string, std::vector<size_t>> missing;   // entry -> its points
+    for (size_t k = 0; k < todo.size(); k++) {
+        const std::string line = first_line_of(dry[k].log);
+        ::unlink(dry[k].log.c_str());
+        const size_t colon = line.rfind(": ");
+        if (dry[k].status == 1 && colon != std::string::npos && line.compare(0, 7, "rtsim: ") != 0)
+            missing[line.substr(0, colon)].push_back(todo[k]);
+    }
+    if (missing.empty())
+        return "";
+    if (!quiet)
+        std::fprintf(stderr, "rtsim sweep: building %zu RTL configuration%s first (minutes each, once)\n",
+                     missing.size(), missing.size() == 1 ? "" : "s");
+    std::vector<ChildRun> builds;
+    std::vector<std::vector<size_t>> users;
+    for (const auto &m : missing) {
+        builds.push_back(rtl_build(points[m.second[0]], false));
+        users.push_back(m.second);
+    }
+    std::vector<bool> failed(points.size(), false);
+    err = run_children(builds, jobs, [&](size_t k) {
+        if (builds[k].status == 0)
+            return;
+        const std::string why = run_error(builds[k].log);
+        for (size_t i : users[k]) {
+            points[i].status = builds[k].status;
+            points[i].error = why;
+            failed[i] = true;
+        }
+    });
+    std::vector<size_t> left;
+    for (size_t i : todo)
+        if (!failed[i])
+            left.push_back(i);
+    todo = left;
+    return err;
+}
+
 std::string failed_line(const Point &p)
 {
     return "rtsim sweep: point " + p.name + " failed (exit " + std::to_string(p.status) + "): " + p.error;
@@ -890,10 +960,25 @@ int sweep_main(int argc, char **argv, const std::string &self)
         ::unlink((p.dir + "/sweep-point.txt").c_str());
         todo.push_back(i);
     }
-    if (cluster)
-        return slurm_sweep(s, points, todo, so, script, !slurm, quiet, self);
-
+    // The RTL builds the points need, first (for a cluster: on this host,
+    // into the cache its tasks read, $RTSIM_CACHE_DIR on a shared disk).
+    const std::vector<size_t> all_todo = todo;
+    err = prebuild_rtl(points, todo, jobs, quiet);
+    if (!err.empty())
+        return fail2("rtsim sweep: " + err);
     size_t done = 0, failed = 0;
+    for (size_t i : all_todo)
+        if (points[i].status > 0) {   // its RTL did not build
+            done++;
+            failed++;
+            std::fprintf(stderr, "%s\n", failed_line(points[i]).c_str());
+        }
+    if (cluster) {
+        if (failed)
+            return 1;
+        return slurm_sweep(s, points, todo, so, script, !slurm, quiet, self);
+    }
+
     const bool progress = !quiet && isatty(2);
     auto show = [&]() {
         if (progress)

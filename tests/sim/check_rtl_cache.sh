@@ -7,8 +7,10 @@
 # at the same time waits for the build and then uses it; both give the
 # default build's image with 4 slots' cycles, the RTL checked against the C
 # model on every hit, and the slot-cycle counters that entry was asked for;
-# the cache keeps only the library, its manifest and the build log. One
-# build of about two minutes.
+# the cache keeps only the library, its manifest and the build log;
+# `rtsim sweep` builds what its points need before they run and fails a
+# point whose RTL does not build with that error. One build of about two
+# minutes.
 set -u
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
@@ -81,6 +83,31 @@ ok '[ "$(cd $tmp/cache && ls -A | sort | tr "\n" " ")" = "$(basename $entry) $(b
 rc=$?
 ok '[ "$rc" = 0 ] && ! grep -q "build" $tmp/c.err && [ "$(stat $tmp/c sim.cycles)" = "$(stat $tmp/a sim.cycles)" ]' \
    "a run on the built entry: want no build and the same cycles: $(cat $tmp/c.err)"
+
+# rtsim sweep builds what its points need first: here the entry exists, so
+# no build; with sources whose RTL does not compile, the point needing a
+# build fails with the build's error, is not run, and the others finish
+"$bin" sweep --scene "$scene" --grid dram.latency=40,160 "${want[@]}" --res 16x16 --spp 1 --engine rtl \
+  -j 2 --out "$tmp/sw" > "$tmp/sw.out" 2> "$tmp/sw.err"
+rc=$?
+ok '[ "$rc" = 0 ] && ! grep -q "building" $tmp/sw.err &&
+    [ "$(stat $tmp/sw/cornell_dram.latency=40 exec.hw_slots)" = 4 ] &&
+    [ "$(stat $tmp/sw/cornell_dram.latency=160 sim.cycles)" -gt "$(stat $tmp/sw/cornell_dram.latency=40 sim.cycles)" ]' \
+   "sweep on the built entry: want no build, 4 slots, more cycles at DRAM latency 160: $(cat $tmp/sw.err)"
+mkdir -p "$tmp/badsrc/rtl_model" "$tmp/badsrc/sim"
+cp -r rtl_model/rtl "$tmp/badsrc/rtl_model/"
+cp -r sim/platform "$tmp/badsrc/sim/"
+echo "this is not SystemVerilog" >> "$tmp/badsrc/rtl_model/rtl/rt_accel.sv"
+RTSIM_SOURCE_DIR=$tmp/badsrc "$bin" sweep --scene "$scene" --grid accel.slots=16,2 --res 16x16 --spp 1 \
+  --engine rtl -j 2 --out "$tmp/swbad" > "$tmp/swbad.out" 2> "$tmp/swbad.err"
+rc=$?
+ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/swbad.err)" = 2 ] &&
+    grep -qx "rtsim sweep: building 1 RTL configuration first (minutes each, once)" $tmp/swbad.err &&
+    grep -q "^rtsim sweep: point cornell_accel.slots=2 failed (exit 1): rtsim: building the RTL with NumSlots=2 .* failed (exit [0-9]*; its log: $tmp/cache/rt_accel-slots2-.*\.log)$" $tmp/swbad.err &&
+    [ ! -e $tmp/swbad/cornell_accel.slots=2/rtsim.log ] &&
+    grep -q "^cornell_accel.slots=2,scenes/cornell.json,2,1," $tmp/swbad/sweep.csv &&
+    grep -q "^cornell_accel.slots=16,scenes/cornell.json,16,0," $tmp/swbad/sweep.csv' \
+   "sweep whose RTL does not build: want the point failed with the build error and not run, the other done: rc $rc, $(cat $tmp/swbad.err)"
 
 echo "$suite: $checks checks, $failures failed -> $([ "$failures" = 0 ] && echo PASS || echo FAIL)"
 [ "$failures" = 0 ] && [ "$checks" -gt 0 ]
