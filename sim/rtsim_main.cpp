@@ -24,6 +24,7 @@
 #include "rt_params.h"
 #include "rt_platform.h"
 #include "rt_regs.h"
+#include "rt_hal.h"
 #include "rt_render.h"
 #include "rt_report.h"
 #include "rt_scene_loader.h"
@@ -454,6 +455,42 @@ std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
 
 // The terminal summary at the end of a run: the figures a user looks at
 // first, aligned, one per line (stats.txt has them all).
+// The control CPU's kernels (rt_hal_cpu_kernel; docs/timing.md, "The
+// control CPU"): per kernel its calls, items, modelled instructions and
+// cycles, and the totals.
+void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &ks,
+                   const rtsim::PlatformConfig &pc)
+{
+    static const char *const name[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_NAME(e, n, items) #n,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_NAME)
+#undef RT_CPU_KERNEL_NAME
+    };
+    static const char *const items[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_ITEMS(e, n, what) what,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_ITEMS)
+#undef RT_CPU_KERNEL_ITEMS
+    };
+    uint64_t instructions = 0, cycles = 0;
+    for (uint32_t k = 0; k < RT_CPU_KERNELS; k++) {
+        const std::string key = std::string("cpu.") + name[k] + ".";
+        st.add(key + "calls", ks[k].calls, std::string("calls of the firmware's ") + name[k] + " kernel",
+               "count");
+        st.add(key + "items", ks[k].items, std::string("items of its calls: ") + items[k], "count");
+        st.add(key + "instructions", ks[k].instructions,
+               "rv32imf instructions modelled (sim/platform/rt_cpu_costs.h)", "instructions");
+        st.add(key + "cycles", ks[k].cycles, "control CPU cycles: its instructions times cpu.cpi",
+               "cycles");
+        instructions += ks[k].instructions;
+        cycles += ks[k].cycles;
+    }
+    st.add("cpu.instructions", instructions, "rv32imf instructions modelled, all kernels",
+           "instructions");
+    st.add("cpu.cycles", cycles, "control CPU cycles, all kernels", "cycles");
+    st.add("cpu.seconds", (double)cycles / (pc.cpu_clock_mhz * 1e6),
+           "control CPU time: its cycles at cpu.clock_mhz", "s");
+}
+
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
                    double host_s, const rtsim::MemStats *ms, const std::string &out)
 {
@@ -593,6 +630,8 @@ int sc_main(int argc, char **argv)
     pc.clock_mhz = params.get_double("accel.clock_mhz");
     pc.quantum_cycles = (uint64_t)params.get_int("platform.quantum_cycles");
     pc.csr_latency_ns = params.get_double("platform.csr_latency_ns");
+    pc.cpu_clock_mhz = params.get_double("cpu.clock_mhz");
+    pc.cpu_cpi = params.get_double("cpu.cpi");
     pc.max_cycles = (uint64_t)params.get_int("sim.max_cycles");
     pc.sample_cycles = (uint64_t)params.get_int("report.sample_cycles");
     pc.check = opt.check;
@@ -747,6 +786,13 @@ int sc_main(int argc, char **argv)
     fput(m, sc.tri_light_addr, tri_light.data(), 4ull * n);
     if (!lights.empty())
         fput(m, sc.lights_addr, lights.data(), sizeof(rt_fw_light) * lights.size());
+    if (!opt.scene_block.empty()) {
+        const std::string e = rtsim::write_file_atomic(opt.scene_block, m.data(), sc.heap_addr);
+        if (!e.empty()) {
+            std::fprintf(stderr, "rtsim: --write-scene-block: %s\n", e.c_str());
+            return 1;
+        }
+    }
 
     // The mean radiance of the passes done, and the images of it.
     auto mean_image = [&](uint32_t passes) {
@@ -915,6 +961,10 @@ int sc_main(int argc, char **argv)
            "rays/s");
     st.add("sim.launches", rs.launches, "accelerator launches", "count");
     st.add("sim.launch_cycles", rs.cycles, "cycles the accelerator was busy with launches", "cycles");
+    st.add("sim.seconds", sc_core::sc_time_stamp().to_seconds(),
+           "simulated time of the frame: the control CPU's kernels, CSR accesses and launches, "
+           "one after another", "s");
+    add_cpu_stats(st, p.cpu.kernel_stats(), pc);
     st.add("rays.total", rs.rays, "rays traversed", "count");
     st.add("rays.extend", rs.extend_rays, "path segments (closest hit), live lanes only", "count");
     st.add("rays.shadow", rs.shadow_rays, "shadow rays of NEE, live lanes only", "count");

@@ -1,8 +1,8 @@
 /*
  * rt_hal.h - what the firmware may touch of the hardware: the accelerator's
  * CSRs (rt_regs.h), its completion interrupt, device memory, the host's
- * mailbox (progress of a render, a request to stop it) and the simulator's
- * per-ray cycle probe. The platform
+ * mailbox (progress of a render, a request to stop it), the simulator's
+ * per-ray cycle probe and the control CPU's kernel marks. The platform
  * (sim/platform) implements these as TLM-2.0 transactions on the control
  * CPU's bus (CSRs) and a direct memory pointer (device memory); nothing else
  * in the firmware reaches hardware.
@@ -40,6 +40,36 @@ int rt_hal_pass_done(uint32_t passes);
  * that ray's hit record, in the last launch; 0 on an untimed engine, for a
  * ray outside the launch, or one whose hit record was not written. */
 uint32_t rt_hal_ray_cycles(uint32_t ray);
+
+/* ---- the control CPU's time (docs/timing.md, "The control CPU") ---- */
+
+/* The firmware's kernels: X(ENUM, stat name, what its items count). Every
+ * firmware instruction between two rt_hal_cpu_kernel calls belongs to the
+ * kernel the second call names. */
+#define RT_CPU_KERNEL_LIST(X)                                                       \
+    X(RT_CPU_BVH_BUILD, bvh_build, "triangles")                                     \
+    X(RT_CPU_SETUP, setup, "pixels")                                                \
+    X(RT_CPU_RAYGEN, raygen, "camera paths")                                        \
+    X(RT_CPU_RAY_RECORDS, ray_records, "extension ray records (compaction)")       \
+    X(RT_CPU_STENCIL, stencil, "lanes written (stencil)")                           \
+    X(RT_CPU_LAUNCH, launch, "launches")                                            \
+    X(RT_CPU_SHADE, shade, "hits shaded")                                           \
+    X(RT_CPU_SHADOW, shadow, "shadow lanes")                                        \
+    X(RT_CPU_COMPACTION, compaction, "live paths scanned")                          \
+    X(RT_CPU_ACCUMULATE, accumulate, "pixels")
+
+typedef enum {
+#define RT_CPU_KERNEL_ENUM(e, name, items) e,
+    RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_ENUM)
+#undef RT_CPU_KERNEL_ENUM
+    RT_CPU_KERNELS
+} rt_cpu_kernel;
+
+/* The simulator's mark, no register of the hardware (a no-op there): the
+ * firmware has just finished `kernel` on `items` items. The platform
+ * advances the control CPU's simulated time by the kernel's modelled
+ * instructions (sim/platform/rt_cpu_costs.h) times cpu.cpi. */
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items);
 
 #ifdef __cplusplus
 }

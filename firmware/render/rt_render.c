@@ -171,6 +171,7 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
         st->err_ray = r->err_ray;
         return -1;
     }
+    rt_hal_cpu_kernel(RT_CPU_LAUNCH, 1);
     return 0;
 }
 
@@ -466,6 +467,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         generate(c, &paths[p], p, pass);
         live[p] = p;
     }
+    rt_hal_cpu_kernel(RT_CPU_RAYGEN, npix);
     uint32_t nlive = npix;
     for (uint32_t bounce = 0; nlive > 0; bounce++) {
         /* extend */
@@ -476,11 +478,14 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                     write_ray(rays + 32ull * p, paths[p].org, paths[p].dir, u2f(0x7f800000u));
                 else
                     write_masked_ray(rays + 32ull * p);
+                shadows[p].path = PT_NO_PATH;
             }
+            rt_hal_cpu_kernel(RT_CPU_STENCIL, npix);
         } else {
             for (uint32_t j = 0; j < nlive; j++)
                 write_ray(rays + 32ull * j, paths[live[j]].org, paths[live[j]].dir,
                           u2f(0x7f800000u));
+            rt_hal_cpu_kernel(RT_CPU_RAY_RECORDS, nlive);
         }
         c->d.ray_base = rays_addr;
         c->d.hit_base = hits_addr;
@@ -518,11 +523,9 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
             }
         }
 
-        /* shade, in ascending path order under both schemes */
+        /* shade, in ascending path order under both schemes (the stencil's
+         * shadow lanes were marked empty with its ray records) */
         uint32_t nshadow = 0;
-        if (stencil)
-            for (uint32_t p = 0; p < npix; p++)
-                shadows[p].path = PT_NO_PATH;
         for (uint32_t j = 0; j < nlive; j++) {
             uint32_t pi = live[j];
             uint32_t slot = stencil ? pi : j;
@@ -530,14 +533,17 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
             if (shade(c, &paths[pi], hits + 32ull * slot, srays + 32ull * ss, &shadows[ss], pi))
                 nshadow++;
         }
+        rt_hal_cpu_kernel(RT_CPU_SHADE, nlive);
 
         /* connect */
         if (nshadow > 0) {
             uint32_t sslots = stencil ? npix : nshadow;
-            if (stencil)
+            if (stencil) {
                 for (uint32_t p = 0; p < npix; p++)
                     if (shadows[p].path == PT_NO_PATH)
                         write_masked_ray(srays + 32ull * p);
+                rt_hal_cpu_kernel(RT_CPU_STENCIL, npix);
+            }
             c->d.ray_base = srays_addr;
             c->d.hit_base = shits_addr;
             if (launch(c, 1, c->shadow_closest ? 0u : 1u, sslots, &r) != 0)
@@ -566,6 +572,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                         c->lo_sum[e] += sh->learn;
                 }
             }
+            rt_hal_cpu_kernel(RT_CPU_SHADOW, sslots);
         }
 
         /* the live paths of the next bounce */
@@ -573,6 +580,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         for (uint32_t j = 0; j < nlive; j++)
             if (paths[live[j]].flags & PATH_ALIVE)
                 live[n++] = live[j];
+        rt_hal_cpu_kernel(RT_CPU_COMPACTION, nlive);
         nlive = n;
     }
     return 0;
@@ -641,6 +649,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     heap.next = scratch_mark;   /* the scratch is free again */
     st->bvh_nodes = bs.node_count;
     st->bvh_bytes = (uint32_t)bs.image_bytes;
+    rt_hal_cpu_kernel(RT_CPU_BVH_BUILD, sc->tri_count);
 
     /* ---- buffers ---- */
     c.tiles_x = (sc->width + sc->tile_px - 1) / sc->tile_px;
@@ -709,6 +718,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->pass_switch = sc->pass_switch;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);
+    rt_hal_cpu_kernel(RT_CPU_SETUP, (uint32_t)npix);
     for (uint32_t pass = 0; pass < sc->spp; pass++) {
         if (render_pass(&c, pass, pp, (uint32_t *)(void *)(mem + live), mem + rays, mem + hits,
                         mem + srays, mem + shits, (pt_shadow *)(void *)(mem + shadows), heat_px,
@@ -721,6 +731,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
         st->passes = pass + 1;
         if (sc->learned_occlusion)
             learn_update(&c);
+        rt_hal_cpu_kernel(RT_CPU_ACCUMULATE, (uint32_t)npix);
         if (rt_hal_pass_done(st->passes) != 0)
             break;
     }

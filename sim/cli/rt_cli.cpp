@@ -47,6 +47,7 @@ enum OptId {
     O_BVH,
     O_MAX_CYCLES,
     O_TRACE,
+    O_SCENE_BLOCK,
     O_TRACE_WINDOW,
     O_CHECK,
     O_CHECKPOINT,
@@ -81,6 +82,8 @@ const OptSpec kOpts[] = {
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
     {"trace", O_TRACE, "FILE.fst", nullptr, "none", "write an FST waveform trace"},
     {"trace-window", O_TRACE_WINDOW, "A:B", nullptr, "whole run", "trace cycles A to B only (A < B); needs --trace"},
+    {"write-scene-block", O_SCENE_BLOCK, "FILE", nullptr, "none",
+     "also write device memory up to the firmware's heap (its input) to FILE, for the CPU calibration"},
     {"check", O_CHECK, nullptr, nullptr, "off", "check every result against the golden model"},
     {"quiet", O_QUIET, nullptr, nullptr, "off", "no progress output (-q)"},
     {"help", O_HELP, nullptr, nullptr, nullptr, "print this help and exit (-h)"},
@@ -338,6 +341,12 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
             }
             break;
         }
+        case O_SCENE_BLOCK:
+            if (val.empty())
+                e = "rtsim: " + fv + ": expected a file name";
+            else
+                o.scene_block = val;
+            break;
         case O_CHECK: o.check = true; break;
         case O_QUIET: o.quiet = true; break;
         case O_HELP: o.help = true; stop = true; break;

@@ -23,6 +23,8 @@
 //   --trace FILE.fst          waveform trace (name must end in .fst, its
 //                             directory must exist once --out is created)
 //   --trace-window A:B        trace cycles [A, B) only, A < B; needs --trace
+//   --write-scene-block FILE  also write device memory [0, heap) (the
+//                             firmware's input) to FILE (CPU calibration)
 //   --check                   compare against the golden model
 //   --quiet                   no progress output
 //   --help, --version
@@ -78,6 +80,7 @@ struct CliOptions {
     std::string trace;                 // --trace, "" = no trace
     bool trace_window = false;         // --trace-window given
     uint64_t trace_begin = 0, trace_end = 0; // its A and B
+    std::string scene_block;           // --write-scene-block, "" = none
     bool check = false;
     bool quiet = false;
     bool help = false;                 // caller prints cli_help() and exits 0

@@ -44,6 +44,12 @@ void register_default_params(Params &p)
     p.add_double("accel.clock_mhz", 1000, 1, 100000, "MHz",
                  "core clock; converts cycles to time");
 
+    // Control CPU (rv32imf, running the firmware; docs/timing.md, "The control CPU").
+    p.add_double("cpu.clock_mhz", 1000, 1, 100000, "MHz",
+                 "control CPU clock; converts its cycles to time");
+    p.add_double("cpu.cpi", 1.5, 0, 1000, "cycles/instruction",
+                 "control CPU cycles per firmware instruction (0 = the firmware takes no time)");
+
     // Cache in front of DRAM.
     p.add_bool("cache.enabled", true, "",
                "node/triangle cache between the core and DRAM");

@@ -4,11 +4,13 @@
 #include "rt_platform.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "Vrt_accel.h"
 #include "rt_bvh.h"
+#include "rt_cpu_costs.h"
 #include "rt_golden.h"
 #include "rt_hal.h"
 #include "rt_regs.h"
@@ -440,7 +442,8 @@ ControlCpu *g_cpu = nullptr;   // the HAL's platform (one CPU per process)
 ControlCpu::ControlCpu(sc_core::sc_module_name name, const PlatformConfig &cfg,
                        AccelEngine &accel, std::function<int()> firmware)
     : sc_module(name), csr_socket("csr_socket"), mem_socket("mem_socket"), cfg_(cfg),
-      accel_(accel), firmware_(std::move(firmware))
+      accel_(accel), firmware_(std::move(firmware)), kernels_(RT_CPU_KERNELS),
+      cpu_period_(1000.0 / cfg.cpu_clock_mhz, SC_NS)
 {
     g_cpu = this;
     SC_HAS_PROCESS(ControlCpu);
@@ -496,6 +499,35 @@ int ControlCpu::wait_irq()
         wait(accel_.irq_event());
     qk_.reset();
     return accel_.stopped() ? -1 : 0;
+}
+
+double cpu_kernel_instructions(uint32_t kernel, uint64_t items)
+{
+    const double *c = rt_cpu_costs[kernel];
+    const double n = (double)items;
+    return c[0] + c[1] * n + (items > 1 ? c[2] * n * std::log2(n) : 0.0);
+}
+
+void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items)
+{
+    if (kernel >= RT_CPU_KERNELS) {
+        if (error_.empty())
+            error_ = "firmware: rt_hal_cpu_kernel: no kernel " + std::to_string(kernel);
+        return;
+    }
+    CpuKernelStats &k = kernels_[kernel];
+    k.calls++;
+    k.items += items;
+    k.instructions += (uint64_t)std::max(0.0, std::round(cpu_kernel_instructions(kernel, items)));
+    // The kernel's cycles as a whole, rounded once: the time advanced sums
+    // to the cycles reported.
+    const uint64_t cycles = (uint64_t)std::llround((double)k.instructions * cfg_.cpu_cpi);
+    if (cycles > k.cycles) {
+        qk_.inc(cpu_period_ * (double)(cycles - k.cycles));
+        k.cycles = cycles;
+        if (qk_.need_sync())
+            qk_.sync();
+    }
 }
 
 uint8_t *ControlCpu::mem() { return dmi_ptr_; }
@@ -557,4 +589,6 @@ uint32_t rt_hal_mem_size(void) { return rtsim::g_cpu->mem_size(); }
 int rt_hal_pass_done(uint32_t passes) { return rtsim::g_cpu->pass_done(passes); }
 
 uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray); }
+
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items) { rtsim::g_cpu->cpu_kernel(kernel, items); }
 }

@@ -46,6 +46,8 @@ struct PlatformConfig {
     double clock_mhz = 1000.0;                  // accelerator clock (MHz)
     uint64_t quantum_cycles = 1000;             // quantum keeper's quantum (cycles)
     double csr_latency_ns = 10.0;               // one CSR access on the bus (ns)
+    double cpu_clock_mhz = 1000.0;              // control CPU clock (MHz)
+    double cpu_cpi = 1.5;                       // control CPU cycles per instruction
     uint64_t max_cycles = 0;                    // watchdog per launch (cycles), 0 = none
     bool check = false;                         // rtl: compare every hit record with the C model
     std::string trace_path;                     // rtl: FST waveform file, "" = none
@@ -219,6 +221,16 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
 // an error status are compared without their counters.
 std::string compare_hit_record(uint32_t ray, const uint32_t got[8], const uint32_t want[8]);
 
+// The control CPU's work by kernel (rt_hal_cpu_kernel): calls, items and
+// the modelled instructions and cycles (docs/timing.md, "The control CPU").
+struct CpuKernelStats {
+    uint64_t calls = 0, items = 0, instructions = 0, cycles = 0;
+};
+
+// The instructions the firmware built for rv32imf executes in one call of
+// `kernel` on `items` items, from the calibrated table (rt_cpu_costs.h).
+double cpu_kernel_instructions(uint32_t kernel, uint64_t items);
+
 // The control CPU: runs `firmware` in an SC_THREAD, then stops the
 // simulation. Its HAL calls (rt_hal.h) come here.
 class ControlCpu : public sc_core::sc_module {
@@ -242,6 +254,9 @@ class ControlCpu : public sc_core::sc_module {
     uint8_t *mem();
     uint32_t mem_size();
     uint32_t ray_cycles(uint32_t ray) const { return accel_.ray_cycles(ray); }
+    // rt_hal_cpu_kernel: the kernel's modelled cycles pass on the CPU's clock.
+    void cpu_kernel(uint32_t kernel, uint32_t items);
+    const std::vector<CpuKernelStats> &kernel_stats() const { return kernels_; }
 
   private:
     const PlatformConfig cfg_;
@@ -253,6 +268,8 @@ class ControlCpu : public sc_core::sc_module {
     int exit_code_ = -1;
     bool finished_ = false;
     std::string error_;
+    std::vector<CpuKernelStats> kernels_;
+    sc_core::sc_time cpu_period_;
 
     void run();
 };

@@ -253,6 +253,8 @@ static void test_registry()
         {"accel.tri_lanes", "1", "rays"},
         {"accel.pass_switch_cycles", "2", "cycles"},
         {"accel.clock_mhz", "1000", "MHz"},
+        {"cpu.clock_mhz", "1000", "MHz"},
+        {"cpu.cpi", "1.5", "cycles/instruction"},
         {"cache.enabled", "true", ""},
         {"cache.capacity_bytes", "32768", "bytes"},
         {"cache.line_bytes", "64", "bytes"},

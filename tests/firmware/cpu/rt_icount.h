@@ -1,0 +1,10 @@
+/* rt_icount.h - the calibration harness's markers, as the plugin
+ * qemu_icount.c reads them: an ecall with syscall number RT_ICOUNT_SYSCALL,
+ * a0 the event, a1 the kernel (rt_hal.h's rt_cpu_kernel), a2 its items. */
+#ifndef RT_ICOUNT_H
+#define RT_ICOUNT_H
+
+#define RT_ICOUNT_SYSCALL 0x7274   /* "rt": no Linux port uses this number */
+enum { RT_ICOUNT_KERNEL = 1, RT_ICOUNT_PAUSE = 2, RT_ICOUNT_RESUME = 3 };
+
+#endif
