@@ -462,14 +462,19 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
                    const rtsim::PlatformConfig &pc)
 {
     static const char *const name[RT_CPU_KERNELS] = {
-#define RT_CPU_KERNEL_NAME(e, n, items) #n,
+#define RT_CPU_KERNEL_NAME(e, n, items, inner) #n,
         RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_NAME)
 #undef RT_CPU_KERNEL_NAME
     };
     static const char *const items[RT_CPU_KERNELS] = {
-#define RT_CPU_KERNEL_ITEMS(e, n, what) what,
+#define RT_CPU_KERNEL_ITEMS(e, n, what, inner) what,
         RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_ITEMS)
 #undef RT_CPU_KERNEL_ITEMS
+    };
+    static const char *const inner[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_INNER(e, n, items, what) what,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_INNER)
+#undef RT_CPU_KERNEL_INNER
     };
     uint64_t instructions = 0, cycles = 0;
     for (uint32_t k = 0; k < RT_CPU_KERNELS; k++) {
@@ -477,6 +482,9 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
         st.add(key + "calls", ks[k].calls, std::string("calls of the firmware's ") + name[k] + " kernel",
                "count");
         st.add(key + "items", ks[k].items, std::string("items of its calls: ") + items[k], "count");
+        if (*inner[k])
+            st.add(key + "inner", ks[k].inner, std::string("inner items of its calls: ") + inner[k],
+                   "count");
         st.add(key + "instructions", ks[k].instructions,
                "rv32imf instructions modelled (sim/platform/rt_cpu_costs.h)", "instructions");
         st.add(key + "cycles", ks[k].cycles, "control CPU cycles: its instructions times cpu.cpi",
@@ -964,6 +972,8 @@ int sc_main(int argc, char **argv)
     st.add("sim.seconds", sc_core::sc_time_stamp().to_seconds(),
            "simulated time of the frame: the control CPU's kernels, CSR accesses and launches, "
            "one after another", "s");
+    st.add("sim.ticks", (uint64_t)sc_core::sc_time_stamp().value(),
+           "simulated time of the frame in SystemC ticks", "ps");
     add_cpu_stats(st, p.cpu.kernel_stats(), pc);
     st.add("rays.total", rs.rays, "rays traversed", "count");
     st.add("rays.extend", rs.extend_rays, "path segments (closest hit), live lanes only", "count");

@@ -43,33 +43,35 @@ uint32_t rt_hal_ray_cycles(uint32_t ray);
 
 /* ---- the control CPU's time (docs/timing.md, "The control CPU") ---- */
 
-/* The firmware's kernels: X(ENUM, stat name, what its items count). Every
- * firmware instruction between two rt_hal_cpu_kernel calls belongs to the
- * kernel the second call names. */
-#define RT_CPU_KERNEL_LIST(X)                                                       \
-    X(RT_CPU_BVH_BUILD, bvh_build, "triangles")                                     \
-    X(RT_CPU_SETUP, setup, "pixels")                                                \
-    X(RT_CPU_RAYGEN, raygen, "camera paths")                                        \
-    X(RT_CPU_RAY_RECORDS, ray_records, "extension ray records (compaction)")       \
-    X(RT_CPU_STENCIL, stencil, "lanes written (stencil)")                           \
-    X(RT_CPU_LAUNCH, launch, "launches")                                            \
-    X(RT_CPU_SHADE, shade, "hits shaded")                                           \
-    X(RT_CPU_SHADOW, shadow, "shadow lanes")                                        \
-    X(RT_CPU_COMPACTION, compaction, "live paths scanned")                          \
-    X(RT_CPU_ACCUMULATE, accumulate, "pixels")
+/* The firmware's kernels: X(ENUM, stat name, what its items count, what
+ * its inner items count, "" when it has none). Every firmware instruction
+ * between two rt_hal_cpu_kernel calls belongs to the kernel the second call
+ * names. */
+#define RT_CPU_KERNEL_LIST(X)                                                        \
+    X(RT_CPU_BVH_BUILD, bvh_build, "triangles", "")                                  \
+    X(RT_CPU_SETUP, setup, "pixels", "")                                             \
+    X(RT_CPU_RAYGEN, raygen, "camera paths", "")                                     \
+    X(RT_CPU_RAY_RECORDS, ray_records, "extension ray records (compaction)", "")    \
+    X(RT_CPU_STENCIL, stencil, "lanes written (stencil)", "")                        \
+    X(RT_CPU_LAUNCH, launch, "launches", "")                                         \
+    X(RT_CPU_SHADE, shade, "hits shaded", "light weights evaluated for NEE")         \
+    X(RT_CPU_SHADOW, shadow, "shadow rays", "masked lanes skipped (stencil)")        \
+    X(RT_CPU_COMPACTION, compaction, "live paths scanned", "")                       \
+    X(RT_CPU_ACCUMULATE, accumulate, "pixels", "learned-occlusion weights updated")
 
 typedef enum {
-#define RT_CPU_KERNEL_ENUM(e, name, items) e,
+#define RT_CPU_KERNEL_ENUM(e, name, items, inner) e,
     RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_ENUM)
 #undef RT_CPU_KERNEL_ENUM
     RT_CPU_KERNELS
 } rt_cpu_kernel;
 
 /* The simulator's mark, no register of the hardware (a no-op there): the
- * firmware has just finished `kernel` on `items` items. The platform
+ * firmware has just finished `kernel` on `items` items, of which an inner
+ * loop ran `inner` times in all (0 for a kernel without one). The platform
  * advances the control CPU's simulated time by the kernel's modelled
  * instructions (sim/platform/rt_cpu_costs.h) times cpu.cpi. */
-void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items);
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner);
 
 #ifdef __cplusplus
 }

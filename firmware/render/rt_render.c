@@ -67,6 +67,7 @@ typedef struct {
     float *lo_sum, *lo_w;    /* learned occlusion: per tile and light */
     uint32_t *lo_n, *lo_ready;
     int shadow_closest;      /* sphere lights: shadow rays are closest-hit launches */
+    uint32_t light_evals;    /* light weights evaluated for NEE since the last shade mark */
     rt_launch_desc d;
     rt_render_stats *st;
 } pt_ctx;
@@ -171,7 +172,7 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
         st->err_ray = r->err_ray;
         return -1;
     }
-    rt_hal_cpu_kernel(RT_CPU_LAUNCH, 1);
+    rt_hal_cpu_kernel(RT_CPU_LAUNCH, 1, 0);
     return 0;
 }
 
@@ -348,6 +349,7 @@ static int shade(pt_ctx *c, pt_path *path, const uint8_t *h, uint8_t *ray, pt_sh
             c->w[i] = light_weight(c, i, pos, nf, path->tile);
             wsum += c->w[i];
         }
+        c->light_evals += sc->light_count;
         float u = rt_pcg_float(&path->rng);
         float u1 = rt_pcg_float(&path->rng), u2 = rt_pcg_float(&path->rng);
         if (wsum > 0.0f && rt_light_cdf_build(c->w, sc->light_count, c->cdf)) {
@@ -467,7 +469,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         generate(c, &paths[p], p, pass);
         live[p] = p;
     }
-    rt_hal_cpu_kernel(RT_CPU_RAYGEN, npix);
+    rt_hal_cpu_kernel(RT_CPU_RAYGEN, npix, 0);
     uint32_t nlive = npix;
     for (uint32_t bounce = 0; nlive > 0; bounce++) {
         /* extend */
@@ -480,12 +482,12 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                     write_masked_ray(rays + 32ull * p);
                 shadows[p].path = PT_NO_PATH;
             }
-            rt_hal_cpu_kernel(RT_CPU_STENCIL, npix);
+            rt_hal_cpu_kernel(RT_CPU_STENCIL, npix, 0);
         } else {
             for (uint32_t j = 0; j < nlive; j++)
                 write_ray(rays + 32ull * j, paths[live[j]].org, paths[live[j]].dir,
                           u2f(0x7f800000u));
-            rt_hal_cpu_kernel(RT_CPU_RAY_RECORDS, nlive);
+            rt_hal_cpu_kernel(RT_CPU_RAY_RECORDS, nlive, 0);
         }
         c->d.ray_base = rays_addr;
         c->d.hit_base = hits_addr;
@@ -533,7 +535,8 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
             if (shade(c, &paths[pi], hits + 32ull * slot, srays + 32ull * ss, &shadows[ss], pi))
                 nshadow++;
         }
-        rt_hal_cpu_kernel(RT_CPU_SHADE, nlive);
+        rt_hal_cpu_kernel(RT_CPU_SHADE, nlive, c->light_evals);
+        c->light_evals = 0;
 
         /* connect */
         if (nshadow > 0) {
@@ -542,7 +545,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                 for (uint32_t p = 0; p < npix; p++)
                     if (shadows[p].path == PT_NO_PATH)
                         write_masked_ray(srays + 32ull * p);
-                rt_hal_cpu_kernel(RT_CPU_STENCIL, npix);
+                rt_hal_cpu_kernel(RT_CPU_STENCIL, npix, 0);
             }
             c->d.ray_base = srays_addr;
             c->d.hit_base = shits_addr;
@@ -572,7 +575,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                         c->lo_sum[e] += sh->learn;
                 }
             }
-            rt_hal_cpu_kernel(RT_CPU_SHADOW, sslots);
+            rt_hal_cpu_kernel(RT_CPU_SHADOW, nshadow, sslots - nshadow);
         }
 
         /* the live paths of the next bounce */
@@ -580,7 +583,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         for (uint32_t j = 0; j < nlive; j++)
             if (paths[live[j]].flags & PATH_ALIVE)
                 live[n++] = live[j];
-        rt_hal_cpu_kernel(RT_CPU_COMPACTION, nlive);
+        rt_hal_cpu_kernel(RT_CPU_COMPACTION, nlive, 0);
         nlive = n;
     }
     return 0;
@@ -649,7 +652,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     heap.next = scratch_mark;   /* the scratch is free again */
     st->bvh_nodes = bs.node_count;
     st->bvh_bytes = (uint32_t)bs.image_bytes;
-    rt_hal_cpu_kernel(RT_CPU_BVH_BUILD, sc->tri_count);
+    rt_hal_cpu_kernel(RT_CPU_BVH_BUILD, sc->tri_count, 0);
 
     /* ---- buffers ---- */
     c.tiles_x = (sc->width + sc->tile_px - 1) / sc->tile_px;
@@ -718,7 +721,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->pass_switch = sc->pass_switch;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);
-    rt_hal_cpu_kernel(RT_CPU_SETUP, (uint32_t)npix);
+    rt_hal_cpu_kernel(RT_CPU_SETUP, (uint32_t)npix, 0);
     for (uint32_t pass = 0; pass < sc->spp; pass++) {
         if (render_pass(&c, pass, pp, (uint32_t *)(void *)(mem + live), mem + rays, mem + hits,
                         mem + srays, mem + shits, (pt_shadow *)(void *)(mem + shadows), heat_px,
@@ -731,7 +734,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
         st->passes = pass + 1;
         if (sc->learned_occlusion)
             learn_update(&c);
-        rt_hal_cpu_kernel(RT_CPU_ACCUMULATE, (uint32_t)npix);
+        rt_hal_cpu_kernel(RT_CPU_ACCUMULATE, (uint32_t)npix, (uint32_t)lo_entries);
         if (rt_hal_pass_done(st->passes) != 0)
             break;
     }

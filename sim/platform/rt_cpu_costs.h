@@ -2,5 +2,5 @@
 #ifndef RT_CPU_COSTS_H
 #define RT_CPU_COSTS_H
 #include "rt_hal.h"
-static const double rt_cpu_costs[RT_CPU_KERNELS][3] = {{0}};
+static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {{0}};
 #endif

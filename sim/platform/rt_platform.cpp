@@ -501,14 +501,14 @@ int ControlCpu::wait_irq()
     return accel_.stopped() ? -1 : 0;
 }
 
-double cpu_kernel_instructions(uint32_t kernel, uint64_t items)
+double cpu_kernel_instructions(uint32_t kernel, uint64_t items, uint64_t inner)
 {
     const double *c = rt_cpu_costs[kernel];
     const double n = (double)items;
-    return c[0] + c[1] * n + (items > 1 ? c[2] * n * std::log2(n) : 0.0);
+    return c[0] + c[1] * n + c[2] * (double)inner + (items > 1 ? c[3] * n * std::log2(n) : 0.0);
 }
 
-void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items)
+void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
 {
     if (kernel >= RT_CPU_KERNELS) {
         if (error_.empty())
@@ -518,7 +518,8 @@ void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items)
     CpuKernelStats &k = kernels_[kernel];
     k.calls++;
     k.items += items;
-    k.instructions += (uint64_t)std::max(0.0, std::round(cpu_kernel_instructions(kernel, items)));
+    k.inner += inner;
+    k.instructions += (uint64_t)std::max(0.0, std::round(cpu_kernel_instructions(kernel, items, inner)));
     // The kernel's cycles as a whole, rounded once: the time advanced sums
     // to the cycles reported.
     const uint64_t cycles = (uint64_t)std::llround((double)k.instructions * cfg_.cpu_cpi);
@@ -590,5 +591,8 @@ int rt_hal_pass_done(uint32_t passes) { return rtsim::g_cpu->pass_done(passes); 
 
 uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray); }
 
-void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items) { rtsim::g_cpu->cpu_kernel(kernel, items); }
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
+{
+    rtsim::g_cpu->cpu_kernel(kernel, items, inner);
+}
 }

@@ -224,12 +224,13 @@ std::string compare_hit_record(uint32_t ray, const uint32_t got[8], const uint32
 // The control CPU's work by kernel (rt_hal_cpu_kernel): calls, items and
 // the modelled instructions and cycles (docs/timing.md, "The control CPU").
 struct CpuKernelStats {
-    uint64_t calls = 0, items = 0, instructions = 0, cycles = 0;
+    uint64_t calls = 0, items = 0, inner = 0, instructions = 0, cycles = 0;
 };
 
 // The instructions the firmware built for rv32imf executes in one call of
-// `kernel` on `items` items, from the calibrated table (rt_cpu_costs.h).
-double cpu_kernel_instructions(uint32_t kernel, uint64_t items);
+// `kernel` on `items` items with `inner` inner items, from the calibrated
+// table (rt_cpu_costs.h).
+double cpu_kernel_instructions(uint32_t kernel, uint64_t items, uint64_t inner);
 
 // The control CPU: runs `firmware` in an SC_THREAD, then stops the
 // simulation. Its HAL calls (rt_hal.h) come here.
@@ -255,7 +256,7 @@ class ControlCpu : public sc_core::sc_module {
     uint32_t mem_size();
     uint32_t ray_cycles(uint32_t ray) const { return accel_.ray_cycles(ray); }
     // rt_hal_cpu_kernel: the kernel's modelled cycles pass on the CPU's clock.
-    void cpu_kernel(uint32_t kernel, uint32_t items);
+    void cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner);
     const std::vector<CpuKernelStats> &kernel_stats() const { return kernels_; }
 
   private:

@@ -7,13 +7,13 @@
  *
  * SCENE_BLOCK is device memory from address 0 up to the firmware's heap as
  * rtsim lays it out (rtsim --write-scene-block FILE). The harness renders
- * it with rt_render() and prints the outcome and the image's digest (the
- * one rtsim's stats.txt calls image.digest). It implements the HAL:
+ * it with rt_render() and prints the outcome (status, passes, rays). It
+ * implements the HAL:
  * rt_hal_cpu_kernel marks each kernel's end for the plugin, and the
  * accelerator is the bit-exact C model (rt_traverse, one ray at a time, the
  * result of every execution scheme), run between a PAUSE and a RESUME mark
- * so that none of its instructions are counted. A CSR access is paused the
- * same way: on the hardware it is one load or store. rt_hal_ray_cycles
+ * so that none of its instructions are counted. A CSR access is a load or
+ * store of a register array, as on the hardware. rt_hal_ray_cycles
  * answers 0 as on the untimed golden engine.
  *
  * No C library start-up: _start takes argc and argv from the stack Linux
@@ -41,17 +41,23 @@ static uint8_t device_mem[HARNESS_MEM_BYTES] __attribute__((aligned(64)));
 static uint32_t mem_size;
 static uint32_t regs[0x200 / 4];   /* the CSRs, by word offset */
 
-static long sys(long n, long a0, long a1, long a2)
+static long sys4(long n, long a0, long a1, long a2, long a3)
 {
     register long r_a7 __asm__("a7") = n;
     register long r_a0 __asm__("a0") = a0;
     register long r_a1 __asm__("a1") = a1;
     register long r_a2 __asm__("a2") = a2;
-    __asm__ volatile("ecall" : "+r"(r_a0) : "r"(r_a7), "r"(r_a1), "r"(r_a2) : "memory");
+    register long r_a3 __asm__("a3") = a3;
+    __asm__ volatile("ecall" : "+r"(r_a0) : "r"(r_a7), "r"(r_a1), "r"(r_a2), "r"(r_a3) : "memory");
     return r_a0;
 }
 
-static void mark(long event, long kernel, long items) { sys(RT_ICOUNT_SYSCALL, event, kernel, items); }
+static long sys(long n, long a0, long a1, long a2) { return sys4(n, a0, a1, a2, 0); }
+
+static void mark(long event, long kernel, long items, long inner)
+{
+    sys4(RT_ICOUNT_SYSCALL, event, kernel, items, inner);
+}
 
 static size_t str_len(const char *s)
 {
@@ -63,15 +69,14 @@ static size_t str_len(const char *s)
 
 static void put(const char *s) { sys(SYS_WRITE, 1, (long)s, (long)str_len(s)); }
 
-static void put_u64(uint64_t v, int hex)
+static void put_u64(uint64_t v)
 {
     char b[24];
     int i = 23;
     b[i] = 0;
     do {
-        uint32_t d = (uint32_t)(v % (hex ? 16u : 10u));
-        b[--i] = (char)(d < 10 ? '0' + d : 'a' + d - 10);
-        v /= hex ? 16u : 10u;
+        b[--i] = (char)('0' + v % 10u);
+        v /= 10u;
     } while (v);
     put(b + i);
 }
@@ -140,23 +145,28 @@ static void accel_launch(void)
 }
 
 /* ---- the HAL ---- */
+/* A CSR access costs what the hardware's HAL would: a call, a bounds
+ * check, one load or store. */
 int rt_hal_csr_read(uint32_t offset, uint32_t *value)
 {
-    mark(RT_ICOUNT_PAUSE, 0, 0);
-    *value = offset < sizeof regs ? regs[offset / 4] : 0;
-    mark(RT_ICOUNT_RESUME, 0, 0);
-    return offset < sizeof regs ? 0 : -1;
+    if (offset >= sizeof regs)
+        return -1;
+    *value = regs[offset / 4];
+    return 0;
 }
 
 int rt_hal_csr_write(uint32_t offset, uint32_t value)
 {
-    mark(RT_ICOUNT_PAUSE, 0, 0);
-    if (offset == RT_REG_CTRL && (value & 1u << RT_CTRL_START))
+    if (offset >= sizeof regs)
+        return -1;
+    if (offset == RT_REG_CTRL && (value & 1u << RT_CTRL_START)) {
+        mark(RT_ICOUNT_PAUSE, 0, 0, 0);
         accel_launch();
-    else if (offset != RT_REG_CTRL && offset < sizeof regs)
+        mark(RT_ICOUNT_RESUME, 0, 0, 0);
+    } else if (offset != RT_REG_CTRL) {
         regs[offset / 4] = value;
-    mark(RT_ICOUNT_RESUME, 0, 0);
-    return offset < sizeof regs ? 0 : -1;
+    }
+    return 0;
 }
 
 int rt_hal_wait_irq(void) { return 0; }   /* the launch ran inside the write that started it */
@@ -164,7 +174,10 @@ uint8_t *rt_hal_mem(void) { return device_mem; }
 uint32_t rt_hal_mem_size(void) { return mem_size; }
 int rt_hal_pass_done(uint32_t passes) { return (void)passes, 0; }
 uint32_t rt_hal_ray_cycles(uint32_t ray) { return (void)ray, 0u; }
-void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items) { mark(RT_ICOUNT_KERNEL, kernel, items); }
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
+{
+    mark(RT_ICOUNT_KERNEL, kernel, items, inner);
+}
 
 /* ---- the program ---- */
 static int harness_main(int argc, char **argv)
@@ -202,28 +215,13 @@ static int harness_main(int argc, char **argv)
 
     rt_render_stats st;
     int rc = rt_render(SCENE_ADDR, &st);
-    mark(RT_ICOUNT_PAUSE, 0, 0);
-    /* the digest of rtsim's image.digest: FNV-1a over the mean image's float bits */
-    uint64_t digest = 1469598103934665603ull;
-    const float inv = st.passes ? 1.0f / (float)st.passes : 0.0f;
-    const uint64_t floats = 3ull * sc.width * sc.height;
-    for (uint64_t i = 0; rc == 0 && i < floats; i++) {
-        union {
-            float f;
-            uint32_t u;
-        } v;
-        v.u = rt_le32(device_mem + sc.fb_addr + 4 * i);
-        v.f *= inv;
-        digest = (digest ^ v.u) * 1099511628211ull;
-    }
+    mark(RT_ICOUNT_PAUSE, 0, 0, 0);
     put("status ");
-    put_u64(rc == 0 ? 0 : st.status, 0);
+    put_u64(rc == 0 ? 0 : st.status);
     put(" passes ");
-    put_u64(st.passes, 0);
+    put_u64(st.passes);
     put(" rays ");
-    put_u64(st.rays, 0);
-    put(" digest 0x");
-    put_u64(digest, 1);
+    put_u64(st.rays);
     put("\n");
     return rc == 0 ? 0 : 1;
 }

@@ -6,10 +6,11 @@
  * A marker is an ecall with a syscall number no Linux port uses
  * (RT_ICOUNT_SYSCALL); QEMU hands every syscall to the plugin's syscall
  * callback with its arguments before it answers -ENOSYS. Arguments: a0 the
- * event (RT_ICOUNT_KERNEL, _PAUSE, _RESUME), a1 the kernel, a2 the items.
+ * event (RT_ICOUNT_KERNEL, _PAUSE, _RESUME), a1 the kernel, a2 the items,
+ * a3 the inner items.
  * The instructions between a PAUSE and the next RESUME (the harness's
  * stand-in accelerator) are left out. At each KERNEL event the plugin
- * writes "kernel items instructions" to the file given as out=FILE: the
+ * writes "kernel items inner instructions" to the file given as out=FILE: the
  * instructions counted since the previous KERNEL event.
  *
  * Debian ships no qemu-plugin.h: the few declarations used are written out
@@ -76,7 +77,7 @@ static void on_syscall(qemu_plugin_id_t id, unsigned int vcpu, int64_t num, uint
                        uint64_t a2, uint64_t a3, uint64_t a4, uint64_t a5, uint64_t a6, uint64_t a7,
                        uint64_t a8)
 {
-    (void)id, (void)vcpu, (void)a4, (void)a5, (void)a6, (void)a7, (void)a8;
+    (void)id, (void)vcpu, (void)a5, (void)a6, (void)a7, (void)a8;
     if (num != RT_ICOUNT_SYSCALL)
         return;
     if (a1 == RT_ICOUNT_PAUSE && !paused) {
@@ -87,7 +88,7 @@ static void on_syscall(qemu_plugin_id_t id, unsigned int vcpu, int64_t num, uint
         excluded += executed - paused_at;
     } else if (a1 == RT_ICOUNT_KERNEL && !paused) {
         uint64_t counted = executed - excluded;
-        fprintf(out, "%" PRIu64 " %" PRIu64 " %" PRIu64 "\n", a2, a3, counted - last);
+        fprintf(out, "%" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 "\n", a2, a3, a4, counted - last);
         last = counted;
     }
 }

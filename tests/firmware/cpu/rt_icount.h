@@ -1,6 +1,7 @@
 /* rt_icount.h - the calibration harness's markers, as the plugin
  * qemu_icount.c reads them: an ecall with syscall number RT_ICOUNT_SYSCALL,
- * a0 the event, a1 the kernel (rt_hal.h's rt_cpu_kernel), a2 its items. */
+ * a0 the event, a1 the kernel (rt_hal.h's rt_cpu_kernel), a2 its items, a3
+ * its inner items. */
 #ifndef RT_ICOUNT_H
 #define RT_ICOUNT_H
 
