@@ -1,6 +1,39 @@
-// placeholder until calibrate_cpu.sh writes it
+// rt_cpu_costs.h - the control CPU's instructions per kernel call, written by
+// tests/firmware/cpu/calibrate_cpu.sh (make calibrate-cpu); do not edit.
+//
+// Measured under qemu-riscv32 (the plugin qemu_icount.c) on the firmware built
+// for rv32imf, tree 7cbe75c4fbd911ca5d9d9f395464856f700e0abe of firmware/, and fitted per
+// kernel over every call of these frames (rtsim --engine golden):
+//   cornell16: scenes/cornell.json --res 16x16 --spp 2
+//   cornell24: scenes/cornell.json --res 24x24 --spp 1
+//   cornell8: scenes/cornell.json --res 8x8 --spp 4
+//   stencil16: scenes/cornell.json --res 16x16 --spp 1 --set render.wavefront=stencil
+//   many12: scenes/many-lights.json --res 12x12 --spp 1
+//   learned16: scenes/many-lights.json --res 16x16 --spp 2 --set render.learned_occlusion=true --set render.occlusion_tile=4
+//   furnace12: scenes/furnace.json --res 12x12 --spp 1
+//   glass8: scenes/glass.json --res 8x8 --spp 1
+//   glossy4: scenes/glossy.json --res 4x4 --spp 1
+// instructions = fixed + per_item * items + per_inner * inner
+//              + per_nlogn * items * log2(items)
 #ifndef RT_CPU_COSTS_H
 #define RT_CPU_COSTS_H
+
 #include "rt_hal.h"
-static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {{0}};
+
+#define RT_CPU_COSTS_FIRMWARE_TREE "7cbe75c4fbd911ca5d9d9f395464856f700e0abe"
+
+// {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
+static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
+    {0.0000, 3902.632992, 0.000000, 327.446834},   // 0 bvh_build
+    {875.1427, 28.893984, 0.000000, 0.000000},   // 1 setup
+    {64.6443, 332.003218, 0.000000, 0.000000},   // 2 raygen
+    {25.2007, 113.018208, 0.000000, 0.000000},   // 3 ray_records
+    {0.0000, 50.364583, 0.000000, 0.000000},   // 4 stencil
+    {0.0000, 1880.040984, 0.000000, 0.000000},   // 5 launch
+    {413.8946, 1517.027863, 170.722881, 0.000000},   // 6 shade
+    {70.1573, 134.006469, 5.948950, 0.000000},   // 7 shadow
+    {19.7877, 13.054257, 0.000000, 0.000000},   // 8 compaction
+    {27.0000, 89.000000, 14.606934, 0.000000},   // 9 accumulate
+};
+
 #endif
