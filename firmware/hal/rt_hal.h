@@ -49,7 +49,7 @@ uint32_t rt_hal_ray_cycles(uint32_t ray);
  * names. */
 #define RT_CPU_KERNEL_LIST(X)                                                        \
     X(RT_CPU_BVH_BUILD, bvh_build, "triangles", "")                                  \
-    X(RT_CPU_SETUP, setup, "pixels", "")                                             \
+    X(RT_CPU_SETUP, setup, "pixels", "lights, tiles and learned-occlusion entries")  \
     X(RT_CPU_RAYGEN, raygen, "camera paths", "")                                     \
     X(RT_CPU_RAY_RECORDS, ray_records, "extension ray records (compaction)", "")    \
     X(RT_CPU_STENCIL, stencil, "lanes written (stencil)", "")                        \

@@ -7,7 +7,8 @@
 #       qemu-riscv32 with the counting plugin: DIR/NAME.icount, one line per
 #       kernel call, "kernel items inner instructions".
 #   cpu_fit ICOUNT...
-#       least squares per kernel over every call: instructions = fixed +
+#       least squares per kernel over every call (the BVH build's relative
+#       error, the others' absolute): instructions = fixed +
 #       per_item * items + per_inner * inner + per_nlogn * items * log2(items)
 #       (per_nlogn for the BVH build only, which has no fixed term: its
 #       fit over 12 to 71,686 triangles would make it negative; per_inner
@@ -59,11 +60,14 @@ cpu_fit() {
     {
       k = $1; n = $2 + 0; q = $3 + 0; y = $4 + 0
       c[0] = 1; c[1] = n; c[2] = q; c[3] = n > 1 ? n * log(n) / log(2) : 0
+      # the BVH build, once per frame from 12 to 71,686 triangles: its
+      # relative error least (each call weighted by 1 / y^2)
+      w = k == 0 && y > 0 ? 1 / (y * y) : 1
       if (!(k in seen)) { seen[k] = 1; first_n[k] = n; first_q[k] = q }
       if (n != first_n[k]) vary_n[k] = 1
       if (q != first_q[k]) vary_q[k] = 1
       if (q != 0) has_q[k] = 1
-      for (i = 0; i < 4; i++) { for (j = 0; j < 4; j++) G[k, i, j] += c[i] * c[j]; H[k, i] += c[i] * y }
+      for (i = 0; i < 4; i++) { for (j = 0; j < 4; j++) G[k, i, j] += w * c[i] * c[j]; H[k, i] += w * c[i] * y }
       if (k + 0 > kmax) kmax = k + 0
     }
     END {
