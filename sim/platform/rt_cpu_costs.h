@@ -2,7 +2,7 @@
 // tests/firmware/cpu/calibrate_cpu.sh (make calibrate-cpu); do not edit.
 //
 // Measured under qemu-riscv32 (the plugin qemu_icount.c) on the firmware built
-// for rv32imf, tree 7cbe75c4fbd911ca5d9d9f395464856f700e0abe of firmware/, and fitted per
+// for rv32imf, tree e8c9f61f2442ece6a77f1097c05800728ba09924 of firmware/, and fitted per
 // kernel over every call of these frames (rtsim --engine golden):
 //   cornell16: scenes/cornell.json --res 16x16 --spp 2
 //   cornell24: scenes/cornell.json --res 24x24 --spp 1
@@ -20,12 +20,12 @@
 
 #include "rt_hal.h"
 
-#define RT_CPU_COSTS_FIRMWARE_TREE "7cbe75c4fbd911ca5d9d9f395464856f700e0abe"
+#define RT_CPU_COSTS_FIRMWARE_TREE "e8c9f61f2442ece6a77f1097c05800728ba09924"
 
 // {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
 static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
-    {0.0000, 3902.632992, 0.000000, 327.446834},   // 0 bvh_build
-    {875.1427, 28.893984, 0.000000, 0.000000},   // 1 setup
+    {0.0000, 2085.766979, 0.000000, 355.681083},   // 0 bvh_build
+    {343.5747, 27.032554, 6.822848, 0.000000},   // 1 setup
     {64.6443, 332.003218, 0.000000, 0.000000},   // 2 raygen
     {25.2007, 113.018208, 0.000000, 0.000000},   // 3 ray_records
     {0.0000, 50.364583, 0.000000, 0.000000},   // 4 stencil
