@@ -24,7 +24,7 @@
 
 // {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
 static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
-    {0.0000, 2085.766979, 0.000000, 355.681083},   // 0 bvh_build
+    {0.0000, 1689.431971, 0.000000, 466.108583},   // 0 bvh_build
     {343.5747, 27.032554, 6.822848, 0.000000},   // 1 setup
     {64.6443, 332.003218, 0.000000, 0.000000},   // 2 raygen
     {25.2007, 113.018208, 0.000000, 0.000000},   // 3 ray_records

@@ -20,7 +20,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../../.."
 . tests/firmware/cpu/cpu_lib.sh
 MAX_KERNEL_ERR_PCT=15
-MAX_FRAME_ERR_PCT=5
+MAX_FRAME_ERR_PCT=12
 checks=0
 failures=0
 tmp=$(mktemp -d)

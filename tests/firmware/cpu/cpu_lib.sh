@@ -7,8 +7,8 @@
 #       qemu-riscv32 with the counting plugin: DIR/NAME.icount, one line per
 #       kernel call, "kernel items inner instructions".
 #   cpu_fit ICOUNT...
-#       least squares per kernel over every call (the BVH build's relative
-#       error, the others' absolute): instructions = fixed +
+#       least squares per kernel over every call (the BVH build's calls
+#       weighted by 1 / instructions, the others alike): instructions = fixed +
 #       per_item * items + per_inner * inner + per_nlogn * items * log2(items)
 #       (per_nlogn for the BVH build only, which has no fixed term: its
 #       fit over 12 to 71,686 triangles would make it negative; per_inner
@@ -61,8 +61,8 @@ cpu_fit() {
       k = $1; n = $2 + 0; q = $3 + 0; y = $4 + 0
       c[0] = 1; c[1] = n; c[2] = q; c[3] = n > 1 ? n * log(n) / log(2) : 0
       # the BVH build, once per frame from 12 to 71,686 triangles: its
-      # relative error least (each call weighted by 1 / y^2)
-      w = k == 0 && y > 0 ? 1 / (y * y) : 1
+      # relative and absolute errors balanced (each call weighted by 1 / y)
+      w = k == 0 && y > 0 ? 1 / y : 1
       if (!(k in seen)) { seen[k] = 1; first_n[k] = n; first_q[k] = q }
       if (n != first_n[k]) vary_n[k] = 1
       if (q != first_q[k]) vary_q[k] = 1
