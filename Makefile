@@ -17,7 +17,7 @@ ROOT  := $(abspath .)
 DEB_PACKAGES := build-essential pkg-config verilator yosys libsystemc-dev \
                 libopenimageio-dev libassimp-dev libcjson-dev clang \
                 gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
-                gnuplot-nox chromium openimageio-tools
+                gnuplot-nox chromium openimageio-tools qemu-user
 
 CC     := gcc
 CXX    := g++
@@ -79,7 +79,7 @@ BENCHES    := $(BUILD)/bench_cmodel $(BUILD)/bench_bvh $(BUILD)/bench_trav
 SIM_TESTS  := $(BUILD)/test_mem_model $(BUILD)/test_platform $(BUILD)/test_cli $(BUILD)/test_image \
               $(BUILD)/test_scene $(BUILD)/test_spd $(BUILD)/test_render
 
-.PHONY: all deps build run test bench area clean lint asan-build fuzz FORCE
+.PHONY: all deps build run test bench area calibrate-cpu clean lint asan-build fuzz FORCE
 all: build
 
 deps:
@@ -351,6 +351,7 @@ TEST_SUITES := \
   "cmodel-trav|$(BUILD)/test_trav" \
   "cmodel-exec|$(BUILD)/test_exec" \
   "firmware-rv32imf|tests/check_rv32.sh" \
+  "cpu-calibration|tests/firmware/cpu/check_cpu_calibration.sh" \
   "firmware-pt-math|$(BUILD)/test_pt_math" \
   $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 2000000") \
   "rtl-box-unit|$(BUILD)/tb_box_unit 500000" \
@@ -415,6 +416,13 @@ fuzz: deps
 
 area: deps
 	@tests/area.sh
+
+# The control CPU's cost table, sim/platform/rt_cpu_costs.h, measured under
+# qemu-riscv32 on the firmware built for rv32imf (docs/timing.md); rebuild
+# rtsim after it.
+calibrate-cpu: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(BUILD)/rtsim
+	@tests/firmware/cpu/calibrate_cpu.sh
 
 clean:
 	rm -rf $(BUILD) out
