@@ -455,6 +455,14 @@ std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
 
 // The terminal summary at the end of a run: the figures a user looks at
 // first, aligned, one per line (stats.txt has them all).
+uint64_t cpu_cycles(const std::vector<rtsim::CpuKernelStats> &ks)
+{
+    uint64_t cycles = 0;
+    for (const rtsim::CpuKernelStats &k : ks)
+        cycles += k.cycles;
+    return cycles;
+}
+
 // The control CPU's kernels (rt_hal_cpu_kernel; docs/timing.md, "The
 // control CPU"): per kernel its calls, items, modelled instructions and
 // cycles, and the totals.
@@ -476,7 +484,7 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
         RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_INNER)
 #undef RT_CPU_KERNEL_INNER
     };
-    uint64_t instructions = 0, cycles = 0;
+    uint64_t instructions = 0;
     for (uint32_t k = 0; k < RT_CPU_KERNELS; k++) {
         const std::string key = std::string("cpu.") + name[k] + ".";
         st.add(key + "calls", ks[k].calls, std::string("calls of the firmware's ") + name[k] + " kernel",
@@ -490,8 +498,8 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
         st.add(key + "cycles", ks[k].cycles, "control CPU cycles: its instructions times cpu.cpi",
                "cycles");
         instructions += ks[k].instructions;
-        cycles += ks[k].cycles;
     }
+    const uint64_t cycles = cpu_cycles(ks);
     st.add("cpu.instructions", instructions, "rv32imf instructions modelled, all kernels",
            "instructions");
     st.add("cpu.cycles", cycles, "control CPU cycles, all kernels", "cycles");
@@ -500,7 +508,8 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
 }
 
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
-                   double host_s, const rtsim::MemStats *ms, const std::string &out)
+                   double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
+                   const std::string &out)
 {
     const double rays = (double)rs.rays;
     auto row = [](const char *name, const std::string &v) { std::printf("  %-24s %s\n", name, v.c_str()); };
@@ -515,6 +524,8 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                                     cycles / pc.clock_mhz / 1e3, pc.clock_mhz));
     else
         row("simulated cycles", "none: the golden engine is untimed");
+    row("frame time", fmt("%.3f ms simulated, %.3f ms of it on the control CPU", frame_s * 1e3,
+                          cpu_s * 1e3));
     row("rays", fmt("%.0f (extend %llu, shadow %llu)", rays, (unsigned long long)rs.extend_rays,
                     (unsigned long long)rs.shadow_rays));
     if (cycles)
@@ -1101,6 +1112,8 @@ int sc_main(int argc, char **argv)
         return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
-        print_summary(rs, pc, cycles, host_s, ms, opt.out_dir);
+        print_summary(rs, pc, cycles, sc_core::sc_time_stamp().to_seconds(),
+                      (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms,
+                      opt.out_dir);
     return exit_code;
 }

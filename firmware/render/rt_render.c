@@ -721,7 +721,8 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->pass_switch = sc->pass_switch;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);
-    rt_hal_cpu_kernel(RT_CPU_SETUP, (uint32_t)npix, (uint32_t)(sc->light_count + c.tiles + lo_entries));
+    rt_hal_cpu_kernel(RT_CPU_SETUP, (uint32_t)npix,
+                      (uint32_t)(sc->light_count + c.tiles + lo_entries));
     for (uint32_t pass = 0; pass < sc->spp; pass++) {
         if (render_pass(&c, pass, pp, (uint32_t *)(void *)(mem + live), mem + rays, mem + hits,
                         mem + srays, mem + shits, (pt_shadow *)(void *)(mem + shadows), heat_px,

@@ -519,7 +519,8 @@ void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
     k.calls++;
     k.items += items;
     k.inner += inner;
-    k.instructions += (uint64_t)std::max(0.0, std::round(cpu_kernel_instructions(kernel, items, inner)));
+    const double instructions = cpu_kernel_instructions(kernel, items, inner);
+    k.instructions += (uint64_t)std::max(0.0, std::round(instructions));
     // The kernel's cycles as a whole, rounded once: the time advanced sums
     // to the cycles reported.
     const uint64_t cycles = (uint64_t)std::llround((double)k.instructions * cfg_.cpu_cpi);

@@ -7,14 +7,13 @@
  *
  * SCENE_BLOCK is device memory from address 0 up to the firmware's heap as
  * rtsim lays it out (rtsim --write-scene-block FILE). The harness renders
- * it with rt_render() and prints the outcome (status, passes, rays). It
- * implements the HAL:
- * rt_hal_cpu_kernel marks each kernel's end for the plugin, and the
+ * it with rt_render() and prints the outcome (status, passes, rays). Its
+ * HAL: rt_hal_cpu_kernel marks each kernel's end for the plugin; the
  * accelerator is the bit-exact C model (rt_traverse, one ray at a time, the
  * result of every execution scheme), run between a PAUSE and a RESUME mark
- * so that none of its instructions are counted. A CSR access is a load or
- * store of a register array, as on the hardware. rt_hal_ray_cycles
- * answers 0 as on the untimed golden engine.
+ * so that none of its instructions are counted; a CSR access is a load or
+ * store of a register array, as on the hardware; rt_hal_ray_cycles answers
+ * 0 as on the untimed golden engine.
  *
  * No C library start-up: _start takes argc and argv from the stack Linux
  * gives a process, and the program talks to the kernel by ecall (openat,
