@@ -2,7 +2,7 @@
 // tests/firmware/cpu/calibrate_cpu.sh (make calibrate-cpu); do not edit.
 //
 // Measured under qemu-riscv32 (the plugin qemu_icount.c) on the firmware built
-// for rv32imf, tree e8c9f61f2442ece6a77f1097c05800728ba09924 of firmware/, and fitted per
+// for rv32imf, tree c0108e5820a5ca38b10ae337649d140965653c24 of firmware/, and fitted per
 // kernel over every call of these frames (rtsim --engine golden):
 //   cornell16: scenes/cornell.json --res 16x16 --spp 2
 //   cornell24: scenes/cornell.json --res 24x24 --spp 1
@@ -20,7 +20,7 @@
 
 #include "rt_hal.h"
 
-#define RT_CPU_COSTS_FIRMWARE_TREE "e8c9f61f2442ece6a77f1097c05800728ba09924"
+#define RT_CPU_COSTS_FIRMWARE_TREE "c0108e5820a5ca38b10ae337649d140965653c24"
 
 // {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
 static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
