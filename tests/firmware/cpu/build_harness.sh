@@ -3,7 +3,8 @@
 #   cpu_harness.elf  the firmware (renderer, BVH builder, launch helper) and
 #                    the C model for rv32imf, with the harness's HAL
 #                    (cpu_harness.c), as a static Linux-user program;
-#   qemu_icount.so   the QEMU TCG plugin that counts its instructions.
+#   qemu_icount.so   the QEMU TCG plugin that counts its instructions;
+#   icount_selftest.elf  a program whose counts are known (the plugin's test).
 # The firmware's flags are tests/check_rv32.sh's (suite firmware-rv32imf).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
@@ -30,6 +31,8 @@ libdir=$(riscv64-unknown-elf-gcc --specs=picolibc.specs -march=rv32imf -mabi=ilp
          -o /dev/null 2>&1 | tr ' ' '\n' | sed -n 's/^-L//p' | head -n 1)
 riscv64-unknown-elf-gcc -march=rv32imf -mabi=ilp32f -static -nostdlib -Wl,--no-relax "${objs[@]}" \
   -L"$libdir" -lc -lm -lgcc -o "$out/cpu_harness.elf"
+riscv64-unknown-elf-gcc -march=rv32imf -mabi=ilp32f -nostdlib -static -Wl,--no-relax -I$here \
+  $here/icount_selftest.S -o "$out/icount_selftest.elf"
 if [ ! -f "$out/qemu_icount.so" ] || [ $here/qemu_icount.c -nt "$out/qemu_icount.so" ] ||
    [ $here/rt_icount.h -nt "$out/qemu_icount.so" ]; then
   gcc -std=c11 -O2 -Wall -Wextra -Werror -shared -fPIC -I$here $here/qemu_icount.c -o "$out/qemu_icount.so"

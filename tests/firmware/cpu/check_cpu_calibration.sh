@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # Suite cpu-calibration (docs/timing.md, "The control CPU"): the control
 # CPU's cost table against fresh measurements under qemu-riscv32.
+#   0. The plugin counts exactly: icount_selftest.S's known counts, the
+#      instructions between PAUSE and RESUME left out. rtsim
+#      --write-scene-block writes the block the harness reads (the scene
+#      header's magic at 0x100, its size the heap's address) and a path it
+#      cannot write is one line on stderr and exit 1.
 #   1. The calibration, redone, gives the committed table
 #      (sim/platform/rt_cpu_costs.h) exactly: the counts are deterministic.
 #   2. On frames that are not calibration frames (other scenes, sizes and
@@ -33,6 +38,26 @@ check() {   # check WHAT GOT WANT
 stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
 tests/firmware/cpu/build_harness.sh || { echo "FAIL cpu-calibration: the harness does not build"; exit 1; }
 mapfile -t names < <(cpu_kernel_names)
+
+# 0. the counter and the scene block
+qemu-riscv32 -plugin "$CPU_BUILD/qemu_icount.so,out=$tmp/selftest" "$CPU_BUILD/icount_selftest.elf" ||
+  fail "icount_selftest.elf failed"
+check "the plugin's self-test (kernel items inner instructions)" "$(tr '\n' ' ' < "$tmp/selftest")" \
+  "1 1000 0 2008 2 10 0 35 "
+build/rtsim --scene scenes/cornell.json --engine golden --res 8x8 --spp 1 -q --out "$tmp/blk" \
+  --set platform.device_memory_bytes=$CPU_MEM_BYTES \
+  --write-scene-block "$tmp/blk.bin" || fail "rtsim --write-scene-block failed"
+check "the scene block's magic at 0x100" "$(od -An -c -j 256 -N4 "$tmp/blk.bin" | tr -d ' ')" "RTSC"
+# (the harness refuses a block whose size is not the scene header's heap address)
+check "the harness on the scene block" "$(qemu-riscv32 "$CPU_BUILD/cpu_harness.elf" "$tmp/blk.bin")" \
+  "status 0 passes 1 rays $(stat "$tmp/blk" rays.total)"
+build/rtsim --scene scenes/cornell.json --engine golden --res 8x8 --spp 1 -q --out "$tmp/blk2" \
+  --write-scene-block /nonexistent/dir/blk.bin > "$tmp/blk2.out" 2> "$tmp/blk2.err"
+check "--write-scene-block /nonexistent/dir/blk.bin: exit code" "$?" 1
+check "--write-scene-block /nonexistent/dir/blk.bin: stderr lines" "$(wc -l < "$tmp/blk2.err")" 1
+checks=$((checks + 1))
+grep -q '^rtsim: --write-scene-block: cannot write /nonexistent/dir/blk.bin' "$tmp/blk2.err" ||
+  fail "--write-scene-block /nonexistent/dir/blk.bin: $(cat "$tmp/blk2.err")"
 
 # 1. the committed table
 if tests/firmware/cpu/calibrate_cpu.sh "$tmp/costs.h" > /dev/null; then

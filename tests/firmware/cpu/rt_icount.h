@@ -6,6 +6,8 @@
 #define RT_ICOUNT_H
 
 #define RT_ICOUNT_SYSCALL 0x7274   /* "rt": no Linux port uses this number */
-enum { RT_ICOUNT_KERNEL = 1, RT_ICOUNT_PAUSE = 2, RT_ICOUNT_RESUME = 3 };
+#define RT_ICOUNT_KERNEL 1        /* the events, in a0 (also read by icount_selftest.S) */
+#define RT_ICOUNT_PAUSE 2
+#define RT_ICOUNT_RESUME 3
 
 #endif
