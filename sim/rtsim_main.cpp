@@ -25,6 +25,7 @@
 #include "rt_params.h"
 #include "rt_platform.h"
 #include "rt_regs.h"
+#include "rt_hal.h"
 #include "rt_render.h"
 #include "rt_rtl_cache.h"
 #include "rt_report.h"
@@ -483,8 +484,61 @@ std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
 
 // The terminal summary at the end of a run: the figures a user looks at
 // first, aligned, one per line (stats.txt has them all).
+uint64_t cpu_cycles(const std::vector<rtsim::CpuKernelStats> &ks)
+{
+    uint64_t cycles = 0;
+    for (const rtsim::CpuKernelStats &k : ks)
+        cycles += k.cycles;
+    return cycles;
+}
+
+// The control CPU's kernels (rt_hal_cpu_kernel; docs/timing.md, "The
+// control CPU"): per kernel its calls, items, modelled instructions and
+// cycles, and the totals.
+void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &ks,
+                   const rtsim::PlatformConfig &pc)
+{
+    static const char *const name[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_NAME(e, n, items, inner) #n,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_NAME)
+#undef RT_CPU_KERNEL_NAME
+    };
+    static const char *const items[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_ITEMS(e, n, what, inner) what,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_ITEMS)
+#undef RT_CPU_KERNEL_ITEMS
+    };
+    static const char *const inner[RT_CPU_KERNELS] = {
+#define RT_CPU_KERNEL_INNER(e, n, items, what) what,
+        RT_CPU_KERNEL_LIST(RT_CPU_KERNEL_INNER)
+#undef RT_CPU_KERNEL_INNER
+    };
+    uint64_t instructions = 0;
+    for (uint32_t k = 0; k < RT_CPU_KERNELS; k++) {
+        const std::string key = std::string("cpu.") + name[k] + ".";
+        st.add(key + "calls", ks[k].calls, std::string("calls of the firmware's ") + name[k] + " kernel",
+               "count");
+        st.add(key + "items", ks[k].items, std::string("items of its calls: ") + items[k], "count");
+        if (*inner[k])
+            st.add(key + "inner", ks[k].inner, std::string("inner items of its calls: ") + inner[k],
+                   "count");
+        st.add(key + "instructions", ks[k].instructions,
+               "rv32imf instructions modelled (sim/platform/rt_cpu_costs.h)", "instructions");
+        st.add(key + "cycles", ks[k].cycles, "control CPU cycles: its instructions times cpu.cpi",
+               "cycles");
+        instructions += ks[k].instructions;
+    }
+    const uint64_t cycles = cpu_cycles(ks);
+    st.add("cpu.instructions", instructions, "rv32imf instructions modelled, all kernels",
+           "instructions");
+    st.add("cpu.cycles", cycles, "control CPU cycles, all kernels", "cycles");
+    st.add("cpu.seconds", (double)cycles / (pc.cpu_clock_mhz * 1e6),
+           "control CPU time: its cycles at cpu.clock_mhz", "s");
+}
+
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
-                   double host_s, const rtsim::MemStats *ms, const std::string &out)
+                   double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
+                   const std::string &out)
 {
     const double rays = (double)rs.rays;
     auto row = [](const char *name, const std::string &v) { std::printf("  %-24s %s\n", name, v.c_str()); };
@@ -499,6 +553,8 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                                     cycles / pc.clock_mhz / 1e3, pc.clock_mhz));
     else
         row("simulated cycles", "none: the golden engine is untimed");
+    row("frame time", fmt("%.3f ms simulated, %.3f ms of it on the control CPU", frame_s * 1e3,
+                          cpu_s * 1e3));
     row("rays", fmt("%.0f (extend %llu, shadow %llu)", rays, (unsigned long long)rs.extend_rays,
                     (unsigned long long)rs.shadow_rays));
     if (cycles)
@@ -689,6 +745,8 @@ int sc_main(int argc, char **argv)
     pc.clock_mhz = params.get_double("accel.clock_mhz");
     pc.quantum_cycles = (uint64_t)params.get_int("platform.quantum_cycles");
     pc.csr_latency_ns = params.get_double("platform.csr_latency_ns");
+    pc.cpu_clock_mhz = params.get_double("cpu.clock_mhz");
+    pc.cpu_cpi = params.get_double("cpu.cpi");
     pc.max_cycles = (uint64_t)params.get_int("sim.max_cycles");
     pc.sample_cycles = (uint64_t)params.get_int("report.sample_cycles");
     pc.check = opt.check;
@@ -856,6 +914,13 @@ int sc_main(int argc, char **argv)
     fput(m, sc.tri_light_addr, tri_light.data(), 4ull * n);
     if (!lights.empty())
         fput(m, sc.lights_addr, lights.data(), sizeof(rt_fw_light) * lights.size());
+    if (!opt.scene_block.empty()) {
+        const std::string e = rtsim::write_file_atomic(opt.scene_block, m.data(), sc.heap_addr);
+        if (!e.empty()) {
+            std::fprintf(stderr, "rtsim: --write-scene-block: %s\n", e.c_str());
+            return 1;
+        }
+    }
 
     // The mean radiance of the passes done, and the images of it.
     auto mean_image = [&](uint32_t passes) {
@@ -1072,6 +1137,12 @@ int sc_main(int argc, char **argv)
            "rays/s");
     st.add("sim.launches", rs.launches, "accelerator launches", "count");
     st.add("sim.launch_cycles", rs.cycles, "cycles the accelerator was busy with launches", "cycles");
+    st.add("sim.seconds", sc_core::sc_time_stamp().to_seconds(),
+           "simulated time of the frame: the control CPU's kernels, CSR accesses and launches, "
+           "one after another", "s");
+    st.add("sim.ticks", (uint64_t)sc_core::sc_time_stamp().value(),
+           "simulated time of the frame in SystemC ticks", "ps");
+    add_cpu_stats(st, p.cpu.kernel_stats(), pc);
     st.add("rays.total", rs.rays, "rays traversed", "count");
     st.add("rays.extend", rs.extend_rays, "path segments (closest hit), live lanes only", "count");
     st.add("rays.shadow", rs.shadow_rays, "shadow rays of NEE, live lanes only", "count");
@@ -1198,6 +1269,8 @@ int sc_main(int argc, char **argv)
         return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
-        print_summary(rs, pc, cycles, host_s, ms, opt.out_dir);
+        print_summary(rs, pc, cycles, sc_core::sc_time_stamp().to_seconds(),
+                      (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms,
+                      opt.out_dir);
     return exit_code;
 }

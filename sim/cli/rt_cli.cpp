@@ -48,6 +48,7 @@ enum OptId {
     O_BVH,
     O_MAX_CYCLES,
     O_TRACE,
+    O_SCENE_BLOCK,
     O_TRACE_WINDOW,
     O_CHECK,
     O_CHECKPOINT,
@@ -91,6 +92,8 @@ const OptSpec kOpts[] = {
      "the ray kinds --dump-hits writes: camera, extend (bounce 1 and up), shadow"},
     {"dump-geometry", O_DUMP_GEOMETRY, "FILE.obj|.ply", nullptr, "none",
      "write the scene's triangles as loaded, in the order hits name them"},
+    {"write-scene-block", O_SCENE_BLOCK, "FILE", nullptr, "none",
+     "also write device memory up to the firmware's heap (its input) to FILE, for the CPU calibration"},
     {"check", O_CHECK, nullptr, nullptr, "off", "check every result against the golden model"},
     {"quiet", O_QUIET, nullptr, nullptr, "off", "no progress output (-q)"},
     {"help", O_HELP, nullptr, nullptr, nullptr, "print this help and exit (-h)"},
@@ -409,6 +412,12 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
                 e = "rtsim: " + fv + ": expected a file name ending in .obj or .ply";
             else
                 o.dump_geometry = val;
+            break;
+        case O_SCENE_BLOCK:
+            if (val.empty())
+                e = "rtsim: " + fv + ": expected a file name";
+            else
+                o.scene_block = val;
             break;
         case O_CHECK: o.check = true; break;
         case O_QUIET: o.quiet = true; break;

@@ -29,6 +29,8 @@
 //                             three); needs --dump-hits
 //   --dump-geometry FILE      the scene's triangles as loaded, in scene order
 //                             (name must end in .obj or .ply)
+//   --write-scene-block FILE  also write device memory [0, heap) (the
+//                             firmware's input) to FILE (CPU calibration)
 //   --check                   compare against the golden model
 //   --quiet                   no progress output
 //   --help, --version
@@ -92,6 +94,7 @@ struct CliOptions {
     uint32_t dump_kinds = 7;           // --dump-kinds as a mask: bit k = rt_hit_dump.h's kind k
     std::string dump_kinds_text;       // --dump-kinds as given, "" when not given
     std::string dump_geometry;         // --dump-geometry, "" = none
+    std::string scene_block;           // --write-scene-block, "" = none
     bool check = false;
     bool quiet = false;
     bool help = false;                 // caller prints cli_help() and exits 0

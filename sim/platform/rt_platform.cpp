@@ -2,10 +2,12 @@
 #include "rt_platform.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "rt_bvh.h"
+#include "rt_cpu_costs.h"
 #include "rt_golden.h"
 #include "rt_hal.h"
 #include "rt_regs.h"
@@ -419,7 +421,8 @@ ControlCpu *g_cpu = nullptr;   // the HAL's platform (one CPU per process)
 ControlCpu::ControlCpu(sc_core::sc_module_name name, const PlatformConfig &cfg,
                        AccelEngine &accel, std::function<int()> firmware)
     : sc_module(name), csr_socket("csr_socket"), mem_socket("mem_socket"), cfg_(cfg),
-      accel_(accel), firmware_(std::move(firmware))
+      accel_(accel), firmware_(std::move(firmware)), kernels_(RT_CPU_KERNELS),
+      cpu_period_(1000.0 / cfg.cpu_clock_mhz, SC_NS)
 {
     g_cpu = this;
     SC_HAS_PROCESS(ControlCpu);
@@ -475,6 +478,37 @@ int ControlCpu::wait_irq()
         wait(accel_.irq_event());
     qk_.reset();
     return accel_.stopped() ? -1 : 0;
+}
+
+double cpu_kernel_instructions(uint32_t kernel, uint64_t items, uint64_t inner)
+{
+    const double *c = rt_cpu_costs[kernel];
+    const double n = (double)items;
+    return c[0] + c[1] * n + c[2] * (double)inner + (items > 1 ? c[3] * n * std::log2(n) : 0.0);
+}
+
+void ControlCpu::cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
+{
+    if (kernel >= RT_CPU_KERNELS) {
+        if (error_.empty())
+            error_ = "firmware: rt_hal_cpu_kernel: no kernel " + std::to_string(kernel);
+        return;
+    }
+    CpuKernelStats &k = kernels_[kernel];
+    k.calls++;
+    k.items += items;
+    k.inner += inner;
+    const double instructions = cpu_kernel_instructions(kernel, items, inner);
+    k.instructions += (uint64_t)std::max(0.0, std::round(instructions));
+    // The kernel's cycles as a whole, rounded once: the time advanced sums
+    // to the cycles reported.
+    const uint64_t cycles = (uint64_t)std::llround((double)k.instructions * cfg_.cpu_cpi);
+    if (cycles > k.cycles) {
+        qk_.inc(cpu_period_ * (double)(cycles - k.cycles));
+        k.cycles = cycles;
+        if (qk_.need_sync())
+            qk_.sync();
+    }
 }
 
 uint8_t *ControlCpu::mem() { return dmi_ptr_; }
@@ -540,4 +574,9 @@ uint32_t rt_hal_ray_cycles(uint32_t ray) { return rtsim::g_cpu->ray_cycles(ray);
 uint32_t rt_hal_dump_kinds(void) { return rtsim::g_cpu->dump_kinds; }
 
 void rt_hal_ray_done(const rt_hal_ray_info *ray) { rtsim::g_cpu->ray_done(*ray); }
+
+void rt_hal_cpu_kernel(uint32_t kernel, uint32_t items, uint32_t inner)
+{
+    rtsim::g_cpu->cpu_kernel(kernel, items, inner);
+}
 }
