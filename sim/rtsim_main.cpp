@@ -69,8 +69,12 @@ rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
     if (params.get_string("accel.traversal") == "full-stack" && onchip > p.stack_depth)
         p.stack_depth = onchip;
     p.packet_slots = (uint32_t)params.get_int("accel.packet_slots");
-    p.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
-    p.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
+    // The lanes are the packet engine's: outside packets they need no build
+    // (rtsim refuses them there on the RTL: engine_conflict).
+    if (params.get_string("accel.exec").rfind("packet:", 0) == 0) {
+        p.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
+        p.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
+    }
     p.slot_stats = params.get_bool("accel.slot_stats");
     // The linked build's slot-cycle counters cost nothing but speed: a run
     // that did not ask for them uses it as it is.
@@ -591,7 +595,8 @@ const char kRtlBuildUsage[] =
     "--exec, ...]\n"
     "  Builds the Verilated accelerator these options ask for into the RTL cache, if it is not\n"
     "  there yet, and prints its directory; --dry-run only says whether it is there (exit 0 if\n"
-    "  it is, 1 if it must be built). The cache is $RTSIM_CACHE_DIR, else $XDG_CACHE_HOME/rtsim,\n"
+    "  it is, 1 if it must be built or cannot be named, 2 for a bad command line). The cache is\n"
+    "  $RTSIM_CACHE_DIR, else $XDG_CACHE_HOME/rtsim,\n"
     "  else ~/.cache/rtsim (docs/platform.md).\n";
 
 // rtsim rtl-build: a Verilated build made ahead of the runs that need it
@@ -618,7 +623,8 @@ int rtl_build_main(int argc, char **argv)
         std::fprintf(stderr, "%s\n", err.c_str());
         return 2;
     }
-    if (std::string xe = rtsim::exec_conflict(params); !xe.empty()) {
+    if (std::string xe = rtsim::engine_conflict(params, opt.engine);
+        !xe.empty()) {
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
     }
@@ -698,7 +704,8 @@ int sc_main(int argc, char **argv)
         std::fprintf(stderr, "rtsim: --scene FILE is required (see --help)\n");
         return 2;
     }
-    if (std::string xe = rtsim::exec_conflict(params); !xe.empty()) {
+    if (std::string xe = rtsim::engine_conflict(params, opt.engine);
+        !xe.empty()) {
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
     }

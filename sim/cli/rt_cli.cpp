@@ -508,6 +508,21 @@ std::string exec_conflict(const Params &params)
     return "";
 }
 
+std::string engine_conflict(const Params &params, const std::string &engine)
+{
+    if (std::string e = exec_conflict(params); !e.empty())
+        return e;
+    const std::string exec = params.get_string("accel.exec");
+    if (engine != "rtl" || starts_with(exec, "packet:"))
+        return "";
+    for (const char *key : {"accel.box_lanes", "accel.tri_lanes"})
+        if (const int64_t l = params.get_int(key); l != 1)
+            return "rtsim: --set " + std::string(key) + "=" + std::to_string(l) + ": the RTL's lanes are its "
+                   "packet engine's; --exec " + exec + " issues one ray per unit (use --exec packet:W, or "
+                   "--engine golden)";
+    return "";
+}
+
 std::string cli_help(const Params &params_in)
 {
     Params defaults;

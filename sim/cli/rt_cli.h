@@ -127,6 +127,13 @@ std::string single_run_output(const CliOptions &opt);
 // together, else the one-line error (rtsim: ...).
 std::string exec_conflict(const Params &params);
 
+// exec_conflict's error, else "" unless the RTL engine is given lanes
+// outside packets: the RTL's lanes are its packet engine's (MODE exec 1),
+// mimd and the stencil issue one ray per unit, so accel.box_lanes or
+// accel.tri_lanes other than 1 there is the one-line error (the golden
+// engine models lanes under any scheme).
+std::string engine_conflict(const Params &params, const std::string &engine);
+
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or
 // null), dump_hits, dump_kinds, dump_geometry, check and quiet, and an "effective" object with every parameter

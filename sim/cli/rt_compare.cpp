@@ -207,7 +207,7 @@ int compare_main(int argc, char **argv, const std::string &self)
                 if (std::string f = single_run_output(opt); !f.empty())
                     return fail2("rtsim compare: " + f + ": every run would write the same file (give it to "
                                  "one rtsim run)");
-                if (std::string e = exec_conflict(params); !e.empty())
+                if (std::string e = engine_conflict(params, opt.engine); !e.empty())
                     return fail2(e + " (in rtsim compare's " + r.name + ")");
                 r.clock_mhz = params.get_double("accel.clock_mhz");
                 r.stats["state_bits"] = state_bits(r, params);

@@ -386,7 +386,7 @@ std::string check_points(const std::vector<Point> &points, const std::string &ou
         if (!existed && ::stat(p.dir.c_str(), &st) == 0)
             made.push_back(p.dir);
         if (prc == 0)
-            err = exec_conflict(params);
+            err = engine_conflict(params, opt.engine);
         if (prc == 0 && err.empty())
             if (std::string f = single_run_output(opt); !f.empty())
                 err = "rtsim sweep: " + f + ": every point would write the same file (give it to one rtsim run)";
@@ -573,7 +573,7 @@ std::string prebuild_rtl(std::vector<Point> &points, std::vector<size_t> &todo, 
     for (size_t k = 0; k < todo.size(); k++) {
         const std::string line = first_line_of(dry[k].log);
         ::unlink(dry[k].log.c_str());
-        const size_t colon = line.rfind(": ");
+        const size_t colon = line.find(": ");   // the entry's path, then its state
         if (dry[k].status == 1 && colon != std::string::npos && line.compare(0, 7, "rtsim: ") != 0)
             missing[line.substr(0, colon)].push_back(todo[k]);
     }
@@ -974,9 +974,14 @@ int sweep_main(int argc, char **argv, const std::string &self)
             std::fprintf(stderr, "%s\n", failed_line(points[i]).c_str());
         }
     if (cluster) {
-        if (failed)
+        // The points whose RTL built go to Slurm; those whose build failed
+        // were named above and make the exit 1.
+        if (failed && todo.empty()) {
+            std::fprintf(stderr, "rtsim sweep: no point left for Slurm (every RTL build it needed failed)\n");
             return 1;
-        return slurm_sweep(s, points, todo, so, script, !slurm, quiet, self);
+        }
+        const int rc = slurm_sweep(s, points, todo, so, script, !slurm, quiet, self);
+        return failed ? 1 : rc;
     }
 
     const bool progress = !quiet && isatty(2);

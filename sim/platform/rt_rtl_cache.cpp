@@ -133,9 +133,10 @@ struct Entry {
 std::string make_entry(const RtlBuildParams &p, const std::string &src, const std::string &root, Entry &e)
 {
     std::vector<std::string> files;
+    const std::string hint = " (set RTSIM_SOURCE_DIR to rtsim's source tree)";
     std::string err = build_inputs(src, files);
     if (!err.empty())
-        return err;
+        return err + hint;
     Fnv h;
     h.add(std::to_string(kRtlModelAbi));
     h.add(p.verilator_names());
@@ -149,7 +150,7 @@ std::string make_entry(const RtlBuildParams &p, const std::string &src, const st
         std::string bytes;
         err = read_regular_file(src + "/" + f, kMaxSource, bytes);
         if (!err.empty())
-            return src + "/" + f + ": " + err;
+            return src + "/" + f + ": " + err + hint;
         h.add(f);
         h.add(bytes);
     }
@@ -289,6 +290,11 @@ std::string build(const Entry &e, const RtlBuildParams &p, const std::string &sr
     int rc = run_logged(argv, src, log, false);
     if (rc == 0)
         rc = run_logged(make, src, log, true);
+    if (rc < 0) {
+        fs::remove_all(tmp, ec);
+        return "building the RTL with " + p.verilator_names() + ": cannot start verilator or make: " +
+               std::strerror(errno);
+    }
     if (rc != 0) {
         fs::remove_all(tmp, ec);
         return "building the RTL with " + p.verilator_names() + " failed (exit " + std::to_string(rc) +
@@ -303,12 +309,16 @@ std::string build(const Entry &e, const RtlBuildParams &p, const std::string &sr
     fs::remove_all(tmp, ec2);
     std::string digest;
     std::string err = ec ? ec.message() : lib_digest(staged + "/" + kLibName, digest);
-    if (!err.empty())
+    if (!err.empty()) {
+        fs::remove_all(staged, ec2);
         return "the RTL build left no library: " + err;
+    }
     const std::string manifest = e.key_text + "library " + digest + "\n";
     err = write_file_atomic(staged + "/" + kManifest, manifest.data(), manifest.size());
-    if (!err.empty())
+    if (!err.empty()) {
+        fs::remove_all(staged, ec2);
         return err;
+    }
     fs::remove_all(e.dir, ec);
     fs::rename(staged, e.dir, ec);
     if (ec)
@@ -350,8 +360,7 @@ std::string name_entry(const RtlBuildParams &p, const RtlCacheOptions &o, Entry 
         return "rtsim: cannot create the RTL cache " + root + ": " + ec.message();
     std::string err = make_entry(p, source_dir(o), root, e);
     if (!err.empty())
-        return "rtsim: the RTL with " + p.verilator_names() + " needs a build, but " + err +
-               " (set RTSIM_SOURCE_DIR to rtsim's source tree)";
+        return "rtsim: the RTL with " + p.verilator_names() + " needs a build, but " + err;
     return "";
 }
 

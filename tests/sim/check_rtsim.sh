@@ -279,6 +279,8 @@ ok '[ "$(cat $tmp/trfull.rc)" = 0 ] && [ -s $tmp/waves/full.fst ] && ! grep -q "
    "--trace without a window: want a trace and no warnings: $(cat $tmp/trfull.log)"
 expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine golden --exec packet:8 \
   --traversal parent-backtrack
+expect 2 "the RTL's lanes are its packet engine's; --exec stencil issues one ray per unit" --scene "$scene" \
+  --exec stencil --set accel.box_lanes=4
 # an accelerator that needs a build, without the sources to build it from
 RTSIM_SOURCE_DIR=$tmp/nosrc RTSIM_CACHE_DIR=$tmp/rtlcache expect 1 \
   "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 SlotStats=0 needs a build, but" \

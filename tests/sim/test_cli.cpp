@@ -589,6 +589,22 @@ static void test_cli_good()
         Run rc = run(c.args);
         check(rc.rc == 0, c.want, __LINE__);
         CHECK_EQ(rtsim::exec_conflict(rc.params), c.want);
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "golden"), c.want);
+    }
+    // The RTL's lanes are its packet engine's: none outside packets.
+    {
+        Run rc = run({"--exec", "stencil", "--set", "accel.box_lanes=4"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"),
+                 "rtsim: --set accel.box_lanes=4: the RTL's lanes are its packet engine's; --exec stencil "
+                 "issues one ray per unit (use --exec packet:W, or --engine golden)");
+        rc = run({"--set", "accel.tri_lanes=2"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"),
+                 "rtsim: --set accel.tri_lanes=2: the RTL's lanes are its packet engine's; --exec mimd "
+                 "issues one ray per unit (use --exec packet:W, or --engine golden)");
+        rc = run({"--exec", "packet:8", "--set", "accel.box_lanes=4", "--set", "accel.tri_lanes=2"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"), "");
+        rc = run({"--set", "accel.tri_lanes=6"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"), "rtsim: --set accel.tri_lanes=6: not a power of two");
     }
 
     // --trace, --trace-window.
