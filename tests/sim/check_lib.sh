@@ -12,16 +12,19 @@ failures=0
 fail() { echo "FAIL $suite: $*"; failures=$((failures + 1)); }
 ok() { checks=$((checks + 1)); if ! eval "$1"; then fail "$2"; fi; }
 stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
-expect() {
-  local code=$1 pat=$2; shift 2
+# match_one CODE GREP_MODE PATTERN ARGS...: $bin ARGS exits with CODE and
+# prints one line on stderr that holds PATTERN (grep -G or -F).
+match_one() {
+  local code=$1 mode=$2 pat=$3; shift 3
   local out rc
   out=$(timeout 60 "$bin" "$@" 2>&1 >/dev/null)
   rc=$?
   checks=$((checks + 1))
-  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
+  if [ "$rc" != "$code" ] || ! echo "$out" | grep -q "$mode" -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
     fail "$(basename "$bin") $*: exit $rc (want $code), message: $out"
   fi
 }
+expect() { local code=$1 pat=$2; shift 2; match_one "$code" -G "$pat" "$@"; }
 
 # shot PAGE PNG LOG: headless Chromium loads PAGE and screenshots it, its
 # console into LOG; page_ok PAGE NAME: the checks every self-contained page
@@ -46,13 +49,4 @@ page_ok() {
 
 # refused PATTERN ARGS...: `$bin sweep ARGS` is refused with one line holding
 # PATTERN (a fixed string) and exit 2 (a bad command line).
-refused() {
-  local pat=$1; shift
-  local out rc
-  out=$("$bin" sweep "$@" 2>&1 >/dev/null)
-  rc=$?
-  checks=$((checks + 1))
-  if [ "$rc" != 2 ] || ! echo "$out" | grep -qF -- "$pat" || [ "$(echo "$out" | wc -l)" != 1 ]; then
-    fail "rtsim sweep $*: exit $rc (want 2), message: $out"
-  fi
-}
+refused() { local pat=$1; shift; match_one 2 -F "$pat" sweep "$@"; }
