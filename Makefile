@@ -127,8 +127,7 @@ ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg
 # other set is built on demand into the RTL cache (rt_rtl_cache.h), with the
 # same flags.
 ACCEL_PARAMS := NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=1 TriLanes=1 SlotStats=$(ACCEL_SLOT_STATS)
-ACCEL_PARAM_DEFS := -DRT_RTL_SLOTS=16 -DRT_RTL_STACK_DEPTH=8 -DRT_RTL_PACKET_SLOTS=2 -DRT_RTL_BOX_LANES=1 \
-                    -DRT_RTL_TRI_LANES=1 -DRT_RTL_SLOT_STATS=$(ACCEL_SLOT_STATS)
+ACCEL_PARAM_DEFS := $(addprefix -DRT_RTL_,$(ACCEL_PARAMS))
 $(ACCEL_LIB): $(RTL_SRC) $(ACCEL_FLAGS_STAMP)
 	@rm -rf $(ACCEL_DIR)
 	$(VERILATOR) --cc -Wall $(ACCEL_VFLAGS) $(addprefix -G,$(ACCEL_PARAMS)) \

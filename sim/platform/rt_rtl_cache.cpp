@@ -267,14 +267,11 @@ std::string build(const Entry &e, const RtlBuildParams &p, const std::string &sr
     std::vector<std::string> argv = {"verilator", "--cc", "--exe", "-Wall"};
     for (const std::string &w : words(RTSIM_ACCEL_VFLAGS))
         argv.push_back(w);
-    for (const std::string &g : words(p.verilator_names()))
+    std::string defs;   // the parameters again, for the glue: -DRT_RTL_NumSlots=16 ...
+    for (const std::string &g : words(p.verilator_names())) {
         argv.push_back("-G" + g);
-    const std::string defs = " -DRT_RTL_SLOTS=" + std::to_string(p.slots) +
-                             " -DRT_RTL_STACK_DEPTH=" + std::to_string(p.stack_depth) +
-                             " -DRT_RTL_PACKET_SLOTS=" + std::to_string(p.packet_slots) +
-                             " -DRT_RTL_BOX_LANES=" + std::to_string(p.box_lanes) +
-                             " -DRT_RTL_TRI_LANES=" + std::to_string(p.tri_lanes) +
-                             " -DRT_RTL_SLOT_STATS=" + std::to_string(p.slot_stats);
+        defs += " -DRT_RTL_" + g;
+    }
     for (const char *a : {"rtl_model/rtl/lint_waivers.vlt", "-f", "rtl_model/rtl/rt_files.f", "--top-module",
                           "rt_accel"})
         argv.push_back(a);

@@ -9,9 +9,12 @@
 #include "verilated.h"
 #include "verilated_fst_c.h"
 
-// The parameters this build was made with (-D by whoever compiles it).
-#ifndef RT_RTL_SLOTS
-#error "define RT_RTL_SLOTS, RT_RTL_STACK_DEPTH, RT_RTL_PACKET_SLOTS, RT_RTL_BOX_LANES, RT_RTL_TRI_LANES, RT_RTL_SLOT_STATS"
+// The parameters this build was made with, by rt_accel's names (-D by
+// whoever compiles it: -DRT_RTL_NumSlots=16 ..., RtlBuildParams's
+// verilator_names() with the prefix).
+#if !defined(RT_RTL_NumSlots) || !defined(RT_RTL_StackDepth) || !defined(RT_RTL_PacketSlots) || \
+    !defined(RT_RTL_BoxLanes) || !defined(RT_RTL_TriLanes) || !defined(RT_RTL_SlotStats)
+#error "define RT_RTL_NumSlots, RT_RTL_StackDepth, RT_RTL_PacketSlots, RT_RTL_BoxLanes, RT_RTL_TriLanes, RT_RTL_SlotStats"
 #endif
 
 namespace {
@@ -85,12 +88,12 @@ __attribute__((visibility("default"))) uint32_t rt_rtl_model_abi(void) { return 
 
 __attribute__((visibility("default"))) void rt_rtl_model_params(rtsim::RtlBuildParams *p)
 {
-    p->slots = RT_RTL_SLOTS;
-    p->stack_depth = RT_RTL_STACK_DEPTH;
-    p->packet_slots = RT_RTL_PACKET_SLOTS;
-    p->box_lanes = RT_RTL_BOX_LANES;
-    p->tri_lanes = RT_RTL_TRI_LANES;
-    p->slot_stats = RT_RTL_SLOT_STATS;
+    p->slots = RT_RTL_NumSlots;
+    p->stack_depth = RT_RTL_StackDepth;
+    p->packet_slots = RT_RTL_PacketSlots;
+    p->box_lanes = RT_RTL_BoxLanes;
+    p->tri_lanes = RT_RTL_TriLanes;
+    p->slot_stats = RT_RTL_SlotStats;
 }
 
 __attribute__((visibility("default"))) rtsim::RtlModel *rt_rtl_model_create(void)
