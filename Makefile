@@ -47,20 +47,19 @@ VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/r
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
              -O2 -Wall -Wextra -Werror -ffp-contract=off
 
-# The flags of every Verilated build, one line in a file that changes only
-# when a flag does (make ACCEL_OPT=-O3, ACCEL_VFLAGS=...): the Verilated
-# builds depend on it and start from an empty directory, so a new flag
-# rebuilds them (make itself tracks files, not flags).
+# The flags of the Verilated builds, one line (STAMP_TEXT) in a file that
+# changes only when a flag does (make ACCEL_OPT=-O3, ACCEL_VFLAGS=...): the
+# Verilated builds depend on it and start from an empty directory, so a new
+# flag rebuilds them (make itself tracks files, not flags). One stamp for
+# the testbenches, one for rtsim's accelerator library (and the RTL cache's
+# builds, which repeat its flags).
 VL_FLAGS_STAMP := $(BUILD)/vl/flags
-$(VL_FLAGS_STAMP): FORCE
-	@mkdir -p $(@D)
-	@printf '%s\n' '$(VFLAGS) $(VCFLAGS)' > $@.new; \
-	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
-# the same for rtsim's accelerator library and the RTL cache's builds
 ACCEL_FLAGS_STAMP := $(BUILD)/vl/accel_flags
-$(ACCEL_FLAGS_STAMP): FORCE
+$(VL_FLAGS_STAMP): STAMP_TEXT = $(VFLAGS) $(VCFLAGS)
+$(ACCEL_FLAGS_STAMP): STAMP_TEXT = $(ACCEL_VFLAGS) | $(ACCEL_PARAMS) | $(ACCEL_LIB_OPT)
+$(VL_FLAGS_STAMP) $(ACCEL_FLAGS_STAMP): FORCE
 	@mkdir -p $(@D)
-	@printf '%s\n' '$(ACCEL_VFLAGS) | $(ACCEL_PARAMS) | $(ACCEL_LIB_OPT)' > $@.new; \
+	@printf '%s\n' '$(STAMP_TEXT)' > $@.new; \
 	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
 FORCE:
 RTL_SRC   := $(wildcard rtl_model/rtl/*.sv) rtl_model/rtl/rt_files.f rtl_model/rtl/lint_waivers.vlt

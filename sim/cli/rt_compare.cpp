@@ -144,16 +144,10 @@ int compare_main(int argc, char **argv, const std::string &self)
         } else if (value("--bvh")) {
             bvhs = split_list(v);
         } else if (value("--vary")) {
-            const size_t eq = v.find('=');
             if (!vary_key.empty())
                 return fail2("rtsim compare: --vary " + v + ": one --vary only (rtsim sweep takes several grids)");
-            if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
-                return fail2("rtsim compare: --vary " + v + ": expected KEY=V1,V2,...");
-            vary_key = v.substr(0, eq);
-            vary_values = split_list(v.substr(eq + 1));
-            for (const std::string &x : vary_values)
-                if (x.empty())
-                    return fail2("rtsim compare: --vary " + v + ": an empty value");
+            if (std::string e = split_key_values(v, vary_key, vary_values); !e.empty())
+                return fail2("rtsim compare: --vary " + v + ": " + e);
         } else if (value("--out")) {
             out = v;
         } else if (value("-j") || value("--jobs")) {

@@ -30,6 +30,19 @@ std::vector<std::string> split_list(const std::string &s)
     return v;
 }
 
+std::string split_key_values(const std::string &s, std::string &key, std::vector<std::string> &values)
+{
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == s.size())
+        return "expected KEY=V1,V2,...";
+    key = s.substr(0, eq);
+    values = split_list(s.substr(eq + 1));
+    for (const std::string &x : values)
+        if (x.empty())
+            return "an empty value";
+    return "";
+}
+
 bool option_value(int argc, char **argv, int &i, const char *name, std::string &v)
 {
     const std::string a = argv[i], n = name, eq = n + "=";

@@ -13,6 +13,10 @@ namespace rtsim {
 // "a,b,c" -> {"a", "b", "c"} (an empty field stays an empty string).
 std::vector<std::string> split_list(const std::string &s);
 
+// "KEY=V1,V2,..." (a --grid or --vary value) into its key and values: ""
+// or why not ("expected KEY=V1,V2,...", "an empty value").
+std::string split_key_values(const std::string &s, std::string &key, std::vector<std::string> &values);
+
 // A subcommand's option NAME VALUE or NAME=VALUE at argv[i]: true with the
 // value in v (i moves past a separate value); false when argv[i] is not it
 // or its value is missing.

@@ -314,13 +314,9 @@ const char *const kSpecHead = "# rtsim sweep spec 1";
 // --grid KEY=V1,V2,...: "" or why it is refused.
 std::string add_grid(std::vector<Grid> &grids, const std::string &v)
 {
-    const size_t eq = v.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
-        return "--grid " + v + ": expected KEY=V1,V2,...";
-    Grid g{v.substr(0, eq), split_list(v.substr(eq + 1))};
-    for (const std::string &x : g.values)
-        if (x.empty())
-            return "--grid " + v + ": an empty value";
+    Grid g;
+    if (std::string e = split_key_values(v, g.key, g.values); !e.empty())
+        return "--grid " + v + ": " + e;
     for (const Grid &o : grids)
         if (o.key == g.key)
             return "--grid " + g.key + " given twice";

@@ -127,6 +127,7 @@ std::string build_inputs(const std::string &src, std::vector<std::string> &files
 }
 
 struct Entry {
+    std::string src, root;            // the sources it is built from, the cache it is in
     std::string name, dir, key_text;
 };
 
@@ -154,6 +155,8 @@ std::string make_entry(const RtlBuildParams &p, const std::string &src, const st
         h.add(f);
         h.add(bytes);
     }
+    e.src = src;
+    e.root = root;
     e.name = "rt_accel-slots" + std::to_string(p.slots) + "-stack" + std::to_string(p.stack_depth) + "-pkt" +
              std::to_string(p.packet_slots) + "-box" + std::to_string(p.box_lanes) + "-tri" +
              std::to_string(p.tri_lanes) + "-stats" + std::to_string(p.slot_stats) + "-" + hex64(h.h);
@@ -255,8 +258,9 @@ int run_logged(const std::vector<std::string> &argv, const std::string &cwd, con
 }
 
 // Builds the entry into a directory beside it, then renames it into place.
-std::string build(const Entry &e, const RtlBuildParams &p, const std::string &src, const std::string &root)
+std::string build(const Entry &e, const RtlBuildParams &p)
 {
+    const std::string &src = e.src;
     const std::string tmp = e.dir + ".build";
     std::error_code ec;
     fs::remove_all(tmp, ec);   // a build that was killed (we hold the lock)
@@ -283,7 +287,7 @@ std::string build(const Entry &e, const RtlBuildParams &p, const std::string &sr
     const std::vector<std::string> make = {"make", "-C", tmp, "-f", "Vrt_accel.mk", "-j",
                                            std::to_string(cores > 0 ? cores : 1),
                                            std::string("OPT_FAST=") + RTSIM_ACCEL_OPT, kLibName};
-    const std::string log = root + "/" + e.name + ".log";
+    const std::string log = e.root + "/" + e.name + ".log";
     int rc = run_logged(argv, src, log, false);
     if (rc == 0)
         rc = run_logged(make, src, log, true);
@@ -387,7 +391,6 @@ RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions
     entry.clear();
     if (p == builtin_rtl_params())
         return rt_rtl_model_create;
-    const std::string src = source_dir(o), root = rtl_cache_dir(o);
     Entry e;
     error = name_entry(p, o, e);
     if (!error.empty())
@@ -420,7 +423,7 @@ RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions
                          p.verilator_names().c_str(), e.dir.c_str());
         }
         const auto t0 = std::chrono::steady_clock::now();
-        err = build(e, p, src, root);
+        err = build(e, p);
         if (err.empty() && !(f = load(e, p, err)))
             err = "the RTL just built in " + e.dir + ": " + err;
         if (!f)
