@@ -249,7 +249,7 @@ package rt_pkg;
       seen   = (axis == 2'd3) ? 4'b0 : ((n.cnt == 3'd2) ? 4'b0011 : 4'b0001);
     end
     n.order_ok = seen == 4'((5'd1 << n.cnt) - 5'd1);
-    return n;
+    node_decode = n;
   endfunction
 
 endpackage
