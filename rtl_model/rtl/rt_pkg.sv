@@ -34,20 +34,111 @@ package rt_pkg;
                                           + 2 * FpAddLatency + FpDivLatency + FpMulLatency
                                           + FpCmpLatency;
 
+  // ---- codes shared with software ----
+  // Each enum below has a twin in C (the C model, firmware/hal, sim); the
+  // suite `codes` (tests/check_codes.sh) fails when a name or value differs.
+
+  // Traversal scheme, MODE[1:0] (rt_trav_scheme in rtl_model/cmodel/rt_trav.h)
+  typedef enum logic [1:0] {
+    TravFullStack       = 2'd0,
+    TravShortStack      = 2'd1,   // k entries, restart-trail fallback
+    TravRestartTrail    = 2'd2,   // stackless (Laine 2010)
+    TravParentBacktrack = 2'd3    // stackless (Hapala et al. 2011)
+  } trav_scheme_e;
+
+  // A ray's status, hit record flags[11:8] (rt_trav_status)
+  typedef enum logic [3:0] {
+    StatusOk        = 4'd0,
+    StatusMem       = 4'd1,   // a fetch or spill outside device memory
+    StatusNode      = 4'd2,   // child count 0 or above the arity
+    StatusNodeIndex = 4'd3,   // interior child index >= node_count
+    StatusTriIndex  = 4'd4,   // leaf range past tri_count
+    StatusDepth     = 4'd5,   // deeper than MaxDepth levels
+    StatusStack     = 4'd6,   // full stack past its spill capacity
+    StatusParent    = 4'd7,   // a node is not a child of its parent
+    StatusVisits    = 4'd8    // more node and leaf visits than max_visits
+  } trav_status_e;
+
+  // The kind of step a slot is at: the stencil's tag (rt_step_kind in
+  // rtl_model/cmodel/rt_exec.h)
+  typedef enum logic [1:0] {
+    StepSetup = 2'd0,   // ray set-up and its first tmax product
+    StepNode  = 2'd1,   // node fetch, box tests, order, pushes
+    StepLeaf  = 2'd2,   // a leaf's triangle tests
+    StepPop   = 2'd3    // a pop, fill, restart or climb
+  } step_kind_e;
+  localparam int unsigned StepKinds = 4;
+
+  // Execution scheme, MODE[11:10] (RT_MODE_EXEC_* in firmware/hal/rt_regs.h)
+  typedef enum logic [1:0] {
+    ExecMimd    = 2'd0,   // independent slots
+    ExecPacket  = 2'd1,   // ray packets on the packet engine
+    ExecStencil = 2'd2    // stencil multipass over the slot array
+  } exec_mode_e;
+
+  // The MODE register (rt_regs_pkg::RegMode), field by field
+  typedef struct packed {
+    logic [17:0]  reserved_hi;   // [31:14]
+    logic [1:0]   packet_wcode;  // [13:12] packet width 4 << code
+    exec_mode_e   exec;          // [11:10]
+    logic         any_hit;       // [9]
+    logic         arity4;        // [8] BVH4 (else BVH2)
+    logic [3:0]   short_k;       // [7:4] short-stack entries
+    logic [1:0]   reserved_lo;   // [3:2]
+    trav_scheme_e scheme;        // [1:0]
+  } mode_t;
+
+  // Hit record flags word: bit 0 hit, bits 11:8 status
+  localparam int unsigned HitFlagHit   = 0;
+  localparam int unsigned HitFlagStatus = 8;
+
+  // A ray's counters (rt_trav_counters, same names and order; the launch counters
+  // sum them): nodes at bits 31:0, fill_bytes at bits 319:288
+  localparam int unsigned TravCounters = 10;
+  typedef struct packed {
+    logic [31:0] fill_bytes;    // full stack: bytes read back
+    logic [31:0] spill_bytes;   // full stack: bytes written to device memory
+    logic [31:0] pop_bytes;
+    logic [31:0] push_bytes;
+    logic [31:0] max_depth;     // most stack entries held at once
+    logic [31:0] restarts;      // returns to the root
+    logic [31:0] tri_tests;
+    logic [31:0] box_tests;
+    logic [31:0] leaves;
+    logic [31:0] nodes;
+  } trav_ctr_t;
+
   // What a traversal slot's memory request reads or writes (rt_trav_core
   // forms the address): a BVH node, a triangle record, a stack entry.
-  localparam logic [1:0] MemNode  = 2'd0;
-  localparam logic [1:0] MemTri   = 2'd1;
-  localparam logic [1:0] MemStack = 2'd2;
+  typedef enum logic [1:0] {
+    MemNode  = 2'd0,
+    MemTri   = 2'd1,
+    MemStack = 2'd2
+  } mem_kind_e;
 
   // What a traversal slot does in a cycle (rt_trav_slot's activity_o)
-  localparam logic [2:0] SlotBusy   = 3'd0;  // its state machine steps
-  localparam logic [2:0] SlotMem    = 3'd1;  // waits for a memory response
-  localparam logic [2:0] SlotMemReq = 3'd2;  // a memory request, granted or waiting
-  localparam logic [2:0] SlotTriReq = 3'd3;  // a triangle unit request
-  localparam logic [2:0] SlotUnit   = 3'd4;  // waits for box or triangle unit results
-  localparam logic [2:0] SlotResult = 3'd5;  // a result waits for the result port
-  localparam logic [2:0] SlotIdle   = 3'd6;  // no ray
+  typedef enum logic [2:0] {
+    SlotBusy   = 3'd0,  // its state machine steps
+    SlotMem    = 3'd1,  // waits for a memory response
+    SlotMemReq = 3'd2,  // a memory request, granted or waiting
+    SlotTriReq = 3'd3,  // a triangle unit request
+    SlotUnit   = 3'd4,  // waits for box or triangle unit results
+    SlotResult = 3'd5,  // a result waits for the result port
+    SlotIdle   = 3'd6   // no ray
+  } slot_activity_e;
+
+  // The slot-cycle counters' classes (stats slots.*, RegSlotsBase + 4 c):
+  // every slot in every launch cycle is in exactly one
+  typedef enum logic [2:0] {
+    CycBusy   = 3'd0,   // steps, or a request granted in this cycle
+    CycMem    = 3'd1,   // waits for a memory response
+    CycGrant  = 3'd2,   // waits for a memory or triangle unit grant
+    CycUnit   = 3'd3,   // waits for box or triangle unit results
+    CycResult = 3'd4,   // a result waits for the result port
+    CycHeld   = 3'd5,   // held by the step scheduler
+    CycIdle   = 3'd6    // no ray
+  } slot_cycle_e;
+  localparam int unsigned SlotCycleClasses = 7;
 
   // Exponent of a term inside the units: the biased exponent of the
   // significand's leading one, wide and signed so that products and
