@@ -41,7 +41,7 @@ VERILATOR := verilator
 # runs about 1.007 times as fast, docs/benchmarks.md).
 ACCEL_OPT ?= -O2
 ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
-VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
+VFLAGS    := --cc --exe --build -Wall --assert -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
 VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
@@ -75,7 +75,8 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 # Verilated testbenches: unit -> testbench source and defines.
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
-              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_packet_core \
+              $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_trav_core_units \
+              $(BUILD)/tb_packet_core \
               $(BUILD)/tb_trav_latency \
               $(BUILD)/tb_accel
 C_TESTS    := $(BUILD)/test_exec $(BUILD)/test_fp_ieee $(BUILD)/test_isect $(BUILD)/test_isect_fast $(BUILD)/test_bvh_build \
@@ -342,6 +343,15 @@ $(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h te
 	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
 	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
 
+# The traversal core with 2 box units and 2 triangle units over its 4 slots
+# (suite rtl-trav-units): the same results and counters as the C model.
+$(BUILD)/tb_trav_core_units: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+	@rm -rf $(BUILD)/vl/rt_trav_core_units
+	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GBoxUnits=2 -GTriUnits=2 -Mdir $(BUILD)/vl/rt_trav_core_units \
+	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
+	  > $(BUILD)/vl_rt_trav_core_units.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_units.log; exit 1; }
+	cp $(BUILD)/vl/rt_trav_core_units/tb $@
+
 # A testbench linked with the platform's memory timing model (the
 # single-ray latencies, docs/timing.md): $(call vl_timed_tb,TOP,DIR).
 TIMED_TB_DEPS := tests/rtl/tb_mem.h tests/rtl/tb_core.h tests/rtl/tb_latency.h sim/mem/rt_mem_model.cpp \
@@ -361,7 +371,7 @@ $(BUILD)/tb_accel: tests/rtl/tb_accel.cpp $(TIMED_TB_DEPS)
 	$(call vl_timed_tb,rt_accel,rt_accel)
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
-RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_rr_arb rt_step_sched rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
 	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
@@ -386,6 +396,8 @@ TEST_SUITES := \
   "rtl-ray-setup|$(BUILD)/tb_ray_setup 500000" \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
+  "rtl-trav-units|$(BUILD)/tb_trav_core_units 300" \
+  "rtl-assertions|tests/rtl/check_assertions.sh" \
   "rtl-packet-core|$(BUILD)/tb_packet_core 400" \
   "rtl-packets|$(BUILD)/tb_packet_core 10082 long" \
   "rtl-clock-gate|tests/check_clock_gate.sh 300" \

@@ -51,6 +51,7 @@
 #define RT_REG_EXEC_PACKETS     0x0dcu
 #define RT_REG_LANES            0x0e0u  /* RO box lanes, triangle lanes, slots */
 #define RT_REG_PASS_SWITCH      0x0e4u  /* RW cycles between stencil passes */
+#define RT_REG_UNITS            0x0e8u  /* RO the slot array's box and triangle units */
 #define RT_REG_STENCIL_BASE     0x100u  /* RO passes, enabled, occupied slots per pass kind */
 #define RT_REG_STENCIL_COUNT    0x00cu  /* (a count, not an offset) */
 #define RT_REG_SLOTS_BASE       0x140u  /* RO slot-cycles: busy, memory, grant, unit, result, held, idle */
@@ -82,6 +83,9 @@
 #define RT_LANES_TRI_SHIFT      8
 #define RT_LANES_SLOTS_SHIFT    16
 #define RT_LANES_SLOT_STATS     24      /* bit: the slot-cycle counters are built */
+/* RT_REG_UNITS fields: box units [7:0], triangle units [15:8] (the slot array's) */
+#define RT_UNITS_BOX_SHIFT      0
+#define RT_UNITS_TRI_SHIFT      8
 /* RT_REG_ERR_UNIT values */
 #define RT_UNIT_TRAVERSAL       1u      /* a slot's node, triangle or stack access */
 #define RT_UNIT_RAY_FETCH       2u

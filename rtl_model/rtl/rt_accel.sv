@@ -29,11 +29,16 @@ module rt_accel #(
   parameter int unsigned PacketSlots = 2,     // packets in flight, 2 PacketSlots <= the spill areas
   parameter int unsigned BoxLanes   = 1,      // the packet engine's box and triangle lanes
   parameter int unsigned TriLanes   = 1,
+  parameter int unsigned BoxUnits   = 1,      // the slot array's box and triangle units (UNITS)
+  parameter int unsigned TriUnits   = 1,
   localparam int unsigned FetchDepth = 16,   // ray fetches in flight, <= 16 (rt_pkg::lowest16)
   localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 16
   localparam int unsigned EntW       = $clog2(FetchDepth),
   localparam int unsigned WrW        = $clog2(WriteDepth),
-  localparam int unsigned CoreTagW   = (NumSlots > 1) ? $clog2(NumSlots) : 1
+  localparam int unsigned CoreTagW   = (NumSlots > 1) ? $clog2(NumSlots) : 1,
+  // MODE without the packet engine: neither exec 1 nor a packet width
+  // can be written
+  localparam logic [31:0] ModeMaskNoPackets = rt_regs_pkg::ModeMask & ~32'h0000_3400
 ) (
   input  logic            clk_i,
   input  logic            rst_ni,
@@ -66,7 +71,8 @@ module rt_accel #(
 );
   // ---- registers ----
   logic        busy_q, done_q, irq_q, irq_en_q, err_q;
-  logic [31:0] mode_q, node_base_q, node_count_q, tri_base_q, tri_count_q;
+  rt_pkg::mode_t mode_q;
+  logic [31:0] node_base_q, node_count_q, tri_base_q, tri_count_q;
   logic [31:0] ray_base_q, ray_count_q, hit_base_q, spill_base_q, spill_stride_q;
   logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q, pass_switch_q;
   logic [383:0] c_stat_stencil;
@@ -83,12 +89,18 @@ module rt_accel #(
   assign clear = start || (csr_write && csr_addr_i == rt_regs_pkg::RegCtrl &&
                            csr_wdata_i[rt_regs_pkg::CtrlClearStats] && !busy_q);
 
+  // The execution scheme of the launch (MODE exec; the reserved code 3 runs
+  // as packets where they are built, else as the stencil)
+  logic exec_packet, exec_stencil;
+  assign exec_packet  = mode_q.exec[0];
+  assign exec_stencil = mode_q.exec[1];
+
   // ---- traversal core ----
   logic            c_ray_valid, c_ray_ready, c_res_valid, c_res_ready, c_res_hit;
   logic [31:0]     c_ray_id, c_res_id, c_res_prim, c_res_t, c_res_u, c_res_v;
   logic [255:0]    c_ray;
-  logic [3:0]      c_res_status;
-  logic [319:0]    c_res_ctr, c_stat_ctr;
+  rt_pkg::trav_status_e c_res_status;
+  rt_pkg::trav_ctr_t c_res_ctr, c_stat_ctr;
   logic            c_req_valid, c_req_ready, c_req_we, c_rsp_valid, c_busy;
   logic [31:0]     c_req_addr, c_stat_rays, c_stat_errors, c_box_busy, c_tri_busy;
   logic [7:0]      c_req_size;
@@ -99,7 +111,9 @@ module rt_accel #(
   rt_trav_core #(
     .NumSlots   (NumSlots),
     .StackDepth (StackDepth),
-    .SlotStats  (SlotStats)
+    .SlotStats  (SlotStats),
+    .BoxUnits   (BoxUnits),
+    .TriUnits   (TriUnits)
   ) u_core (
     .clk_i                (clk_i),
     .rst_ni               (rst_ni),
@@ -107,16 +121,16 @@ module rt_accel #(
     .cfg_tri_base_i       (tri_base_q),
     .cfg_node_count_i     (node_count_q),
     .cfg_tri_count_i      (tri_count_q),
-    .cfg_arity4_i         (mode_q[8]),
-    .cfg_scheme_i         (mode_q[1:0]),
-    .cfg_short_k_i        (mode_q[7:4]),
+    .cfg_arity4_i         (mode_q.arity4),
+    .cfg_scheme_i         (mode_q.scheme),
+    .cfg_short_k_i        (mode_q.short_k),
     .cfg_stack_onchip_i   (stack_onchip_q[7:0]),
     .cfg_stack_capacity_i (stack_capacity_q[15:0]),
     .cfg_spill_base_i     (spill_base_q),
     .cfg_spill_stride_i   (spill_stride_q),
-    .cfg_any_hit_i        (mode_q[9]),
+    .cfg_any_hit_i        (mode_q.any_hit),
     .cfg_max_visits_i     (max_visits_q),
-    .cfg_stencil_i        (mode_q[11]),     // exec 2: stencil (1, packets, is not built)
+    .cfg_stencil_i        (exec_stencil),
     .cfg_pass_switch_i    (pass_switch_q[7:0]),
     .ray_valid_i          (c_ray_valid),
     .ray_ready_o          (c_ray_ready),
@@ -167,16 +181,16 @@ module rt_accel #(
   logic            pk_mode;
   logic [4:0]      pk_w;
   logic [7:0]      pk_entry_bytes;
-  assign pk_mode        = Packets && mode_q[10];
-  assign pk_w           = 5'd4 << mode_q[13:12];
+  assign pk_mode        = Packets && exec_packet;
+  assign pk_w           = 5'd4 << mode_q.packet_wcode;
   assign pk_entry_bytes = (pk_w == 5'd16) ? 8'd10 : 8'd9;
   localparam int unsigned PkTagW = (PacketSlots > 1) ? $clog2(PacketSlots) : 1;
   logic            p_ray_valid, p_ray_ready, p_ray_hole, p_ray_last, p_rsp_valid;
   logic            p_res_valid, p_res_hit, p_req_valid, p_req_we, p_busy;
   logic [31:0]     p_res_id, p_res_prim, p_res_t, p_res_u, p_res_v, p_req_addr;
   logic [31:0]     p_stat_rays, p_stat_errors;
-  logic [3:0]      p_res_status;
-  logic [319:0]    p_res_ctr, p_stat_ctr;
+  rt_pkg::trav_status_e p_res_status;
+  rt_pkg::trav_ctr_t p_res_ctr, p_stat_ctr;
   logic [255:0]    p_stat_exec;
   logic [7:0]      p_req_size;
   logic [PkTagW-1:0] p_req_tag;
@@ -197,14 +211,14 @@ module rt_accel #(
       .cfg_tri_base_i       (tri_base_q),
       .cfg_node_count_i     (node_count_q),
       .cfg_tri_count_i      (tri_count_q),
-      .cfg_arity4_i         (mode_q[8]),
-      .cfg_scheme_i         (mode_q[1:0]),
-      .cfg_short_k_i        (mode_q[7:4]),
+      .cfg_arity4_i         (mode_q.arity4),
+      .cfg_scheme_i         (mode_q.scheme),
+      .cfg_short_k_i        (mode_q.short_k),
       .cfg_stack_onchip_i   (stack_onchip_q[7:0]),
       .cfg_stack_capacity_i (stack_capacity_q[15:0]),
       .cfg_spill_base_i     (spill_base_q),
       .cfg_spill_stride_i   (spill_stride_q),
-      .cfg_any_hit_i        (mode_q[9]),
+      .cfg_any_hit_i        (mode_q.any_hit),
       .cfg_max_visits_i     (max_visits_q),
       .cfg_entry_bytes_i    (pk_entry_bytes),
       .ray_valid_i          (p_ray_valid),
@@ -315,8 +329,8 @@ module rt_accel #(
   // the result being taken: the core's, or the packet engine's
   logic         r_valid, r_hit;
   logic [31:0]  r_id, r_prim, r_t, r_u, r_v;
-  logic [3:0]   r_status;
-  logic [319:0] r_ctr;
+  rt_pkg::trav_status_e r_status;
+  rt_pkg::trav_ctr_t r_ctr;
   assign r_valid  = pk_mode ? p_res_valid : c_res_valid;
   assign r_hit    = pk_mode ? p_res_hit : c_res_hit;
   assign r_id     = pk_mode ? p_res_id : c_res_id;
@@ -410,7 +424,7 @@ module rt_accel #(
         unique case (csr_addr_i)
           rt_regs_pkg::RegIrqEnable:     irq_en_q         <= csr_wdata_i[0];
           // MODE: exec 1 (packets, with the width code) only when the engine is built
-          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & (Packets ? 32'h0000_3ff3 : 32'h0000_0bf3);
+          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & (Packets ? rt_regs_pkg::ModeMask : ModeMaskNoPackets);
           rt_regs_pkg::RegNodeBase:      node_base_q      <= csr_wdata_i;
           rt_regs_pkg::RegNodeCount:     node_count_q     <= csr_wdata_i;
           rt_regs_pkg::RegTriBase:       tri_base_q       <= csr_wdata_i;
@@ -474,10 +488,9 @@ module rt_accel #(
       if (r_valid && c_res_ready) begin
         res_buf_q <= 1'b1;
         res_id_q  <= r_id;
-        res_rec_q <= {r_ctr[127:96], r_ctr[63:32], r_ctr[31:0],
-                      20'b0, r_status, 7'b0, r_hit,
-                      r_prim, r_v, r_u, r_t};
-        if (r_status != 4'd0 && !ray_err_seen_q) begin
+        res_rec_q <= {r_ctr.tri_tests, r_ctr.leaves, r_ctr.nodes,
+                      rt_pkg::hit_flags(r_hit, r_status), r_prim, r_v, r_u, r_t};
+        if (r_status != rt_pkg::StatusOk && !ray_err_seen_q) begin
           ray_err_seen_q <= 1'b1;
           err_status_q   <= {28'b0, r_status};
           err_ray_q      <= r_id;
@@ -585,6 +598,11 @@ module rt_accel #(
                         32'(pk_mode ? BoxLanes : 1) << rt_regs_pkg::LanesBoxShift;
           read_only   = 1'b1;
         end
+        rt_regs_pkg::RegUnits: begin
+          csr_rdata_o = 32'(TriUnits) << rt_regs_pkg::UnitsTriShift |
+                        32'(BoxUnits) << rt_regs_pkg::UnitsBoxShift;
+          read_only   = 1'b1;
+        end
         default: begin
           known = 1'b0;
           if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
@@ -618,7 +636,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[319:128], r_ctr[95:64], mode_q[31:14], p_busy, mode_q[3:2], pass_switch_q[31:8],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[319:128], r_ctr[95:64], mode_q.reserved_hi, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

@@ -14,6 +14,7 @@ rtl_model/rtl/rt_box_unit.sv
 rtl_model/rtl/rt_tri_unit.sv
 rtl_model/rtl/rt_ray_setup.sv
 rtl_model/rtl/rt_rr_arb.sv
+rtl_model/rtl/rt_step_sched.sv
 rtl_model/rtl/rt_clk_gate.sv
 rtl_model/rtl/rt_pipe_gate.sv
 rtl_model/rtl/rt_trav_slot.sv

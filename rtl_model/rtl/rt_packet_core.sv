@@ -39,7 +39,7 @@ module rt_packet_core #(
   input  logic [31:0]     cfg_node_count_i,
   input  logic [31:0]     cfg_tri_count_i,
   input  logic            cfg_arity4_i,
-  input  logic [1:0]      cfg_scheme_i,
+  input  rt_pkg::trav_scheme_e cfg_scheme_i,
   input  logic [3:0]      cfg_short_k_i,
   input  logic [7:0]      cfg_stack_onchip_i,
   input  logic [15:0]     cfg_stack_capacity_i,
@@ -62,13 +62,13 @@ module rt_packet_core #(
   output logic            res_valid_o,
   input  logic            res_ready_i,
   output logic [31:0]     res_id_o,
-  output logic [3:0]      res_status_o,
+  output rt_pkg::trav_status_e res_status_o,
   output logic            res_hit_o,
   output logic [31:0]     res_prim_o,
   output logic [31:0]     res_t_o,
   output logic [31:0]     res_u_o,
   output logic [31:0]     res_v_o,
-  output logic [319:0]    res_ctr_o,
+  output rt_pkg::trav_ctr_t res_ctr_o,
 
   output logic            mem_req_valid_o,
   input  logic            mem_req_ready_i,
@@ -106,7 +106,7 @@ module rt_packet_core #(
   logic [P-1:0] p_mem_req, p_mem_gnt, p_mem_we, p_mem_rsp;
   logic [P-1:0] p_box_req, p_box_gnt, p_box_rsp, p_tri_req, p_tri_gnt, p_tri_rsp;
   logic [P-1:0] p_res_valid, p_res_ack, p_res_last;
-  logic [1:0]   p_mem_kind [P];
+  rt_pkg::mem_kind_e p_mem_kind [P];
   logic [31:0]  p_mem_index [P];
   logic [127:0] p_mem_wdata [P];
   logic [191:0] p_box_pair [P];
@@ -127,13 +127,13 @@ module rt_packet_core #(
   logic [32*TriLanes-1:0] p_tri_tmin [P];
   logic [32*TriLanes-1:0] p_tri_tmax [P];
   logic [31:0]  p_res_id [P];
-  logic [3:0]   p_res_status [P];
+  rt_pkg::trav_status_e p_res_status [P];
   logic         p_res_hit [P];
   logic [31:0]  p_res_prim [P];
   logic [31:0]  p_res_t [P];
   logic [31:0]  p_res_u [P];
   logic [31:0]  p_res_v [P];
-  logic [319:0] p_res_ctr [P];
+  rt_pkg::trav_ctr_t p_res_ctr [P];
   logic [415:0] p_pkt_ctr [P];
 
   // ---- forming packets: the group being received goes to form_q ----
@@ -492,7 +492,7 @@ module rt_packet_core #(
       pc = p_pkt_ctr[res_idx];
       for (int i = 0; i < 4; i++) sum_q[i] <= sum_q[i] + res_ctr_o[32*i +: 32];
       rays_q <= rays_q + 32'd1;
-      if (res_status_o != 4'd0) errors_q <= errors_q + 32'd1;
+      if (res_status_o != rt_pkg::StatusOk) errors_q <= errors_q + 32'd1;
       if (p_res_last[res_idx]) begin
         for (int i = 0; i < 7; i++) ex_q[i] <= ex_q[i] + pc[32*i +: 32];
         ex_q[7]  <= ex_q[7] + 32'd1;

@@ -69,6 +69,16 @@ package rt_pkg;
   } step_kind_e;
   localparam int unsigned StepKinds = 4;
 
+  // The step scheduler's policy (rt_step_sched): which slots may issue
+  typedef enum logic [0:0] {
+    SchedMimd    = 1'b0,   // every slot
+    SchedStencil = 1'b1    // per group, the slots at the step kind its rule picks
+  } sched_policy_e;
+  // How a stencil group picks the kind of its next pass
+  typedef enum logic [0:0] {
+    RuleMajority = 1'b0    // the kind most of its slots wait for; the lower kind on a tie
+  } sched_rule_e;
+
   // Execution scheme, MODE[11:10] (RT_MODE_EXEC_* in firmware/hal/rt_regs.h)
   typedef enum logic [1:0] {
     ExecMimd    = 2'd0,   // independent slots
@@ -89,8 +99,13 @@ package rt_pkg;
   } mode_t;
 
   // Hit record flags word: bit 0 hit, bits 11:8 status
-  localparam int unsigned HitFlagHit   = 0;
+  localparam int unsigned HitFlagHit    = 0;
   localparam int unsigned HitFlagStatus = 8;
+  function automatic logic [31:0] hit_flags(input logic hit, input trav_status_e status);
+    hit_flags = '0;
+    hit_flags[HitFlagHit] = hit;
+    hit_flags[HitFlagStatus +: 4] = status;
+  endfunction
 
   // A ray's counters (rt_trav_counters, same names and order; the launch counters
   // sum them): nodes at bits 31:0, fill_bytes at bits 319:288
@@ -287,14 +302,14 @@ package rt_pkg;
     logic [127:0] refs;       // reference k at 32 k
     logic [31:0]  parent;
     logic [7:0]   sord;       // the ray's sign order: the slot at position j at 2 j
-    logic [3:0]   err;        // rt_trav_status of the count and reference checks (0: ok)
+    trav_status_e err;        // of the count and reference checks
     logic         order_ok;   // the sign order names each child once
   } node_dec_t;
 
   // signs: the sign bits {z, y, x} of the ray's inverse direction. The
-  // lowest failing child decides the status, as in the C model: 2 (node) for
-  // a count outside 1 .. arity, 3 (node index) for an interior child at or
-  // past node_count, 4 (triangle index) for a leaf range past tri_count.
+  // lowest failing child decides the status, as in the C model: StatusNode for
+  // a count outside 1 .. arity, StatusNodeIndex for an interior child at or
+  // past node_count, StatusTriIndex for a leaf range past tri_count.
   // BVH2: slot 0 first when the sign on the split axis is clear (no order
   // for axis 3); BVH4: the order byte of the ray's octant.
   function automatic node_dec_t node_decode(input logic [1023:0] d, input logic arity4,
@@ -313,16 +328,16 @@ package rt_pkg;
     n.cnt    = meta[2:0];
     axis     = meta[5:4];
     for (int k = 0; k < 4; k++) n.refs[32*k +: 32] = arity4 ? d[768 + 32*k +: 32] : d[384 + 32*k +: 32];
-    n.err = 4'd0;
+    n.err = rt_pkg::StatusOk;
     if (n.cnt == 3'd0 || n.cnt > (arity4 ? 3'd4 : 3'd2)) begin
-      n.err = 4'd2;
+      n.err = rt_pkg::StatusNode;
     end else begin
       for (int k = 3; k >= 0; k--) begin
         if (3'(k) < n.cnt) begin
-          if (!n.refs[32*k+31] && {1'b0, n.refs[32*k +: 31]} >= node_count) n.err = 4'd3;
+          if (!n.refs[32*k+31] && {1'b0, n.refs[32*k +: 31]} >= node_count) n.err = rt_pkg::StatusNodeIndex;
           if (n.refs[32*k+31] &&
               ({5'b0, n.refs[32*k+4 +: 27]} + {28'b0, n.refs[32*k +: 4]} + 32'd1) > tri_count)
-            n.err = 4'd4;
+            n.err = rt_pkg::StatusTriIndex;
         end
       end
     end

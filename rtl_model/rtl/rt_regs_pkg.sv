@@ -45,6 +45,7 @@ package rt_regs_pkg;
   localparam logic [11:0] RegExecPackets     = 12'h0dc;
   localparam logic [11:0] RegLanes           = 12'h0e0;  // RO box lanes, triangle lanes, slots
   localparam logic [11:0] RegPassSwitch      = 12'h0e4;  // RW cycles between stencil passes
+  localparam logic [11:0] RegUnits           = 12'h0e8;  // RO the slot array's box and triangle units
   localparam logic [11:0] RegStencilBase     = 12'h100;  // RO passes, enabled, occupied per kind
   localparam logic [11:0] RegStencilCount    = 12'h00c;  // (a count, not an offset)
   localparam logic [11:0] RegSlotsBase       = 12'h140;  // RO slot-cycles: busy, memory, grant,
@@ -73,6 +74,9 @@ package rt_regs_pkg;
   localparam int unsigned LanesTriShift    = 8;
   localparam int unsigned LanesSlotsShift  = 16;
   localparam int unsigned LanesSlotStats   = 24;     // the slot-cycle counters are built
+  // RegUnits fields
+  localparam int unsigned UnitsBoxShift    = 0;
+  localparam int unsigned UnitsTriShift    = 8;
   // RegErrUnit values
   localparam logic [31:0] UnitTraversal    = 32'd1;  // a slot's node, triangle or stack access
   localparam logic [31:0] UnitRayFetch     = 32'd2;

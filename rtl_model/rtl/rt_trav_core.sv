@@ -33,6 +33,8 @@ module rt_trav_core #(
   parameter int unsigned StackDepth = 8,
   parameter bit          ClockGate  = 1'b1,
   parameter int unsigned SlotStats  = 1,     // 1: build the slot-cycle counters
+  parameter int unsigned BoxUnits   = 1,     // box units shared by the slots, 1 .. NumSlots
+  parameter int unsigned TriUnits   = 1,     // triangle units, 1 .. NumSlots
   localparam int unsigned TagW = (NumSlots > 1) ? $clog2(NumSlots) : 1
 ) (
   input  logic            clk_i,
@@ -43,7 +45,7 @@ module rt_trav_core #(
   input  logic [31:0]     cfg_node_count_i,
   input  logic [31:0]     cfg_tri_count_i,
   input  logic            cfg_arity4_i,
-  input  logic [1:0]      cfg_scheme_i,       // rt_trav_scheme
+  input  rt_pkg::trav_scheme_e cfg_scheme_i,
   input  logic [3:0]      cfg_short_k_i,
   input  logic [7:0]      cfg_stack_onchip_i,
   input  logic [15:0]     cfg_stack_capacity_i,
@@ -65,13 +67,13 @@ module rt_trav_core #(
   output logic            res_valid_o,
   input  logic            res_ready_i,
   output logic [31:0]     res_id_o,
-  output logic [3:0]      res_status_o,       // rt_trav_status
+  output rt_pkg::trav_status_e res_status_o,
   output logic            res_hit_o,
   output logic [31:0]     res_prim_o,
   output logic [31:0]     res_t_o,
   output logic [31:0]     res_u_o,
   output logic [31:0]     res_v_o,
-  output logic [319:0]    res_ctr_o,          // rt_trav_counters, field i at 32*i
+  output rt_pkg::trav_ctr_t res_ctr_o,
 
   output logic            mem_req_valid_o,
   input  logic            mem_req_ready_i,
@@ -90,11 +92,11 @@ module rt_trav_core #(
   /* verilator lint_off UNUSEDSIGNAL */
   input  logic            stat_count_i,       // a launch cycle: count the slot-cycles (SlotStats)
   /* verilator lint_on UNUSEDSIGNAL */
-  output logic [319:0]    stat_ctr_o,         // sums of res_ctr_o
+  output rt_pkg::trav_ctr_t stat_ctr_o,   // sums of res_ctr_o
   output logic [31:0]     stat_rays_o,        // results taken
   output logic [31:0]     stat_errors_o,      // results with a status other than ok
-  output logic [31:0]     stat_box_busy_o,    // cycles the box unit accepted a test
-  output logic [31:0]     stat_tri_busy_o,
+  output logic [31:0]     stat_box_busy_o,    // tests the box units accepted (unit-cycles)
+  output logic [31:0]     stat_tri_busy_o,    // tests the triangle units accepted
   output logic [31:0]     stat_cycles_o,      // cycles with a slot busy
   output logic [383:0]    stat_stencil_o,     // per pass kind k: passes at 32 k, enabled
                                               // slots at 32 (4 + k), occupied at 32 (8 + k)
@@ -111,7 +113,7 @@ module rt_trav_core #(
   logic [R-1:0]  s_box_req, s_tri_req, s_tri_gnt, s_tri_rsp;
   logic [R-1:0]  bx_issued_q, bx_done_q;   // box phase, see below
   logic [R-1:0]  s_done, s_ack, s_stall, s_clk_en;
-  logic [1:0]    s_mem_kind [R];
+  rt_pkg::mem_kind_e s_mem_kind [R];
   logic [31:0]   s_mem_index [R];
   logic [63:0]   s_mem_wdata [R];
   logic [95:0]   s_org [R];
@@ -125,24 +127,32 @@ module rt_trav_core #(
   logic [287:0]  s_tri_vert [R];
   logic [31:0]   s_tri_prim [R];
   logic [31:0]   s_res_id [R];
-  logic [3:0]    s_res_status [R];
+  rt_pkg::trav_status_e s_res_status [R];
   logic          s_res_hit [R];
   logic [31:0]   s_res_prim [R];
   logic [31:0]   s_res_t [R];
   logic [31:0]   s_res_u [R];
   logic [31:0]   s_res_v [R];
-  logic [319:0]  s_res_ctr [R];
+  rt_pkg::trav_ctr_t s_res_ctr [R];
 
-  // box and triangle results, routed by the tag that travels beside them
-  logic          box_valid_o, box_hit_o, tri_valid_o, tri_hit_o;
-  logic [31:0]   box_tnear_o, tri_t_o, tri_u_o, tri_v_o;
-  logic [TagW+1:0] box_tag_d;
-  logic [TagW+31:0] tri_tag_d;
+  // box and triangle results of each unit, routed by the tag that travels
+  // beside them
+  localparam int unsigned BU = BoxUnits;
+  localparam int unsigned TU = TriUnits;
+  localparam int unsigned TUW = (TU > 1) ? $clog2(TU) : 1;
+  logic [BU-1:0]   box_valid_o, box_hit_o;
+  logic [31:0]     box_tnear_o [BU];
+  logic [TagW+1:0] box_tag_d [BU];
+  logic [TU-1:0]   tri_valid_o, tri_hit_o;
+  logic [31:0]     tri_t_o [TU];
+  logic [31:0]     tri_u_o [TU];
+  logic [31:0]     tri_v_o [TU];
+  logic [TagW+31:0] tri_tag_d [TU];
 
   logic [R-1:0]  s_hold, s_step_valid, s_step_fresh;
-  logic [1:0]    s_step_kind [R];
+  rt_pkg::step_kind_e [R-1:0] s_step_kind;
   /* verilator lint_off UNUSEDSIGNAL */
-  logic [2:0]    s_activity [R];     // read only when SlotStats != 0
+  rt_pkg::slot_activity_e s_activity [R];   // read only when SlotStats != 0
   /* verilator lint_on UNUSEDSIGNAL */
 
   // ---- ray port: the lowest idle slot not yet promised takes the ray ----
@@ -228,20 +238,34 @@ module rt_trav_core #(
   /* verilator tracing_on */
 
   // ---- arbiters ----
-  logic            mem_valid, box_valid, tri_valid, res_valid;
-  logic [TagW-1:0] mem_idx, box_idx, tri_idx, res_idx;
+  // one grant per box unit and per triangle unit (unit u tests for slot
+  // box_idx[u] when box_valid[u])
+  logic            mem_valid, res_valid;
+  logic [TagW-1:0] mem_idx, res_idx;
+  logic [BU-1:0]   box_valid;
+  logic [TU-1:0]   tri_valid;
+  logic [TagW-1:0] box_idx [BU];
+  logic [TagW-1:0] tri_idx [TU];
+  logic [BU*TagW-1:0] box_idx_v;
+  logic [TU*TagW-1:0] tri_idx_v;
+  for (genvar u = 0; u < BU; u++) begin : g_box_idx
+    assign box_idx[u] = box_idx_v[TagW*u +: TagW];
+  end
+  for (genvar u = 0; u < TU; u++) begin : g_tri_idx
+    assign tri_idx[u] = tri_idx_v[TagW*u +: TagW];
+  end
 
   rt_rr_arb #(.N (R)) u_mem_arb (
     .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_mem_req & ~s_hold),
     .advance_i (mem_req_ready_i), .valid_o (mem_valid), .idx_o (mem_idx)
   );
-  rt_rr_arb #(.N (R)) u_box_arb (
+  rt_rr_arb #(.N (R), .Grants (BU)) u_box_arb (
     .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_box_req & ~bx_issued_q & ~s_hold),
-    .advance_i (1'b1), .valid_o (box_valid), .idx_o (box_idx)
+    .advance_i (1'b1), .valid_o (box_valid), .idx_o (box_idx_v)
   );
-  rt_rr_arb #(.N (R)) u_tri_arb (
+  rt_rr_arb #(.N (R), .Grants (TU)) u_tri_arb (
     .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_tri_req & ~s_hold),
-    .advance_i (1'b1), .valid_o (tri_valid), .idx_o (tri_idx)
+    .advance_i (1'b1), .valid_o (tri_valid), .idx_o (tri_idx_v)
   );
   rt_rr_arb #(.N (R)) u_res_arb (
     .clk_i (clk_i), .rst_ni (rst_ni), .req_i (s_done),
@@ -253,7 +277,9 @@ module rt_trav_core #(
     s_tri_gnt = '0;
     s_ack     = '0;
     if (mem_valid && mem_req_ready_i) s_mem_gnt[mem_idx] = 1'b1;
-    if (tri_valid) s_tri_gnt[tri_idx] = 1'b1;
+    for (int u = 0; u < TU; u++) begin
+      if (tri_valid[u]) s_tri_gnt[tri_idx[u]] = 1'b1;
+    end
     if (res_valid && res_ready_i) s_ack[res_idx] = 1'b1;
   end
 
@@ -288,11 +314,20 @@ module rt_trav_core #(
   // response, so the core accepts a response every cycle.
   assign mem_rsp_ready_o = 1'b1;
 
+  // A slot issues at most one triangle a cycle and every unit has the same
+  // latency, so at most one unit answers a slot in a cycle: s_tri_unit.
+  logic [TUW-1:0] s_tri_unit [R];
   always_comb begin
     s_mem_rsp = '0;
     s_tri_rsp = '0;
+    for (int i = 0; i < R; i++) s_tri_unit[i] = '0;
     if (mem_rsp_valid_i) s_mem_rsp[mem_rsp_tag_i] = 1'b1;
-    if (tri_valid_o) s_tri_rsp[tri_tag_d[TagW+31:32]] = 1'b1;
+    for (int u = 0; u < TU; u++) begin
+      if (tri_valid_o[u]) begin
+        s_tri_rsp[tri_tag_d[u][TagW+31:32]] = 1'b1;
+        s_tri_unit[tri_tag_d[u][TagW+31:32]] = TUW'(u);
+      end
+    end
   end
 
   // ---- box phase ----
@@ -308,27 +343,31 @@ module rt_trav_core #(
   logic [1:0]   bx_rcv_q [R];
   logic [3:0]   bx_hit_q [R];
   logic [127:0] bx_tnear_q [R];
-  logic [1:0]   box_k, rsp_k;
-  logic [TagW-1:0] rsp_slot, bx_done_idx_q;
-  assign box_k    = bx_k_q[box_idx];
-  // box k {hi, lo} of the granted slot's node
-  logic [191:0] box_pair;
-  always_comb begin
-    unique case (box_k)
-      2'd0:    box_pair = bx_node_q[box_idx][191:0];
-      2'd1:    box_pair = bx_node_q[box_idx][383:192];
-      2'd2:    box_pair = bx_node_q[box_idx][575:384];
-      default: box_pair = bx_node_q[box_idx][767:576];
-    endcase
+  logic [1:0]   box_k [BU];
+  logic [1:0]   rsp_k [BU];
+  logic [TagW-1:0] rsp_slot [BU];
+  // box k {hi, lo} of each unit's slot's node
+  logic [191:0] box_pair [BU];
+  for (genvar u = 0; u < BU; u++) begin : g_box_pair
+    assign box_k[u] = bx_k_q[box_idx[u]];
+    always_comb begin
+      unique case (box_k[u])
+        2'd0:    box_pair[u] = bx_node_q[box_idx[u]][191:0];
+        2'd1:    box_pair[u] = bx_node_q[box_idx[u]][383:192];
+        2'd2:    box_pair[u] = bx_node_q[box_idx[u]][575:384];
+        default: box_pair[u] = bx_node_q[box_idx[u]][767:576];
+      endcase
+    end
+    assign rsp_k[u]    = box_tag_d[u][1:0];
+    assign rsp_slot[u] = box_tag_d[u][TagW+1:2];
   end
-  assign rsp_k    = box_tag_d[1:0];
-  assign rsp_slot = box_tag_d[TagW+1:2];
+  // The arbiter grants a slot at most one unit a cycle, and every unit has
+  // the same latency, so a slot gets at most one result a cycle.
   /* verilator tracing_off */
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       bx_issued_q <= '0;
       bx_done_q   <= '0;
-      bx_done_idx_q <= '0;
       for (int i = 0; i < R; i++) begin
         bx_k_q[i]   <= '0;
         bx_rcv_q[i] <= '0;
@@ -336,31 +375,27 @@ module rt_trav_core #(
     end else begin
       bx_done_q   <= '0;
       bx_issued_q <= bx_issued_q & ~bx_done_q;
-      if (box_valid) begin
-        if (3'(box_k) + 3'd1 == s_box_cnt[box_idx]) begin
-          bx_k_q[box_idx] <= '0;
-          bx_issued_q[box_idx] <= 1'b1;
-        end else begin
-          bx_k_q[box_idx] <= box_k + 2'd1;
+      for (int u = 0; u < BU; u++) begin
+        if (box_valid[u]) begin
+          if (3'(box_k[u]) + 3'd1 == s_box_cnt[box_idx[u]]) begin
+            bx_k_q[box_idx[u]] <= '0;
+            bx_issued_q[box_idx[u]] <= 1'b1;
+          end else begin
+            bx_k_q[box_idx[u]] <= box_k[u] + 2'd1;
+          end
         end
-      end
-      if (box_valid_o) begin
-        if (3'(bx_rcv_q[rsp_slot]) + 3'd1 == s_box_cnt[rsp_slot]) begin
-          bx_rcv_q[rsp_slot] <= '0;
-          bx_done_q[rsp_slot] <= 1'b1;
-          bx_done_idx_q <= rsp_slot;
-        end else begin
-          bx_rcv_q[rsp_slot] <= bx_rcv_q[rsp_slot] + 2'd1;
+        if (box_valid_o[u]) begin
+          if (3'(bx_rcv_q[rsp_slot[u]]) + 3'd1 == s_box_cnt[rsp_slot[u]]) begin
+            bx_rcv_q[rsp_slot[u]] <= '0;
+            bx_done_q[rsp_slot[u]] <= 1'b1;
+          end else begin
+            bx_rcv_q[rsp_slot[u]] <= bx_rcv_q[rsp_slot[u]] + 2'd1;
+          end
         end
       end
     end
   end
   /* verilator tracing_on */
-  // The results of the slot being woken, on one bus to every slot.
-  logic [3:0]   bx_res_hit;
-  logic [127:0] bx_res_tnear;
-  assign bx_res_hit   = bx_hit_q[bx_done_idx_q];
-  assign bx_res_tnear = bx_tnear_q[bx_done_idx_q];
   // The node's boxes, taken from the memory response of a slot waiting for
   // its node (docs/memory-formats.md: box k {hi, lo} at 192 k); the slot
   // keeps the rest of the node.
@@ -370,161 +405,106 @@ module rt_trav_core #(
   end
   // The results (no reset: a slot reads them only after its node's phase).
   always_ff @(posedge clk_i) begin
-    if (box_valid && box_k == 2'd0) bx_hit_q[box_idx] <= '0;
-    if (box_valid_o) begin
-      bx_hit_q[rsp_slot][rsp_k] <= box_hit_o;
-      bx_tnear_q[rsp_slot][32*rsp_k +: 32] <= box_tnear_o;
+    for (int u = 0; u < BU; u++) begin
+      if (box_valid[u] && box_k[u] == 2'd0) bx_hit_q[box_idx[u]] <= '0;
+      if (box_valid_o[u]) begin
+        bx_hit_q[rsp_slot[u]][rsp_k[u]] <= box_hit_o[u];
+        bx_tnear_q[rsp_slot[u]][32*rsp_k[u] +: 32] <= box_tnear_o[u];
+      end
     end
   end
 
   // ---- shared units ----
-  // The box unit reads the ray's inverse direction, tmin and tmax from the
+  // A box unit reads the ray's inverse direction, tmin and tmax from the
   // slot in the cycles its stages use them (LateRay): the slot sleeps through
   // its node's box phase, so they hold still, and the unit needs no delay
   // lines for them.
-  logic [TagW-1:0] box_idx_inv, box_idx_tmin, box_idx_tmax;
-  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxInvDelay)) u_box_idx_inv (
-    .clk_i (clk_i), .valid_i (box_valid), .d_i (box_idx), .q_o (box_idx_inv)
-  );
-  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTminDelay - rt_pkg::BoxInvDelay)) u_box_idx_tmin (
-    .clk_i (clk_i), .valid_i (1'b1), .d_i (box_idx_inv), .q_o (box_idx_tmin)
-  );
-  rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTmaxDelay - rt_pkg::BoxTminDelay)) u_box_idx_tmax (
-    .clk_i (clk_i), .valid_i (1'b1), .d_i (box_idx_tmin), .q_o (box_idx_tmax)
-  );
-  rt_box_unit #(.LateRay (1'b1)) u_box (
-    .clk_i     (clk_i),
-    .rst_ni    (rst_ni),
-    .valid_i   (box_valid),
-    .org_i     (s_org[box_idx]),
-    .inv_dir_i (s_inv[box_idx_inv]),
-    .tmin_i    (s_tmin[box_idx_tmin]),
-    .tmax_i    (s_tmax[box_idx_tmax]),
-    .lo_i      (box_pair[95:0]),
-    .hi_i      (box_pair[191:96]),
-    .valid_o   (box_valid_o),
-    .hit_o     (box_hit_o),
-    .tnear_o   (box_tnear_o),
-    .tfar_o    ()
-  );
-  rt_delay #(.Width (TagW + 2), .Depth (rt_pkg::BoxLatency)) u_box_tag (
-    .clk_i (clk_i), .valid_i (box_valid), .d_i ({box_idx, box_k}), .q_o (box_tag_d)
-  );
+  for (genvar u = 0; u < BU; u++) begin : g_box_unit
+    logic [TagW-1:0] idx_inv, idx_tmin, idx_tmax;
+    rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxInvDelay)) u_idx_inv (
+      .clk_i (clk_i), .valid_i (box_valid[u]), .d_i (box_idx[u]), .q_o (idx_inv)
+    );
+    rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTminDelay - rt_pkg::BoxInvDelay)) u_idx_tmin (
+      .clk_i (clk_i), .valid_i (1'b1), .d_i (idx_inv), .q_o (idx_tmin)
+    );
+    rt_delay #(.Width (TagW), .Depth (rt_pkg::BoxTmaxDelay - rt_pkg::BoxTminDelay)) u_idx_tmax (
+      .clk_i (clk_i), .valid_i (1'b1), .d_i (idx_tmin), .q_o (idx_tmax)
+    );
+    rt_box_unit #(.LateRay (1'b1)) u_box (
+      .clk_i     (clk_i),
+      .rst_ni    (rst_ni),
+      .valid_i   (box_valid[u]),
+      .org_i     (s_org[box_idx[u]]),
+      .inv_dir_i (s_inv[idx_inv]),
+      .tmin_i    (s_tmin[idx_tmin]),
+      .tmax_i    (s_tmax[idx_tmax]),
+      .lo_i      (box_pair[u][95:0]),
+      .hi_i      (box_pair[u][191:96]),
+      .valid_o   (box_valid_o[u]),
+      .hit_o     (box_hit_o[u]),
+      .tnear_o   (box_tnear_o[u]),
+      .tfar_o    ()
+    );
+    rt_delay #(.Width (TagW + 2), .Depth (rt_pkg::BoxLatency)) u_box_tag (
+      .clk_i (clk_i), .valid_i (box_valid[u]), .d_i ({box_idx[u], box_k[u]}), .q_o (box_tag_d[u])
+    );
+  end
 
-  // The triangle unit and its tag line have their own gated clock, running
+  // Each triangle unit and its tag line have their own gated clock, running
   // while a test is in the unit.
-  logic tri_clk;
-  rt_pipe_gate #(.Latency (rt_pkg::TriLatency), .Enabled (ClockGate)) u_tri_gate (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (tri_valid), .clk_o (tri_clk)
-  );
-  rt_tri_unit u_tri (
-    .clk_i   (tri_clk),
-    .rst_ni  (rst_ni),
-    .valid_i (tri_valid),
-    .org_i   (s_org[tri_idx]),
-    .kx_i    (s_k[tri_idx][1:0]),
-    .ky_i    (s_k[tri_idx][3:2]),
-    .kz_i    (s_k[tri_idx][5:4]),
-    .sx_i    (s_shear[tri_idx][31:0]),
-    .sy_i    (s_shear[tri_idx][63:32]),
-    .sz_i    (s_shear[tri_idx][95:64]),
-    .tmin_i  (s_tmin[tri_idx]),
-    .tmax_i  (s_tmax[tri_idx]),
-    .vert_i  (s_tri_vert[tri_idx]),
-    .valid_o (tri_valid_o),
-    .hit_o   (tri_hit_o),
-    .t_o     (tri_t_o),
-    .u_o     (tri_u_o),
-    .v_o     (tri_v_o)
-  );
-  rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency), .Ring (1'b1)) u_tri_tag (
-    .clk_i (tri_clk), .valid_i (tri_valid), .d_i ({tri_idx, s_tri_prim[tri_idx]}), .q_o (tri_tag_d)
-  );
+  for (genvar u = 0; u < TU; u++) begin : g_tri_unit
+    logic tri_clk;
+    rt_pipe_gate #(.Latency (rt_pkg::TriLatency), .Enabled (ClockGate)) u_tri_gate (
+      .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (tri_valid[u]), .clk_o (tri_clk)
+    );
+    rt_tri_unit u_tri (
+      .clk_i   (tri_clk),
+      .rst_ni  (rst_ni),
+      .valid_i (tri_valid[u]),
+      .org_i   (s_org[tri_idx[u]]),
+      .kx_i    (s_k[tri_idx[u]][1:0]),
+      .ky_i    (s_k[tri_idx[u]][3:2]),
+      .kz_i    (s_k[tri_idx[u]][5:4]),
+      .sx_i    (s_shear[tri_idx[u]][31:0]),
+      .sy_i    (s_shear[tri_idx[u]][63:32]),
+      .sz_i    (s_shear[tri_idx[u]][95:64]),
+      .tmin_i  (s_tmin[tri_idx[u]]),
+      .tmax_i  (s_tmax[tri_idx[u]]),
+      .vert_i  (s_tri_vert[tri_idx[u]]),
+      .valid_o (tri_valid_o[u]),
+      .hit_o   (tri_hit_o[u]),
+      .t_o     (tri_t_o[u]),
+      .u_o     (tri_u_o[u]),
+      .v_o     (tri_v_o[u])
+    );
+    rt_delay #(.Width (TagW + 32), .Depth (rt_pkg::TriLatency), .Ring (1'b1)) u_tri_tag (
+      .clk_i (tri_clk), .valid_i (tri_valid[u]), .d_i ({tri_idx[u], s_tri_prim[tri_idx[u]]}),
+      .q_o (tri_tag_d[u])
+    );
+  end
 
-  // ---- stencil passes ----
-  // Under cfg_stencil_i the slot array runs one step kind at a time
-  // (Purcell et al. 2002). Between passes every slot that holds a ray is at
-  // the start of a step, and its tag (s_step_kind) is that step's kind.
-  // The core tallies the tags, takes the kind most slots wait for (equal
-  // counts: the lower kind) and enables exactly the slots with that tag
-  // (pass_en_q); the others hold. An enabled slot runs one step: it stops
-  // at the start of its next step (fresh again after it has begun) or when
-  // its ray ends. The pass ends when no enabled slot runs; the next tally
-  // comes cfg_pass_switch_i cycles later. Rays still enter idle slots, and
-  // finished rays still leave, at any time.
-  logic          pass_run_q;
-  logic [7:0]    pass_wait_q;
-  logic [R-1:0]  pass_en_q, begun_q, active, tick;
-  logic [31:0]   st_pass_q [4];
-  logic [31:0]   st_en_q [4];
-  logic [31:0]   st_occ_q [4];
-  logic [$clog2(R+1)-1:0] tally [4];
-  logic [$clog2(R+1)-1:0] occupied;
-  logic [1:0]    pick;
-  assign active = {R{pass_run_q}} & pass_en_q & s_step_valid & ~(begun_q & s_step_fresh);
-  assign s_hold = {R{cfg_stencil_i}} & s_step_valid & ~active;
+  // ---- step scheduler: which slots may issue (mimd: all; stencil: the
+  // slots at the step kind the array runs, docs/execution-schemes.md) ----
+  logic [R-1:0] tick;
   // the cycles a slot's state machine takes an edge
-  assign tick   = ClockGate ? s_clk_en : {R{1'b1}};
-  /* verilator tracing_off */
-  always_comb begin
-    for (int k = 0; k < 4; k++) tally[k] = '0;
-    occupied = '0;
-    for (int i = 0; i < R; i++) begin
-      if (s_step_valid[i]) begin
-        tally[s_step_kind[i]] = tally[s_step_kind[i]] + 1'b1;
-        occupied = occupied + 1'b1;
-      end
-    end
-    pick = 2'd0;
-    for (int k = 1; k < 4; k++) begin
-      if (tally[k] > tally[pick]) pick = 2'(k);
-    end
-  end
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) begin
-      pass_run_q  <= 1'b0;
-      pass_wait_q <= '0;
-      pass_en_q   <= '0;
-      begun_q     <= '0;
-      for (int k = 0; k < 4; k++) begin
-        st_pass_q[k] <= '0;
-        st_en_q[k]   <= '0;
-        st_occ_q[k]  <= '0;
-      end
-    end else begin
-      if (stat_clear_i) begin
-        for (int k = 0; k < 4; k++) begin
-          st_pass_q[k] <= '0;
-          st_en_q[k]   <= '0;
-          st_occ_q[k]  <= '0;
-        end
-      end
-      if (pass_run_q) begin
-        begun_q <= begun_q | (active & tick);
-        if (active == '0) begin
-          pass_run_q  <= 1'b0;
-          pass_wait_q <= cfg_pass_switch_i;
-        end
-      end else if (pass_wait_q != '0) begin
-        pass_wait_q <= pass_wait_q - 8'd1;
-      end else if (cfg_stencil_i && occupied != '0) begin
-        pass_run_q  <= 1'b1;
-        begun_q     <= '0;
-        for (int i = 0; i < R; i++) pass_en_q[i] <= s_step_valid[i] && s_step_kind[i] == pick;
-        if (!stat_clear_i) begin
-          st_pass_q[pick] <= st_pass_q[pick] + 32'd1;
-          st_en_q[pick]   <= st_en_q[pick] + 32'(tally[pick]);
-          st_occ_q[pick]  <= st_occ_q[pick] + 32'(occupied);
-        end
-      end
-    end
-  end
-  /* verilator tracing_on */
-  for (genvar k = 0; k < 4; k++) begin : g_stencil_stat
-    assign stat_stencil_o[32*k +: 32]       = st_pass_q[k];
-    assign stat_stencil_o[32*(4+k) +: 32]   = st_en_q[k];
-    assign stat_stencil_o[32*(8+k) +: 32]   = st_occ_q[k];
-  end
+  assign tick = ClockGate ? s_clk_en : {R{1'b1}};
+  rt_step_sched #(
+    .NumSlots  (R),
+    .GroupSize (R),
+    .Rule      (rt_pkg::RuleMajority)
+  ) u_sched (
+    .clk_i             (clk_i),
+    .rst_ni            (rst_ni),
+    .cfg_policy_i      (cfg_stencil_i ? rt_pkg::SchedStencil : rt_pkg::SchedMimd),
+    .cfg_pass_switch_i (cfg_pass_switch_i),
+    .step_valid_i      (s_step_valid),
+    .step_kind_i       (s_step_kind),
+    .step_fresh_i      (s_step_fresh),
+    .tick_i            (tick),
+    .hold_o            (s_hold),
+    .stat_clear_i      (stat_clear_i),
+    .stat_stencil_o    (stat_stencil_o)
+  );
 
   // ---- slot-cycles by what the slots do ----
   // Every slot in every cycle of a launch (stat_count_i) is in exactly one
@@ -545,17 +525,17 @@ module rt_trav_core #(
         logic [31:0] n [7];
         for (int c = 0; c < 7; c++) n[c] = '0;
         for (int i = 0; i < R; i++) begin
-          logic [2:0] c;
+          rt_pkg::slot_cycle_e c;
           unique case (s_activity[i])
-            rt_pkg::SlotMem:    c = 3'd1;
-            rt_pkg::SlotMemReq: c = s_mem_gnt[i] ? 3'd0 : 3'd2;
-            rt_pkg::SlotTriReq: c = s_tri_gnt[i] ? 3'd0 : 3'd2;
-            rt_pkg::SlotUnit:   c = 3'd3;
-            rt_pkg::SlotResult: c = 3'd4;
-            rt_pkg::SlotIdle:   c = reserved_q[i] ? 3'd0 : 3'd6;   // reserved: its ray is in set-up
-            default:            c = 3'd0;
+            rt_pkg::SlotMem:    c = rt_pkg::CycMem;
+            rt_pkg::SlotMemReq: c = s_mem_gnt[i] ? rt_pkg::CycBusy : rt_pkg::CycGrant;
+            rt_pkg::SlotTriReq: c = s_tri_gnt[i] ? rt_pkg::CycBusy : rt_pkg::CycGrant;
+            rt_pkg::SlotUnit:   c = rt_pkg::CycUnit;
+            rt_pkg::SlotResult: c = rt_pkg::CycResult;
+            rt_pkg::SlotIdle:   c = reserved_q[i] ? rt_pkg::CycBusy : rt_pkg::CycIdle;   // reserved: its ray is in set-up
+            default:            c = rt_pkg::CycBusy;
           endcase
-          if (s_hold[i]) c = 3'd5;
+          if (s_hold[i]) c = rt_pkg::CycHeld;
           n[c] = n[c] + 32'd1;
         end
         for (int c = 0; c < 7; c++) sc_q[c] <= sc_q[c] + n[c];
@@ -630,18 +610,18 @@ module rt_trav_core #(
       .box_cnt_o            (s_box_cnt[s]),
       .node_wait_o          (s_node_wait[s]),
       .box_done_i           (bx_done_q[s]),
-      .box_hit_i            (bx_res_hit),
-      .box_tnear_i          (bx_res_tnear),
+      .box_hit_i            (bx_hit_q[s]),
+      .box_tnear_i          (bx_tnear_q[s]),
       .tri_req_o            (s_tri_req[s]),
       .tri_gnt_i            (s_tri_gnt[s]),
       .tri_vert_o           (s_tri_vert[s]),
       .tri_prim_o           (s_tri_prim[s]),
       .tri_rsp_i            (s_tri_rsp[s]),
-      .tri_rsp_prim_i       (tri_tag_d[31:0]),
-      .tri_rsp_hit_i        (tri_hit_o),
-      .tri_rsp_t_i          (tri_t_o),
-      .tri_rsp_u_i          (tri_u_o),
-      .tri_rsp_v_i          (tri_v_o),
+      .tri_rsp_prim_i       (tri_tag_d[s_tri_unit[s]][31:0]),
+      .tri_rsp_hit_i        (tri_hit_o[s_tri_unit[s]]),
+      .tri_rsp_t_i          (tri_t_o[s_tri_unit[s]]),
+      .tri_rsp_u_i          (tri_u_o[s_tri_unit[s]]),
+      .tri_rsp_v_i          (tri_v_o[s_tri_unit[s]]),
       .done_o               (s_done[s]),
       .done_ack_i           (s_ack[s]),
       .res_id_o             (s_res_id[s]),
@@ -667,7 +647,15 @@ module rt_trav_core #(
   assign res_ctr_o    = s_res_ctr[res_idx];
 
   // ---- launch counters ----
-  logic [319:0] sum_q;
+  // tests the units accept in this cycle
+  logic [31:0] box_tests, tri_tests;
+  always_comb begin
+    box_tests = '0;
+    tri_tests = '0;
+    for (int u = 0; u < BU; u++) box_tests = box_tests + 32'(box_valid[u]);
+    for (int u = 0; u < TU; u++) tri_tests = tri_tests + 32'(tri_valid[u]);
+  end
+  rt_pkg::trav_ctr_t sum_q;
   logic [31:0]  rays_q, errors_q, box_busy_q, tri_busy_q, cycles_q;
   logic         error_q;
   /* verilator tracing_off */
@@ -684,13 +672,13 @@ module rt_trav_core #(
       if (res_valid && res_ready_i) begin
         for (int i = 0; i < 10; i++) sum_q[32*i +: 32] <= sum_q[32*i +: 32] + res_ctr_o[32*i +: 32];
         rays_q <= rays_q + 32'd1;
-        if (res_status_o != 4'd0) begin
+        if (res_status_o != rt_pkg::StatusOk) begin
           errors_q <= errors_q + 32'd1;
           error_q  <= 1'b1;
         end
       end
-      if (box_valid) box_busy_q <= box_busy_q + 32'd1;
-      if (tri_valid) tri_busy_q <= tri_busy_q + 32'd1;
+      box_busy_q <= box_busy_q + box_tests;
+      tri_busy_q <= tri_busy_q + tri_tests;
       if (busy_o) cycles_q <= cycles_q + 32'd1;
     end
   end
@@ -703,4 +691,33 @@ module rt_trav_core #(
   assign stat_cycles_o   = cycles_q;
   assign busy_o          = !(&s_idle) || (|reserved_q);
   assign error_o         = error_q;
+
+`ifndef SYNTHESIS
+  // ---- assertions (built with Verilator --assert) ----
+  // The memory port: a slot has at most one request outstanding, and every
+  // response answers one (none dropped, none duplicated).
+  logic [R-1:0] mem_out_q;     // slots with a memory request outstanding
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) mem_out_q <= '0;
+    else         mem_out_q <= (mem_out_q | s_mem_gnt) & ~s_mem_rsp;
+  end
+  assert property (@(posedge clk_i) disable iff (!rst_ni) (s_mem_gnt & mem_out_q) == '0)
+    else $error("rt_trav_core: memory request of slots %0h granted while one is outstanding",
+                s_mem_gnt & mem_out_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   mem_rsp_valid_i |-> 32'(mem_rsp_tag_i) < R && mem_out_q[mem_rsp_tag_i])
+    else $error("rt_trav_core: memory response to slot %0d, which has no request outstanding",
+                mem_rsp_tag_i);
+  // each box unit's result goes to a slot in its box phase
+  for (genvar u = 0; u < BU; u++) begin : g_box_assert
+    assert property (@(posedge clk_i) disable iff (!rst_ni) box_valid_o[u] |-> s_box_req[rsp_slot[u]])
+      else $error("rt_trav_core: box unit %0d result for slot %0d, not in its box phase", u,
+                  rsp_slot[u]);
+  end
+  // the launch counters only grow between two clears
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   !stat_clear_i |=> sum_q.nodes >= $past(sum_q.nodes) && rays_q >= $past(rays_q) &&
+                                     cycles_q >= $past(cycles_q))
+    else $error("rt_trav_core: a launch counter went down");
+`endif
 endmodule

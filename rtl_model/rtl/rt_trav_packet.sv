@@ -32,7 +32,7 @@ module rt_trav_packet #(
   input  logic [31:0]   cfg_node_count_i,
   input  logic [31:0]   cfg_tri_count_i,
   input  logic          cfg_arity4_i,
-  input  logic [1:0]    cfg_scheme_i,
+  input  rt_pkg::trav_scheme_e cfg_scheme_i,
   input  logic [3:0]    cfg_short_k_i,
   input  logic [7:0]    cfg_stack_onchip_i,
   input  logic [15:0]   cfg_stack_capacity_i,
@@ -63,7 +63,7 @@ module rt_trav_packet #(
   // memory port (the engine forms the address from kind and index)
   output logic          mem_req_o,
   input  logic          mem_gnt_i,
-  output logic [1:0]    mem_kind_o,
+  output rt_pkg::mem_kind_e mem_kind_o,
   output logic [31:0]   mem_index_o,
   output logic          mem_we_o,
   output logic [127:0]  mem_wdata_o,
@@ -115,13 +115,13 @@ module rt_trav_packet #(
   input  logic          res_ack_i,
   output logic          res_last_o,          // the packet's last ray
   output logic [31:0]   res_id_o,
-  output logic [3:0]    res_status_o,
+  output rt_pkg::trav_status_e res_status_o,
   output logic          res_hit_o,
   output logic [31:0]   res_prim_o,
   output logic [31:0]   res_t_o,
   output logic [31:0]   res_u_o,
   output logic [31:0]   res_v_o,
-  output logic [319:0]  res_ctr_o,           // rt_trav_counters: the ray's share
+  output rt_pkg::trav_ctr_t res_ctr_o,           // rt_trav_counters: the ray's share
   // the packet's own counters, valid with res_last_o: node fetches, leaf
   // visits, triangle fetches, box issues, box useful lane slots, triangle
   // issues, triangle useful, restarts, push, pop, spill, fill bytes, most
@@ -136,16 +136,6 @@ module rt_trav_packet #(
   localparam int unsigned TG       = MaxW / TriLanes;
   localparam logic [31:0] PosInf   = rt_pkg::F32PosInf;
 
-  localparam logic [1:0] FullStack  = 2'd0;
-  localparam logic [1:0] ShortStack = 2'd1;
-  localparam logic [1:0] Parent     = 2'd3;
-  localparam logic [3:0] StOk        = 4'd0;
-  localparam logic [3:0] StMem       = 4'd1;
-  localparam logic [3:0] StNode      = 4'd2;
-  localparam logic [3:0] StNodeIndex = 4'd3;
-  localparam logic [3:0] StDepth     = 4'd5;
-  localparam logic [3:0] StStack     = 4'd6;
-  localparam logic [3:0] StVisits    = 4'd8;
 
   typedef enum logic [4:0] {
     PIdle, PLoad, PCheck, PNodeReq, PNodeWait, PBox, PBoxWait, PDecide, PPush,
@@ -166,14 +156,14 @@ module rt_trav_packet #(
 
   // ---- state ----
   state_e       state_q;
-  logic [3:0]   status_q;
+  rt_pkg::trav_status_e status_q;
   logic         closed_q;
   logic [LaneW:0] n_q, inits_q;      // rays in the packet, tmax products received
   logic [W-1:0] all_q;               // the packet's rays
   logic [W-1:0] done_q;              // rays with their any hit
   logic [W-1:0] m_q;                 // active rays of the node being fetched
   logic [W-1:0] lm_q;                // active rays of the leaf
-  logic [1:0]   scheme_q;
+  rt_pkg::trav_scheme_e scheme_q;
   logic         arity4_q;
   logic [31:0]  visits_left_q;
 
@@ -300,7 +290,7 @@ module rt_trav_packet #(
   logic [3:0] hp;
   /* verilator tracing_off */
   always_comb begin
-    dec_start = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
+    dec_start = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
     hp = '0;
     if (state_q == PDecide || state_q == PPush) begin
       for (int p = 0; p < 4; p++) hp[p] = (3'(p) < cnt_q) && (cm_q[ord_q[2*p +: 2]] != '0);
@@ -342,8 +332,8 @@ module rt_trav_packet #(
   assign top_m1 = top_q - 1'b1;
   assign bot    = top_q - SpW'(used_q);
   logic trail_scheme, pushes;
-  assign trail_scheme = (scheme_q == 2'd1) || (scheme_q == 2'd2);
-  assign pushes       = (scheme_q == FullStack) || (scheme_q == ShortStack);
+  assign trail_scheme = (scheme_q == rt_pkg::TravShortStack) || (scheme_q == rt_pkg::TravRestartTrail);
+  assign pushes       = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
   logic [31:0] short_k, eb, seb;
   assign short_k = {28'b0, cfg_short_k_i};
   assign eb      = {24'b0, cfg_entry_bytes_i};
@@ -429,11 +419,11 @@ module rt_trav_packet #(
   assign res_last_o   = (rr_q + 1'b1 == n_q);
   assign res_id_o     = id_q[rl];
   assign res_status_o = status_q;
-  assign res_hit_o    = (status_q == StOk) && hit_q[rl];
-  assign res_prim_o   = (status_q == StOk) ? bprim_q[rl] : 32'hffff_ffff;
-  assign res_t_o      = (status_q == StOk) ? bt_q[rl] : tmax0_q[rl];
-  assign res_u_o      = (status_q == StOk) ? bu_q[rl] : '0;
-  assign res_v_o      = (status_q == StOk) ? bv_q[rl] : '0;
+  assign res_hit_o    = (status_q == rt_pkg::StatusOk) && hit_q[rl];
+  assign res_prim_o   = (status_q == rt_pkg::StatusOk) ? bprim_q[rl] : 32'hffff_ffff;
+  assign res_t_o      = (status_q == rt_pkg::StatusOk) ? bt_q[rl] : tmax0_q[rl];
+  assign res_u_o      = (status_q == rt_pkg::StatusOk) ? bu_q[rl] : '0;
+  assign res_v_o      = (status_q == rt_pkg::StatusOk) ? bv_q[rl] : '0;
   assign res_ctr_o    = {160'b0, c_rst_q[rl], c_tri_q[rl], c_box_q[rl], c_leaves_q[rl], c_nodes_q[rl]};
   assign pkt_ctr_o    = {p_maxd_q, p_fill_q, p_spill_q, p_pop_q, p_push_q, p_rst_q, p_tu_q, p_ti_q,
                          p_bu_q, p_bi_q, p_tf_q, p_lv_q, p_nf_q};
@@ -466,7 +456,7 @@ module rt_trav_packet #(
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= PIdle;
-      status_q <= StOk;
+      status_q <= rt_pkg::StatusOk;
       b_rcv_q <= '0;
       t_rcv_q <= '0;
       mul_pend_q <= '0;
@@ -558,7 +548,7 @@ module rt_trav_packet #(
           used_q   <= '0;
           depth_q  <= '0;
           sp_q     <= '0;
-          status_q <= StOk;
+          status_q <= rt_pkg::StatusOk;
           rr_q     <= '0;
           for (int r = 0; r < W; r++) begin
             bprim_q[r] <= 32'hffff_ffff;
@@ -569,16 +559,16 @@ module rt_trav_packet #(
           {p_nf_q, p_lv_q, p_tf_q, p_bi_q, p_bu_q, p_ti_q, p_tu_q, p_rst_q} <= '0;
           {p_push_q, p_pop_q, p_spill_q, p_fill_q, p_maxd_q} <= '0;
           if (cfg_node_count_i == '0) begin
-            status_q <= StNodeIndex;
+            status_q <= rt_pkg::StatusNodeIndex;
             state_q  <= PDone;
-          end else if ((cfg_scheme_i == FullStack &&
+          end else if ((cfg_scheme_i == rt_pkg::TravFullStack &&
                         (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
-                       (cfg_scheme_i == ShortStack &&
+                       (cfg_scheme_i == rt_pkg::TravShortStack &&
                         (cfg_short_k_i == '0 || cfg_short_k_i > 4'd8))) begin
-            status_q <= StStack;
+            status_q <= rt_pkg::StatusStack;
             state_q  <= PDone;
-          end else if (cfg_scheme_i == Parent) begin
-            status_q <= StNode;
+          end else if (cfg_scheme_i == rt_pkg::TravParentBacktrack) begin
+            status_q <= rt_pkg::StatusNode;
             state_q  <= PDone;
           end else begin
             state_q <= PNodeReq;
@@ -587,10 +577,10 @@ module rt_trav_packet #(
 
         PNodeReq: begin
           if (trail_scheme && level_q >= 7'(MaxDepth)) begin
-            status_q <= StDepth;
+            status_q <= rt_pkg::StatusDepth;
             state_q  <= PDone;
           end else if (visits_left_q == '0) begin
-            status_q <= StVisits;
+            status_q <= rt_pkg::StatusVisits;
             state_q  <= PDone;
           end else if (mem_gnt_i) begin
             visits_left_q <= visits_left_q - 32'd1;
@@ -604,17 +594,17 @@ module rt_trav_packet #(
           /* verilator lint_off UNUSEDSIGNAL */
           rt_pkg::node_dec_t nd;   // (its parent is for the parent scheme)
           /* verilator lint_on UNUSEDSIGNAL */
-          logic [3:0] derr;
+          rt_pkg::trav_status_e derr;
           nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[0][95], inv_q[0][63], inv_q[0][31]},
                                    cfg_node_count_i, cfg_tri_count_i);
           derr = nd.err;
-          if (derr == StOk && !nd.order_ok) derr = StNode;
+          if (derr == rt_pkg::StatusOk && !nd.order_ok) derr = rt_pkg::StatusNode;
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= PDone;
           end else begin
             p_nf_q <= p_nf_q + 32'd1;
-            if (derr != StOk) begin
+            if (derr != rt_pkg::StatusOk) begin
               status_q <= derr;
               state_q  <= PDone;
             end else begin
@@ -696,9 +686,9 @@ module rt_trav_packet #(
             state_q <= PChild;
           end else if (!hp[push_p_q[1:0]]) begin
             push_p_q <= push_p_q - 3'd1;
-          end else if (scheme_q == FullStack) begin
+          end else if (scheme_q == rt_pkg::TravFullStack) begin
             if (32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack) begin
-              status_q <= StStack;
+              status_q <= rt_pkg::StatusStack;
               state_q  <= PDone;
             end else if (used_q == (SpW+1)'(cfg_stack_onchip_i)) begin
               state_q <= PSpillReq;
@@ -734,7 +724,7 @@ module rt_trav_packet #(
 
         PSpillWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= PDone;
           end else begin
             sp_q      <= sp_q + 16'd1;
@@ -758,7 +748,7 @@ module rt_trav_packet #(
         end
 
         PPop: begin
-          if (scheme_q == FullStack) begin
+          if (scheme_q == rt_pkg::TravFullStack) begin
             if (depth_q == '0) begin
               state_q <= PDone;
             end else if (used_q == '0) begin
@@ -821,7 +811,7 @@ module rt_trav_packet #(
 
         PFillWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= PDone;
           end else begin
             logic [W-1:0] em;
@@ -842,7 +832,7 @@ module rt_trav_packet #(
 
         PLeaf: begin
           if (visits_left_q == '0) begin
-            status_q <= StVisits;
+            status_q <= rt_pkg::StatusVisits;
             state_q  <= PDone;
           end else begin
             /* verilator lint_off UNUSEDSIGNAL */
@@ -869,7 +859,7 @@ module rt_trav_packet #(
 
         PTriWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= PDrain;
           end else begin
             p_tf_q     <= p_tf_q + 32'd1;
@@ -931,4 +921,24 @@ module rt_trav_packet #(
     end
   end
   /* verilator tracing_on */
+
+`ifndef SYNTHESIS
+  // ---- assertions (built with Verilator --assert) ----
+  // A legal state; every mask within the packet's rays; the on-chip stack
+  // within its entries.
+  assert property (@(posedge clk_i) disable iff (!rst_ni) state_q <= PDone)
+    else $error("rt_trav_packet: illegal state %0d", state_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   !(state_q inside {PIdle, PLoad, PCheck}) |-> (m_q & ~all_q) == '0 && (done_q & ~all_q) == '0)
+    else $error("rt_trav_packet: the node's mask %0h names a lane without a ray (rays %0h)", m_q, all_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   state_q inside {PTriReq, PTriWait, PTriIssue, PTriDrain, PLeafEnd} |-> (lm_q & ~all_q) == '0)
+    else $error("rt_trav_packet: the leaf's mask %0h names a lane without a ray (rays %0h)", lm_q, all_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   state_q == PDecide || state_q == PPush |->
+                   ((cm_q[0] | cm_q[1] | cm_q[2] | cm_q[3]) & ~m_q) == '0)
+    else $error("rt_trav_packet: a child's mask names a lane not active at its node (node %0h)", m_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni) 32'(used_q) <= StackDepth)
+    else $error("rt_trav_packet: %0d stack entries on chip, %0d built", used_q, StackDepth);
+`endif
 endmodule

@@ -25,7 +25,7 @@ module rt_trav_slot #(
   input  logic [31:0]   cfg_node_count_i,
   input  logic [31:0]   cfg_tri_count_i,
   input  logic          cfg_arity4_i,
-  input  logic [1:0]    cfg_scheme_i,
+  input  rt_pkg::trav_scheme_e cfg_scheme_i,
   input  logic [3:0]    cfg_short_k_i,
   input  logic [7:0]    cfg_stack_onchip_i,
   input  logic [15:0]   cfg_stack_capacity_i,
@@ -52,12 +52,12 @@ module rt_trav_slot #(
   // says it is at the start of that step; hold_i keeps its state
   input  logic          hold_i,
   output logic          step_valid_o,
-  output logic [1:0]    step_kind_o,    // rt_step_kind: set-up, node, leaf, pop
+  output rt_pkg::step_kind_e step_kind_o,
   output logic          step_fresh_o,
   // what the slot does in this cycle, for the slot-cycle counters
   // (rt_pkg::Slot*: busy, waiting for memory, a memory or triangle request,
   // waiting for unit results, a result waiting for the port, idle)
-  output logic [2:0]    activity_o,
+  output rt_pkg::slot_activity_e activity_o,
 
   // the slot's ray as the units need it (tmax: the current closest hit)
   output logic [95:0]   org_o,
@@ -71,7 +71,7 @@ module rt_trav_slot #(
   // the kind and the index: node, triangle, or stack entry of this slot)
   output logic          mem_req_o,
   input  logic          mem_gnt_i,
-  output logic [1:0]    mem_kind_o,      // rt_pkg::MemNode, MemTri, MemStack
+  output rt_pkg::mem_kind_e mem_kind_o,      // rt_pkg::MemNode, MemTri, MemStack
   output logic [31:0]   mem_index_o,
   output logic          mem_we_o,
   output logic [63:0]   mem_wdata_o,
@@ -107,13 +107,13 @@ module rt_trav_slot #(
   output logic          done_o,
   input  logic          done_ack_i,
   output logic [31:0]   res_id_o,
-  output logic [3:0]    res_status_o,
+  output rt_pkg::trav_status_e res_status_o,
   output logic          res_hit_o,
   output logic [31:0]   res_prim_o,
   output logic [31:0]   res_t_o,
   output logic [31:0]   res_u_o,
   output logic [31:0]   res_v_o,
-  output logic [319:0]  res_ctr_o      // counter i at bits 32*i (rt_trav_counters order)
+  output rt_pkg::trav_ctr_t res_ctr_o      // counter i at bits 32*i (rt_trav_counters order)
 );
   localparam int unsigned MaxDepth = 64;          // RT_BVH_MAX_DEPTH
   localparam int unsigned MaxStack = 512;         // the C model's FULL_STACK bound
@@ -123,19 +123,6 @@ module rt_trav_slot #(
   localparam logic [31:0] FullEntryBytes  = 32'd8;
   localparam logic [31:0] ShortEntryBytes = 32'd9;
 
-  // schemes (rt_trav_scheme)
-  localparam logic [1:0] FullStack  = 2'd0;
-  localparam logic [1:0] ShortStack = 2'd1;
-  localparam logic [1:0] Parent     = 2'd3;
-  // status codes (rt_trav_status)
-  localparam logic [3:0] StOk        = 4'd0;
-  localparam logic [3:0] StMem       = 4'd1;
-  localparam logic [3:0] StNode      = 4'd2;
-  localparam logic [3:0] StNodeIndex = 4'd3;
-  localparam logic [3:0] StDepth     = 4'd5;
-  localparam logic [3:0] StStack     = 4'd6;
-  localparam logic [3:0] StParent    = 4'd7;
-  localparam logic [3:0] StVisits    = 4'd8;
 
   typedef enum logic [4:0] {
     SIdle, SInit, SCheck, SNodeReq, SNodeWait, SBox, SDecide,
@@ -164,7 +151,7 @@ module rt_trav_slot #(
 
   // ---- state ----
   state_e       state_q, prev_q;      // prev_q: the state before the last edge
-  logic [3:0]   status_q;
+  rt_pkg::trav_status_e status_q;
   logic [31:0]  id_q;
   logic [95:0]  org_q, inv_q, shear_q;
   logic [5:0]   k_q;
@@ -197,7 +184,7 @@ module rt_trav_slot #(
   logic [MaxDepth-1:0] tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
-  logic [1:0]   scheme_q;         // cfg_scheme_i and cfg_arity4_i of the ray's launch
+  rt_pkg::trav_scheme_e scheme_q;         // cfg_scheme_i and cfg_arity4_i of the ray's launch
   logic         arity4_q;
 
   // stack: ref, tnear, level, position, last
@@ -269,7 +256,7 @@ module rt_trav_slot #(
   /* verilator tracing_off */
   always_comb begin
     for (int p = 0; p < 4; p++) begin
-      ord[p]   = (scheme_q == Parent) ? sord_q[2*p +: 2] : dord[p];
+      ord[p]   = (scheme_q == rt_pkg::TravParentBacktrack) ? sord_q[2*p +: 2] : dord[p];
       hp[p]    = 1'b0;
       hlive[p] = 1'b0;
       if (use_order) begin
@@ -285,7 +272,7 @@ module rt_trav_slot #(
   logic       dec_found, scan_found;
   /* verilator tracing_off */
   always_comb begin
-    dec_start  = (scheme_q == FullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
+    dec_start  = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
     dec_found  = 1'b0;
     dec_q      = '0;
     dec_lastp  = '0;
@@ -345,9 +332,9 @@ module rt_trav_slot #(
   logic [31:0] short_k;
   assign short_k = {28'b0, cfg_short_k_i};
   logic trail_scheme;
-  assign trail_scheme = (scheme_q == 2'd1) || (scheme_q == 2'd2);
+  assign trail_scheme = (scheme_q == rt_pkg::TravShortStack) || (scheme_q == rt_pkg::TravRestartTrail);
   logic pushes;
-  assign pushes = (scheme_q == FullStack) || (scheme_q == ShortStack);
+  assign pushes = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
 
   // ---- requests ----
   always_comb begin
@@ -399,12 +386,11 @@ module rt_trav_slot #(
   // fetch), SLeaf (leaf) or SPop / SPbUp (pop, restart or climb); SPop
   // runs one pop per cycle, so each cycle in it starts a step.
   always_comb begin
-    step_kind_o = 2'd3;
     unique case (state_q)
-      SCheck:   step_kind_o = 2'd0;
-      SNodeReq: step_kind_o = 2'd1;
-      SLeaf:    step_kind_o = 2'd2;
-      default:  step_kind_o = 2'd3;
+      SCheck:   step_kind_o = rt_pkg::StepSetup;
+      SNodeReq: step_kind_o = rt_pkg::StepNode;
+      SLeaf:    step_kind_o = rt_pkg::StepLeaf;
+      default:  step_kind_o = rt_pkg::StepPop;
     endcase
   end
   assign step_valid_o = !(state_q == SIdle || state_q == SInit || state_q == SDrain ||
@@ -463,7 +449,7 @@ module rt_trav_slot #(
     if (!rst_ni) begin
       state_q <= SIdle;
       prev_q  <= SIdle;
-      status_q <= StOk;
+      status_q <= rt_pkg::StatusOk;
       tri_inflight_q <= '0;
       lf_rcv_q <= '0;
     end else begin
@@ -495,7 +481,7 @@ module rt_trav_slot #(
           best_prim_q <= 32'hffff_ffff;
           best_u_q    <= '0;
           best_v_q    <= '0;
-          status_q    <= StOk;
+          status_q    <= rt_pkg::StatusOk;
           {c_nodes_q, c_leaves_q, c_box_q, c_tri_q, c_restarts_q} <= '0;
           {c_maxd_q, c_push_q, c_pop_q, c_spill_q, c_fill_q} <= '0;
           visits_left_q <= cfg_max_visits_i;
@@ -521,13 +507,13 @@ module rt_trav_slot #(
 
         SCheck: begin
           if (cfg_node_count_i == '0) begin
-            status_q <= StNodeIndex;
+            status_q <= rt_pkg::StatusNodeIndex;
             state_q  <= SDrain;
-          end else if ((scheme_q == FullStack &&
+          end else if ((scheme_q == rt_pkg::TravFullStack &&
                         (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
-                       (scheme_q == ShortStack &&
+                       (scheme_q == rt_pkg::TravShortStack &&
                         (short_k == '0 || short_k > 32'd8))) begin
-            status_q <= StStack;
+            status_q <= rt_pkg::StatusStack;
             state_q  <= SDrain;
           end else begin
             state_q <= SNodeReq;
@@ -536,10 +522,10 @@ module rt_trav_slot #(
 
         SNodeReq: begin
           if (trail_scheme && level_q >= 7'(MaxDepth)) begin
-            status_q <= StDepth;
+            status_q <= rt_pkg::StatusDepth;
             state_q  <= SDrain;
           end else if (visits_left_q == '0) begin
-            status_q <= StVisits;
+            status_q <= rt_pkg::StatusVisits;
             state_q  <= SDrain;
           end else if (mem_gnt_i) begin
             visits_left_q <= visits_left_q - 32'd1;
@@ -551,13 +537,13 @@ module rt_trav_slot #(
           // decode and check the node (rt_pkg::node_decode); the sign order
           // is the parent scheme's, which also needs it to name each child
           rt_pkg::node_dec_t nd;
-          logic [3:0] dec_err;
+          rt_pkg::trav_status_e dec_err;
           nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[95], inv_q[63], inv_q[31]},
                                    cfg_node_count_i, cfg_tri_count_i);
           dec_err = nd.err;
-          if (dec_err == StOk && scheme_q == Parent && !nd.order_ok) dec_err = StNode;
+          if (dec_err == rt_pkg::StatusOk && scheme_q == rt_pkg::TravParentBacktrack && !nd.order_ok) dec_err = rt_pkg::StatusNode;
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
             c_nodes_q <= c_nodes_q + 32'd1;
@@ -567,7 +553,7 @@ module rt_trav_slot #(
             node_parent_q <= nd.parent;
             cnt_q     <= nd.cnt;
             sord_q    <= nd.sord;
-            if (dec_err != StOk) begin
+            if (dec_err != rt_pkg::StatusOk) begin
               status_q <= dec_err;
               state_q  <= SDrain;
             end else begin
@@ -580,7 +566,7 @@ module rt_trav_slot #(
           c_box_q <= c_box_q + 32'(cnt_q);
           hit_q   <= box_hit_i;
           for (int k = 0; k < 4; k++) tnear_q[k] <= box_tnear_i[32*k +: 32];
-          if (scheme_q == Parent) begin
+          if (scheme_q == rt_pkg::TravParentBacktrack) begin
             if (up_q) begin
               state_q <= SPbUpFind;
             end else begin
@@ -620,9 +606,9 @@ module rt_trav_slot #(
             state_q <= SChild;
           end else if (!hp[push_p_q[1:0]]) begin
             push_p_q <= push_p_q - 3'd1;
-          end else if (scheme_q == FullStack) begin
+          end else if (scheme_q == rt_pkg::TravFullStack) begin
             if (32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack) begin
-              status_q <= StStack;
+              status_q <= rt_pkg::StatusStack;
               state_q  <= SDrain;
             end else if (used_q == (SpW+1)'(cfg_stack_onchip_i)) begin
               state_q <= SSpillReq;
@@ -657,7 +643,7 @@ module rt_trav_slot #(
 
         SSpillWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
             sp_q      <= sp_q + 16'd1;
@@ -680,7 +666,7 @@ module rt_trav_slot #(
         end
 
         SPop: begin
-          if (scheme_q == FullStack) begin
+          if (scheme_q == rt_pkg::TravFullStack) begin
             if (depth_q == '0) begin
               state_q <= SDone;
             end else if (used_q == '0) begin
@@ -735,7 +721,7 @@ module rt_trav_slot #(
 
         SFillWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
             sp_q     <= sp_q - 16'd1;
@@ -753,7 +739,7 @@ module rt_trav_slot #(
 
         SLeaf: begin
           if (visits_left_q == '0) begin
-            status_q <= StVisits;
+            status_q <= rt_pkg::StatusVisits;
             state_q  <= SDrain;
           end else begin
             visits_left_q <= visits_left_q - 32'd1;
@@ -775,7 +761,7 @@ module rt_trav_slot #(
 
         STriWait: if (mem_rsp_i) begin
           if (mem_err_i) begin
-            status_q <= StMem;
+            status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
             tri_vert_q <= mem_data_i[287:0];
@@ -801,14 +787,14 @@ module rt_trav_slot #(
             tmax_q      <= lf_t_q;
             state_q     <= STmax;
           end else begin
-            state_q <= (scheme_q == Parent) ? SPbScan : SPop;
+            state_q <= (scheme_q == rt_pkg::TravParentBacktrack) ? SPbScan : SPop;
           end
         end
 
         STmax: if (mul_valid) begin
           tmax_s_q <= mul_res;
           if (cfg_any_hit_i) state_q <= SDone;
-          else state_q <= (scheme_q == Parent) ? SPbScan : SPop;
+          else state_q <= (scheme_q == rt_pkg::TravParentBacktrack) ? SPbScan : SPop;
         end
 
         SPbScan: begin
@@ -820,7 +806,7 @@ module rt_trav_slot #(
               cref_q  <= r;
               state_q <= SLeaf;
             end else if (level_q + 7'd1 >= 7'(MaxDepth)) begin
-              status_q <= StDepth;
+              status_q <= rt_pkg::StatusDepth;
               state_q  <= SDrain;
             end else begin
               idx_q   <= {1'b0, r[30:0]};
@@ -840,14 +826,14 @@ module rt_trav_slot #(
             if (level_q == '0 && idx_q == '0) begin
               state_q <= SDone;
             end else begin
-              status_q <= StParent;
+              status_q <= rt_pkg::StatusParent;
               state_q  <= SDrain;
             end
           end else if (level_q == '0) begin
-            status_q <= StParent;
+            status_q <= rt_pkg::StatusParent;
             state_q  <= SDrain;
           end else if (par >= cfg_node_count_i) begin
-            status_q <= StNodeIndex;
+            status_q <= rt_pkg::StatusNodeIndex;
             state_q  <= SDrain;
           end else begin
             from_q  <= idx_q;
@@ -860,7 +846,7 @@ module rt_trav_slot #(
 
         SPbUpFind: begin
           if (!up_found) begin
-            status_q <= StParent;
+            status_q <= rt_pkg::StatusParent;
             state_q  <= SDrain;
           end else begin
             next_q  <= up_q_pos + 3'd1;
@@ -884,4 +870,28 @@ module rt_trav_slot #(
     end
   end
   /* verilator tracing_on */
+
+`ifndef SYNTHESIS
+  // ---- assertions (built with Verilator --assert) ----
+  // A legal state; the on-chip stack within its entries and, under the full
+  // stack, within the launch's on-chip share and capacity; under the short
+  // stack within its k entries.
+  assert property (@(posedge clk_i) disable iff (!rst_ni) state_q <= SDone)
+    else $error("rt_trav_slot: illegal state %0d", state_q);
+  assert property (@(posedge clk_i) disable iff (!rst_ni) 32'(used_q) <= StackDepth)
+    else $error("rt_trav_slot: %0d stack entries on chip, %0d built", used_q, StackDepth);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   state_q != SIdle && state_q != SInit && scheme_q == rt_pkg::TravFullStack |->
+                   32'(used_q) <= 32'(cfg_stack_onchip_i) && 32'(depth_q) <= 32'(cfg_stack_capacity_i) &&
+                   32'(depth_q) == 32'(used_q) + 32'(sp_q))
+    else $error("rt_trav_slot: full stack of %0d entries (%0d on chip), launch allows %0d (%0d)",
+                depth_q, used_q, cfg_stack_capacity_i, cfg_stack_onchip_i);
+  assert property (@(posedge clk_i) disable iff (!rst_ni)
+                   state_q != SIdle && state_q != SInit && scheme_q == rt_pkg::TravShortStack |->
+                   32'(used_q) <= short_k)
+    else $error("rt_trav_slot: short stack of %0d entries, k = %0d", used_q, short_k);
+  // a slot waiting for its node's boxes is woken only then
+  assert property (@(posedge clk_i) disable iff (!rst_ni) box_done_i |-> state_q == SBox)
+    else $error("rt_trav_slot: box results in state %0d", state_q);
+`endif
 endmodule

@@ -37,6 +37,9 @@ class TbMemory {
     std::vector<uint8_t> bytes;
     uint64_t cycle = 0;
     unsigned refuse_one_in = 6;   // mem_req_ready_i low one cycle in this many
+    // A planted fault (suite rtl-assertions): the next read response taken
+    // is offered again a few cycles later, a duplicated response.
+    bool duplicate_next_read = false;
 
     template <class M> void drive(M &m)
     {
@@ -78,8 +81,13 @@ class TbMemory {
             if (p.we && (uint64_t)p.addr + p.size <= bytes.size())
                 for (size_t b = 0; b < p.wdata.size(); b++)
                     bytes[p.addr + b] = p.wdata[b];
-            pending_[(size_t)offered_] = pending_.back();
-            pending_.pop_back();
+            if (duplicate_next_read && !p.we) {
+                duplicate_next_read = false;
+                p.ready = cycle + 3;
+            } else {
+                pending_[(size_t)offered_] = pending_.back();
+                pending_.pop_back();
+            }
         }
         offered_ = -1;
         cycle++;

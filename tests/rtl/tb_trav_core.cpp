@@ -60,6 +60,7 @@ class Bench {
 
   public:
     std::vector<uint8_t> &mem;
+    void plant_duplicate_response() { mem_.duplicate_next_read = true; }
     uint64_t cycles = 0;
     // FNV-1a over (ray id, cycle) of every result taken: the core's timing,
     // which clock gating must leave unchanged (tests/check_clock_gate.sh)
@@ -156,6 +157,8 @@ class Bench {
     // stencil: passes (k), enabled slots (4 + k), occupied slots (8 + k) of kind k
     uint32_t stat_stencil(unsigned i) const { return model_->stat_stencil_o[i]; }
     uint32_t stat_rays() const { return model_->stat_rays_o; }
+    uint32_t stat_box_busy() const { return model_->stat_box_busy_o; }
+    uint32_t stat_tri_busy() const { return model_->stat_tri_busy_o; }
     uint32_t stat_errors() const { return model_->stat_errors_o; }
     bool busy() const { return model_->busy_o; }
 
@@ -301,6 +304,15 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
         for (unsigned k = 0; k < 12; k++)
             rt_check(s, tb.stat_stencil(k) == 0, "%s: stencil counter %u is %u under mimd", what, k,
                      tb.stat_stencil(k));
+    // every box and triangle test takes one unit-cycle of one of the units
+    if (!corrupt && errors == 0) {
+        rt_check(s, tb.stat_box_busy() == (uint32_t)sum[2],
+                 "%s: the box units accepted %u tests, the rays made %llu", what, tb.stat_box_busy(),
+                 (unsigned long long)sum[2]);
+        rt_check(s, tb.stat_tri_busy() == (uint32_t)sum[3],
+                 "%s: the triangle units accepted %u tests, the rays made %llu", what,
+                 tb.stat_tri_busy(), (unsigned long long)sum[3]);
+    }
     if (!corrupt) {
         for (unsigned k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
             g_totals[k] += sum[k];
@@ -339,6 +351,9 @@ int main(int argc, char **argv)
     uint32_t n = argc > 1 ? (uint32_t)std::strtoul(argv[1], nullptr, 0) : 700;
     // "stencil": the correct-image launches under the stencil only
     const bool only_stencil = argc > 2 && std::strcmp(argv[2], "stencil") == 0;
+    // "fault": one launch whose memory answers a read twice; the core's
+    // assertions (built with --assert) must stop it (suite rtl-assertions)
+    const bool fault = argc > 2 && std::strcmp(argv[2], "fault") == 0;
     rt_suite s;
     rt_suite_begin(&s, "rtl-trav-core");
     rt_rng rng;
@@ -364,6 +379,25 @@ int main(int argc, char **argv)
 
     Bench tb;
     tb.reset();
+    if (fault) {
+        SceneCase &c = cases[0];
+        uint8_t *image;
+        size_t bytes;
+        if (rt_scene_build_image(&c.scene, 2, 4, 16, &image, &bytes) != 0) {
+            std::fprintf(stderr, "tb_trav_core: BVH build failed\n");
+            return 1;
+        }
+        uint32_t spill_base;
+        place(tb, image, bytes, &spill_base);
+        std::vector<rt_ray> rays = c.rays;
+        rays.resize(std::min<size_t>(rays.size(), 16));
+        std::vector<Result> got;
+        tb.plant_duplicate_response();
+        tb.launch(&s, base_cfg(image), spill_base, rays, got, false);
+        std::free(image);
+        std::printf("FAIL rtl-assertions: a duplicated memory response went unnoticed\n");
+        return 1;
+    }
     uint64_t rays_per_scheme[4] = {0}, rays_stencil = 0, errors = 0;
     unsigned launch_no = 0;
     for (size_t ci = 0; ci < cases.size(); ci++) {
