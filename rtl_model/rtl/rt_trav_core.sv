@@ -557,6 +557,9 @@ module rt_trav_core #(
                       s_tri_gnt | s_tri_rsp | s_ack) & ~s_hold) | {R{~rst_ni}};
   for (genvar s = 0; s < R; s++) begin : g_slot
     logic slot_clk;
+    // the triangle unit answering the slot (the only one with one unit)
+    logic [TUW-1:0] rsp_unit;
+    assign rsp_unit = (TU > 1) ? s_tri_unit[s] : '0;
     rt_clk_gate #(.Enabled (ClockGate)) u_clk_gate (
       .clk_i (clk_i), .en_i (s_clk_en[s]), .clk_o (slot_clk)
     );
@@ -617,11 +620,11 @@ module rt_trav_core #(
       .tri_vert_o           (s_tri_vert[s]),
       .tri_prim_o           (s_tri_prim[s]),
       .tri_rsp_i            (s_tri_rsp[s]),
-      .tri_rsp_prim_i       (tri_tag_d[s_tri_unit[s]][31:0]),
-      .tri_rsp_hit_i        (tri_hit_o[s_tri_unit[s]]),
-      .tri_rsp_t_i          (tri_t_o[s_tri_unit[s]]),
-      .tri_rsp_u_i          (tri_u_o[s_tri_unit[s]]),
-      .tri_rsp_v_i          (tri_v_o[s_tri_unit[s]]),
+      .tri_rsp_prim_i       (tri_tag_d[rsp_unit][31:0]),
+      .tri_rsp_hit_i        (tri_hit_o[rsp_unit]),
+      .tri_rsp_t_i          (tri_t_o[rsp_unit]),
+      .tri_rsp_u_i          (tri_u_o[rsp_unit]),
+      .tri_rsp_v_i          (tri_v_o[rsp_unit]),
       .done_o               (s_done[s]),
       .done_ack_i           (s_ack[s]),
       .res_id_o             (s_res_id[s]),
@@ -710,7 +713,9 @@ module rt_trav_core #(
                 mem_rsp_tag_i);
   // each box unit's result goes to a slot in its box phase
   for (genvar u = 0; u < BU; u++) begin : g_box_assert
-    assert property (@(posedge clk_i) disable iff (!rst_ni) box_valid_o[u] |-> s_box_req[rsp_slot[u]])
+    logic in_phase;
+    assign in_phase = s_box_req[rsp_slot[u]];
+    assert property (@(posedge clk_i) disable iff (!rst_ni) box_valid_o[u] |-> in_phase)
       else $error("rt_trav_core: box unit %0d result for slot %0d, not in its box phase", u,
                   rsp_slot[u]);
   end

@@ -15,7 +15,7 @@
 // Schemes: full stack (entries spilled to device memory past
 // cfg_stack_onchip_i, 16 bytes apart, 8 + W/8 bytes moved each), short
 // stack (k entries with level, position and last bit) and restart trail.
-// Parent backtrack is refused (status StNode on every ray).
+// Parent backtrack is refused (status StatusNode on every ray).
 module rt_trav_packet #(
   parameter int unsigned MaxW       = 16,    // rays per packet, power of two
   parameter int unsigned BoxLanes   = 1,     // rays per box unit issue, divides MaxW
@@ -121,7 +121,7 @@ module rt_trav_packet #(
   output logic [31:0]   res_t_o,
   output logic [31:0]   res_u_o,
   output logic [31:0]   res_v_o,
-  output rt_pkg::trav_ctr_t res_ctr_o,           // rt_trav_counters: the ray's share
+  output rt_pkg::trav_ctr_t res_ctr_o,   // the ray's share
   // the packet's own counters, valid with res_last_o: node fetches, leaf
   // visits, triangle fetches, box issues, box useful lane slots, triangle
   // issues, triangle useful, restarts, push, pop, spill, fill bytes, most
@@ -135,7 +135,6 @@ module rt_trav_packet #(
   localparam int unsigned BG       = MaxW / BoxLanes;   // lane groups
   localparam int unsigned TG       = MaxW / TriLanes;
   localparam logic [31:0] PosInf   = rt_pkg::F32PosInf;
-
 
   typedef enum logic [4:0] {
     PIdle, PLoad, PCheck, PNodeReq, PNodeWait, PBox, PBoxWait, PDecide, PPush,

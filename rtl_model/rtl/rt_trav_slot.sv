@@ -71,7 +71,7 @@ module rt_trav_slot #(
   // the kind and the index: node, triangle, or stack entry of this slot)
   output logic          mem_req_o,
   input  logic          mem_gnt_i,
-  output rt_pkg::mem_kind_e mem_kind_o,      // rt_pkg::MemNode, MemTri, MemStack
+  output rt_pkg::mem_kind_e mem_kind_o,
   output logic [31:0]   mem_index_o,
   output logic          mem_we_o,
   output logic [63:0]   mem_wdata_o,
@@ -113,7 +113,7 @@ module rt_trav_slot #(
   output logic [31:0]   res_t_o,
   output logic [31:0]   res_u_o,
   output logic [31:0]   res_v_o,
-  output rt_pkg::trav_ctr_t res_ctr_o      // counter i at bits 32*i (rt_trav_counters order)
+  output rt_pkg::trav_ctr_t res_ctr_o
 );
   localparam int unsigned MaxDepth = 64;          // RT_BVH_MAX_DEPTH
   localparam int unsigned MaxStack = 512;         // the C model's FULL_STACK bound
@@ -122,7 +122,6 @@ module rt_trav_slot #(
   localparam logic [31:0] Scale    = rt_pkg::BoxRobustScale;
   localparam logic [31:0] FullEntryBytes  = 32'd8;
   localparam logic [31:0] ShortEntryBytes = 32'd9;
-
 
   typedef enum logic [4:0] {
     SIdle, SInit, SCheck, SNodeReq, SNodeWait, SBox, SDecide,
@@ -184,7 +183,7 @@ module rt_trav_slot #(
   logic [MaxDepth-1:0] tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
-  rt_pkg::trav_scheme_e scheme_q;         // cfg_scheme_i and cfg_arity4_i of the ray's launch
+  rt_pkg::trav_scheme_e scheme_q;  // cfg_scheme_i and cfg_arity4_i of the ray's launch
   logic         arity4_q;
 
   // stack: ref, tnear, level, position, last
