@@ -198,9 +198,12 @@ IO_DEPS := $(IO_SRC) $(wildcard sim/io/*.h)
 # The rtsim command line, parameters, presets and statistics (no SystemC).
 # (rtsim sweep draws its plots with report.html's gnuplot runner)
 CLI_SRC := $(wildcard sim/cli/*.cpp) sim/report/rt_report.cpp
-$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) sim/report/rt_report.h $(IO_DEPS)
+# (the name-to-code tables, rt_codes.cpp, read the C model's, the HAL's and the firmware's codes)
+CLI_INC := -Isim/cli -Isim/io -Isim/report -Irtl_model/cmodel -Ifirmware/hal -Ifirmware/render
+$(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) sim/report/rt_report.h $(IO_DEPS) \
+                   $(wildcard rtl_model/cmodel/*.h firmware/hal/*.h firmware/render/*.h)
 	@mkdir -p $(@D)
-	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/cli -Isim/io -Isim/report $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
+	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror $(CLI_INC) $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
 	  -lcjson -o $@
 
 # The scene loader (cJSON, assimp).
@@ -280,7 +283,7 @@ $(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard f
 ASAN       := $(BUILD)/asan
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 ASAN_CFLAGS := $(filter-out -O2,$(CFLAGS)) $(ASAN_FLAGS) -Ifirmware/render -MMD -MP
-ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP -Isim/cli -Isim/io -Isim/report -Isim/scene \
+ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP $(CLI_INC) -Isim/scene \
                  -Isim/image -Itests/sim $(OIIO_CFLAGS)
 $(ASAN)/obj/%.c.o: %.c
 	@mkdir -p $(@D)
@@ -392,6 +395,7 @@ TEST_SUITES := \
   "rtl-trav-latency|$(BUILD)/tb_trav_latency 64" \
   "rtl-accel|$(BUILD)/tb_accel 300" \
   "regmap|tests/check_regmap.sh" \
+  "codes|tests/check_codes.sh" \
   "sim-mem-model|$(BUILD)/test_mem_model --no-speed" \
   "sim-platform|tests/sim/check_platform.sh" \
   "sim-cli|$(BUILD)/test_cli sim/configs/presets.json" \

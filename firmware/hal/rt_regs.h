@@ -68,10 +68,12 @@
 #define RT_STATUS_DONE          1
 #define RT_STATUS_ERROR         2
 /* RT_REG_MODE fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9],
- * exec [11:10] (RT_MODE_EXEC_*), packet width code [13:12] (W = 4 << code) */
+ * exec [11:10] (RT_MODE_EXEC_*), packet width code [13:12] (W = 4 << code);
+ * their positions are RT_MODE_*_SHIFT and RT_MODE_*_BITS below */
 #define RT_MODE(scheme, k, arity4, any_hit) \
-    ((uint32_t)(scheme) | (uint32_t)(k) << 4 | (uint32_t)(arity4) << 8 | (uint32_t)(any_hit) << 9)
-#define RT_MODE_EXEC(exec, wcode) ((uint32_t)(exec) << 10 | (uint32_t)(wcode) << 12)
+    (RT_MODE_PUT(SCHEME, scheme) | RT_MODE_PUT(SHORT_K, k) | RT_MODE_PUT(ARITY4, arity4) | \
+     RT_MODE_PUT(ANY_HIT, any_hit))
+#define RT_MODE_EXEC(exec, wcode) (RT_MODE_PUT(EXEC, exec) | RT_MODE_PUT(PACKET_WCODE, wcode))
 #define RT_MODE_MASK            0x3ff3u
 #define RT_MODE_EXEC_MIMD       0u
 #define RT_MODE_EXEC_PACKET     1u
@@ -92,5 +94,50 @@
  * nodes, leaves, triangle tests. */
 #define RT_RAY_BYTES            32
 #define RT_HIT_BYTES            32
+
+/* ---- BEGIN rt_pkg codes: the codes of rtl_model/rtl/rt_pkg.sv that software
+ * reads; tests/check_codes.sh checks this block against rt_pkg (RT_X_Y here is
+ * field x_y of a struct there, or an enum value XY), tests/check_regmap.sh
+ * leaves it out. */
+
+/* RT_REG_MODE, field by field (rt_pkg::mode_t) */
+#define RT_MODE_SCHEME_SHIFT        0    /* rt_trav_scheme */
+#define RT_MODE_SCHEME_BITS         2
+#define RT_MODE_SHORT_K_SHIFT       4
+#define RT_MODE_SHORT_K_BITS        4
+#define RT_MODE_ARITY4_SHIFT        8
+#define RT_MODE_ARITY4_BITS         1
+#define RT_MODE_ANY_HIT_SHIFT       9
+#define RT_MODE_ANY_HIT_BITS        1
+#define RT_MODE_EXEC_SHIFT          10   /* RT_MODE_EXEC_MIMD ... */
+#define RT_MODE_EXEC_BITS           2
+#define RT_MODE_PACKET_WCODE_SHIFT  12   /* packet width 4 << code */
+#define RT_MODE_PACKET_WCODE_BITS   2
+/* Field F (SCHEME, SHORT_K, ...) of a MODE value, and a value v in field F */
+#define RT_MODE_GET(mode, F) \
+    ((uint32_t)(mode) >> RT_MODE_##F##_SHIFT & ((1u << RT_MODE_##F##_BITS) - 1u))
+#define RT_MODE_PUT(F, v) ((uint32_t)(v) << RT_MODE_##F##_SHIFT)
+
+/* Hit record flags word (rt_pkg::HitFlagHit, HitFlagStatus): the hit bit and
+ * the ray's rt_trav_status */
+#define RT_HIT_FLAG_HIT             0
+#define RT_HIT_FLAG_STATUS          8
+#define RT_HIT_FLAG_STATUS_BITS     4
+#define RT_HIT_FLAGS(hit, status) \
+    ((uint32_t)(hit) << RT_HIT_FLAG_HIT | (uint32_t)(status) << RT_HIT_FLAG_STATUS)
+#define RT_HIT_FLAGS_HIT(flags) ((uint32_t)(flags) >> RT_HIT_FLAG_HIT & 1u)
+#define RT_HIT_FLAGS_STATUS(flags) \
+    ((uint32_t)(flags) >> RT_HIT_FLAG_STATUS & ((1u << RT_HIT_FLAG_STATUS_BITS) - 1u))
+
+/* The slot-cycle classes (rt_pkg::slot_cycle_e): RT_REG_SLOTS_BASE + 4 c holds
+ * the slot-cycles of class c */
+#define RT_CYC_BUSY                 0u   /* steps, or a request granted in this cycle */
+#define RT_CYC_MEM                  1u   /* waits for a memory response */
+#define RT_CYC_GRANT                2u   /* waits for a memory or triangle unit grant */
+#define RT_CYC_UNIT                 3u   /* waits for box or triangle unit results */
+#define RT_CYC_RESULT               4u   /* a result waits for the result port */
+#define RT_CYC_HELD                 5u   /* held by the step scheduler */
+#define RT_CYC_IDLE                 6u   /* no ray */
+/* ---- END rt_pkg codes */
 
 #endif

@@ -1,0 +1,185 @@
+// rt_codes.cpp - the name-to-code tables (rt_codes.h).
+#include "rt_codes.h"
+
+#include <stdexcept>
+#include <utility>
+
+#include "rt_render.h"
+#include "rt_trav.h"
+
+namespace rtsim {
+
+CodeTable::CodeTable(const char *key, std::vector<NamedCode> entries)
+    : key_(key), entries_(std::move(entries))
+{
+}
+
+std::vector<std::string> CodeTable::names() const
+{
+    std::vector<std::string> v;
+    for (const NamedCode &e : entries_)
+        v.push_back(e.name);
+    return v;
+}
+
+std::string CodeTable::choices_text() const
+{
+    std::string s;
+    for (const NamedCode &e : entries_)
+        s += (s.empty() ? "" : "|") + std::string(e.name);
+    return s;
+}
+
+std::string CodeTable::choices_prose() const
+{
+    std::string s;
+    for (size_t i = 0; i < entries_.size(); i++)
+        s += (i == 0 ? "" : i + 1 == entries_.size() ? " or " : ", ") + std::string(entries_[i].name);
+    return s;
+}
+
+bool CodeTable::has(const std::string &name) const
+{
+    uint32_t code;
+    return code_of(name, code).empty();
+}
+
+std::string CodeTable::code_of(const std::string &name, uint32_t &code) const
+{
+    for (const NamedCode &e : entries_) {
+        if (name == e.name) {
+            code = e.code;
+            return "";
+        }
+    }
+    return "rtsim: " + std::string(key_) + "=" + name + ": not one of " + choices_text();
+}
+
+const char *CodeTable::name_of(uint32_t code) const
+{
+    for (const NamedCode &e : entries_)
+        if (e.code == code)
+            return e.name;
+    return nullptr;
+}
+
+const CodeTable &traversal_codes()
+{
+    static const CodeTable t("accel.traversal", {{"full-stack", RT_TRAV_FULL_STACK},
+                                                 {"short-stack", RT_TRAV_SHORT_STACK},
+                                                 {"restart-trail", RT_TRAV_RESTART_TRAIL},
+                                                 {"parent-backtrack", RT_TRAV_PARENT_BACKTRACK}});
+    return t;
+}
+
+const CodeTable &bvh_codes()
+{
+    static const CodeTable t("accel.bvh", {{"2", 2}, {"4", 4}});
+    return t;
+}
+
+const CodeTable &exec_codes()
+{
+    static const CodeTable t("accel.exec", {{"mimd", RT_MODE_EXEC(RT_MODE_EXEC_MIMD, 0)},
+                                            {"packet:4", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 0)},
+                                            {"packet:8", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 1)},
+                                            {"packet:16", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 2)},
+                                            {"stencil", RT_MODE_EXEC(RT_MODE_EXEC_STENCIL, 0)}});
+    return t;
+}
+
+const CodeTable &rr_codes()
+{
+    static const CodeTable t("render.rr", {{"off", RT_RR_OFF}, {"half", RT_RR_HALF},
+                                           {"avg", RT_RR_AVG}, {"max", RT_RR_MAX}});
+    return t;
+}
+
+const CodeTable &rr_of_codes()
+{
+    static const CodeTable t("render.rr_of", {{"albedo", RT_RR_OF_ALBEDO},
+                                              {"throughput", RT_RR_OF_THROUGHPUT}});
+    return t;
+}
+
+const CodeTable &hemisphere_codes()
+{
+    static const CodeTable t("render.hemisphere", {{"cosine", RT_HEMI_COSINE},
+                                                   {"uniform", RT_HEMI_UNIFORM}});
+    return t;
+}
+
+const CodeTable &light_select_codes()
+{
+    static const CodeTable t("render.light_select", {{"uniform", RT_LSEL_UNIFORM},
+                                                     {"power", RT_LSEL_POWER}});
+    return t;
+}
+
+const CodeTable &sphere_sampling_codes()
+{
+    static const CodeTable t("render.sphere_sampling", {{"cap", RT_SPHERE_SAMPLE_CAP},
+                                                        {"area", RT_SPHERE_SAMPLE_AREA}});
+    return t;
+}
+
+const CodeTable &wavefront_codes()
+{
+    static const CodeTable t("render.wavefront", {{"compact", RT_WAVE_COMPACT},
+                                                  {"stencil", RT_WAVE_STENCIL}});
+    return t;
+}
+
+const std::vector<const CodeTable *> &code_tables()
+{
+    static const std::vector<const CodeTable *> all = {
+        &traversal_codes(), &bvh_codes(), &exec_codes(), &rr_codes(), &rr_of_codes(),
+        &hemisphere_codes(), &light_select_codes(), &sphere_sampling_codes(), &wavefront_codes()};
+    return all;
+}
+
+void add_code_enum(Params &p, const CodeTable &table, const std::string &def,
+                   const std::string &unit, const std::string &description)
+{
+    p.add_enum(table.key(), def, table.names(), unit, description);
+}
+
+std::string param_code(const Params &p, const CodeTable &table, uint32_t &code)
+{
+    return table.code_of(p.get_string(table.key()), code);
+}
+
+uint32_t param_code(const Params &p, const CodeTable &table)
+{
+    uint32_t code = 0;
+    if (std::string e = param_code(p, table, code); !e.empty())
+        throw std::logic_error(e);
+    return code;
+}
+
+// tests/check_codes.sh reads both tables below (one entry a line, code order)
+// against rt_pkg.sv's slot_cycle_e and trav_ctr_t.
+const SlotCycleClass kSlotCycleClasses[RT_REG_SLOTS_COUNT] = {
+    {RT_CYC_BUSY, "busy", "stepping its state machine"},
+    {RT_CYC_MEM, "memory", "waiting for a memory response"},
+    {RT_CYC_GRANT, "grant", "waiting for the memory port or the triangle unit"},
+    {RT_CYC_UNIT, "unit", "waiting for box or triangle unit results"},
+    {RT_CYC_RESULT, "result", "holding a result for the result port"},
+    {RT_CYC_HELD, "held", "held by the stencil"},
+    {RT_CYC_IDLE, "idle", "holding no ray"},
+};
+
+const CounterStat kTravCounterStats[RT_REG_CTR_COUNT] = {
+    {"nodes", "count"},
+    {"leaves", "count"},
+    {"box_tests", "count"},
+    {"tri_tests", "count"},
+    {"restarts", "count"},
+    {"max_depth", "count"},
+    {"push_bytes", "bytes"},
+    {"pop_bytes", "bytes"},
+    {"spill_bytes", "bytes"},
+    {"fill_bytes", "bytes"},
+};
+
+}  // namespace rtsim
