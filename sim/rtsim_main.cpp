@@ -17,6 +17,7 @@
 
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
+#include "rt_codes.h"
 #include "rt_compare.h"
 #include "rt_dump.h"
 #include "rt_sweep.h"
@@ -66,12 +67,12 @@ rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
     rtsim::RtlBuildParams p;
     p.slots = (uint32_t)params.get_int("accel.slots");
     const uint32_t onchip = (uint32_t)params.get_int("accel.stack_onchip");
-    if (params.get_string("accel.traversal") == "full-stack" && onchip > p.stack_depth)
+    if (rtsim::param_code(params, rtsim::traversal_codes()) == RT_TRAV_FULL_STACK && onchip > p.stack_depth)
         p.stack_depth = onchip;
     p.packet_slots = (uint32_t)params.get_int("accel.packet_slots");
     // The lanes are the packet engine's: outside packets they need no build
     // (rtsim refuses them there on the RTL: engine_conflict).
-    if (params.get_string("accel.exec").rfind("packet:", 0) == 0) {
+    if (rtsim::exec_mode_of(rtsim::param_code(params, rtsim::exec_codes())) == RT_MODE_EXEC_PACKET) {
         p.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
         p.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
     }
@@ -92,17 +93,6 @@ uint64_t align64(uint64_t a) { return (a + 63u) & ~(uint64_t)63u; }
 void fput(rtsim::DeviceBytes &m, uint32_t addr, const void *src, size_t n)
 {
     std::memcpy(m.data() + addr, src, n);
-}
-
-int scheme_of(const std::string &name)
-{
-    if (name == "full-stack")
-        return 0;
-    if (name == "short-stack")
-        return 1;
-    if (name == "restart-trail")
-        return 2;
-    return 3;
 }
 
 // The camera as the firmware takes it: the eye (lens centre), the vector to
@@ -252,19 +242,6 @@ rt_fw_light fw_light(const rtsim::SceneLight &l)
     return fl;
 }
 
-uint32_t enum_index(const rtsim::Params &params, const std::string &name,
-                    std::initializer_list<const char *> values)
-{
-    const std::string v = params.get_string(name);
-    uint32_t i = 0;
-    for (const char *x : values) {
-        if (v == x)
-            return i;
-        i++;
-    }
-    return 0;
-}
-
 double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
 // The frame's execution-scheme totals over both ray kinds and the stencil's
@@ -297,6 +274,12 @@ ExecTotals exec_totals(const rt_render_stats &rs)
 uint64_t dram_bytes(const rt_render_stats &rs, const rtsim::MemStats *ms)
 {
     return ms ? ms->dram_bytes : rs.mem_read_bytes + rs.mem_write_bytes;
+}
+
+// The full stack's bytes spilled to and filled from device memory.
+uint64_t stack_bytes(const rt_render_stats &rs)
+{
+    return rs.ctr[RT_TRAV_CTR_INDEX(spill_bytes)] + rs.ctr[RT_TRAV_CTR_INDEX(fill_bytes)];
 }
 
 // The execution scheme's counters: lane use, node sharing, the stencil's
@@ -394,22 +377,16 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
     }
     // Slot-cycles by what the slots did (an RTL built with SlotStats)
     uint64_t slot_cycles = 0;
-    for (int k = 0; k < 7; k++)
+    for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
         slot_cycles += rs.slots[k];
     if (rs.slot_stats) {
-        static const char *const what[7][2] = {
-            {"busy", "stepping its state machine"}, {"memory", "waiting for a memory response"},
-            {"grant", "waiting for the memory port or the triangle unit"},
-            {"unit", "waiting for box or triangle unit results"},
-            {"result", "holding a result for the result port"}, {"held", "held by the stencil"},
-            {"idle", "holding no ray"}};
         st.add("slots.cycles", slot_cycles, "slot-cycles of the launches (slots x cycles)", "cycles");
-        for (int k = 0; k < 7; k++) {
-            st.add(std::string("slots.") + what[k][0], rs.slots[k],
-                   std::string("slot-cycles ") + what[k][1], "cycles");
-            st.add(std::string("slots.") + what[k][0] + "_fraction",
-                   ratio((double)rs.slots[k], (double)slot_cycles),
-                   std::string("share of slot-cycles ") + what[k][1], "fraction");
+        for (const rtsim::SlotCycleClass &c : rtsim::kSlotCycleClasses) {
+            st.add(std::string("slots.") + c.stat, rs.slots[c.code], std::string("slot-cycles ") + c.what,
+                   "cycles");
+            st.add(std::string("slots.") + c.stat + "_fraction",
+                   ratio((double)rs.slots[c.code], (double)slot_cycles),
+                   std::string("share of slot-cycles ") + c.what, "fraction");
         }
     }
     // Throughput bound: each unit takes one issue per cycle, DRAM moves
@@ -564,9 +541,10 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
     if (cycles)
         row("simulated rays/s", fmt("%.2f M", rays / (cycles / (pc.clock_mhz * 1e6)) / 1e6));
     const ExecTotals t = exec_totals(rs);
-    row("nodes per ray", fmt("%.2f visited, %.2f fetched", ratio((double)rs.ctr[0], rays),
+    row("nodes per ray", fmt("%.2f visited, %.2f fetched",
+                             ratio((double)rs.ctr[RT_TRAV_CTR_INDEX(nodes)], rays),
                              ratio((double)t.node_fetches, rays)));
-    row("triangle tests per ray", fmt("%.2f", ratio((double)rs.ctr[3], rays)));
+    row("triangle tests per ray", fmt("%.2f", ratio((double)rs.ctr[RT_TRAV_CTR_INDEX(tri_tests)], rays)));
     if (cycles)
         row("unit busy", fmt("box %.1f %%, triangle %.1f %%", 100.0 * rs.box_busy / cycles,
                              100.0 * rs.tri_busy / cycles));
@@ -575,7 +553,7 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                                                  (double)pc.tri_lanes * t.tri_issues)));
     const double dram = (double)dram_bytes(rs, ms);
     row("DRAM bytes per ray", fmt("%.1f (stack %.1f)%s", ratio(dram, rays),
-                                  ratio((double)(rs.ctr[8] + rs.ctr[9]), rays),
+                                  ratio((double)stack_bytes(rs), rays),
                                   ms ? "" : ", no cache model"));
     if (ms)
         row("cache hit rate", fmt("%.1f %%", 100.0 * ms->hit_rate()));
@@ -863,32 +841,44 @@ int sc_main(int argc, char **argv)
     sc.fb_addr = (uint32_t)fb_at;
     sc.heap_addr = (uint32_t)heap_at;
     sc.heap_bytes = (uint32_t)(mem_bytes - heap_at);
-    sc.arity = (uint32_t)std::stoi(params.get_string("accel.bvh"));
+    // the enum parameters' codes, each through its table (rt_codes.h)
+    std::string code_err;
+    auto code = [&](const rtsim::CodeTable &t) {
+        uint32_t c = 0;
+        if (std::string e = rtsim::param_code(params, t, c); !e.empty() && code_err.empty())
+            code_err = e;
+        return c;
+    };
+    sc.arity = code(rtsim::bvh_codes());
     sc.bins = (uint32_t)params.get_int("bvh.bins");
     sc.leaf_max = (uint32_t)params.get_int("bvh.leaf_max");
-    sc.scheme = (uint32_t)scheme_of(params.get_string("accel.traversal"));
+    sc.scheme = code(rtsim::traversal_codes());
     sc.short_k = (uint32_t)params.get_int("accel.short_stack_k");
     sc.stack_onchip = (uint32_t)params.get_int("accel.stack_onchip");
     sc.stack_capacity = (uint32_t)params.get_int("accel.stack_capacity");
     sc.max_visits = (uint32_t)params.get_int("accel.max_visits");
     const std::string exec = params.get_string("accel.exec");
-    sc.exec = exec == "stencil" ? RT_MODE_EXEC_STENCIL
-              : exec == "mimd"  ? RT_MODE_EXEC_MIMD : RT_MODE_EXEC_PACKET;
-    sc.packet_w = sc.exec == RT_MODE_EXEC_PACKET ? (uint32_t)std::stoul(exec.substr(7)) : 1;
+    const uint32_t exec_code = code(rtsim::exec_codes());
+    sc.exec = rtsim::exec_mode_of(exec_code);
+    sc.packet_w = rtsim::packet_width_of(exec_code);
     sc.pass_switch = (uint32_t)params.get_int("accel.pass_switch_cycles");
     sc.max_depth = (uint32_t)params.get_int("render.max_depth");
-    sc.rr_policy = enum_index(params, "render.rr", {"off", "half", "avg", "max"});
-    sc.rr_of = enum_index(params, "render.rr_of", {"albedo", "throughput"});
-    sc.hemi_mode = enum_index(params, "render.hemisphere", {"cosine", "uniform"});
+    sc.rr_policy = code(rtsim::rr_codes());
+    sc.rr_of = code(rtsim::rr_of_codes());
+    sc.hemi_mode = code(rtsim::hemisphere_codes());
     sc.nee = params.get_bool("render.nee");
     sc.mis = rtsim::effective_bool(params, "render.mis");
-    sc.light_select = enum_index(params, "render.light_select", {"uniform", "power"});
+    sc.light_select = code(rtsim::light_select_codes());
     sc.learned_occlusion = params.get_bool("render.learned_occlusion");
     sc.tile_px = (uint32_t)params.get_int("render.occlusion_tile");
     sc.occlusion_floor = (float)params.get_double("render.occlusion_floor");
-    sc.sphere_mode = enum_index(params, "render.sphere_sampling", {"cap", "area"});
-    sc.wavefront = enum_index(params, "render.wavefront", {"compact", "stencil"});
+    sc.sphere_mode = code(rtsim::sphere_sampling_codes());
+    sc.wavefront = code(rtsim::wavefront_codes());
     sc.ray_eps = (float)params.get_double("render.ray_eps");
+    if (!code_err.empty()) {
+        std::fprintf(stderr, "%s\n", code_err.c_str());
+        return 1;
+    }
 
     // Last of the checks: the Verilated build these parameters need, built
     // now if the cache does not hold it (minutes, once).
@@ -1199,14 +1189,12 @@ int sc_main(int argc, char **argv)
                        std::string(ray_kind[k]) + " rays with " + range + " " + hist_what[c], "rays");
             }
         }
-    static const char *const ctr_names[10] = {"nodes", "leaves", "box_tests", "tri_tests",
-                                              "restarts", "max_depth", "push_bytes", "pop_bytes",
-                                              "spill_bytes", "fill_bytes"};
-    for (int k = 0; k < 10; k++)
-        st.add(std::string("trav.") + ctr_names[k], rs.ctr[k], "sum over rays", k < 6 ? "count" : "bytes");
-    st.add("trav.nodes_per_ray", rays > 0 ? (double)rs.ctr[0] / rays : 0.0,
+    for (uint32_t k = 0; k < RT_REG_CTR_COUNT; k++)
+        st.add(std::string("trav.") + rtsim::kTravCounterStats[k].name, rs.ctr[k], "sum over rays",
+               rtsim::kTravCounterStats[k].unit);
+    st.add("trav.nodes_per_ray", rays > 0 ? (double)rs.ctr[RT_TRAV_CTR_INDEX(nodes)] / rays : 0.0,
            "interior node fetches per ray", "nodes/ray");
-    st.add("trav.tri_tests_per_ray", rays > 0 ? (double)rs.ctr[3] / rays : 0.0,
+    st.add("trav.tri_tests_per_ray", rays > 0 ? (double)rs.ctr[RT_TRAV_CTR_INDEX(tri_tests)] / rays : 0.0,
            "triangle tests per ray", "tests/ray");
     st.add("util.box_unit", cycles ? (double)rs.box_busy / (double)cycles : 0.0,
            "box unit issue slots used (0 for the untimed golden engine)", "fraction");
@@ -1224,8 +1212,7 @@ int sc_main(int argc, char **argv)
     st.add("mem.write_bytes", rs.mem_write_bytes, "bytes the accelerator wrote", "bytes");
     st.add("mem.dram_bytes", dram_bytes(rs, ms),
            "bytes moved to and from DRAM (golden engine: every request, no cache)", "bytes");
-    st.add("mem.stack_bytes", rs.ctr[8] + rs.ctr[9], "traversal stack bytes spilled and filled",
-           "bytes");
+    st.add("mem.stack_bytes", stack_bytes(rs), "traversal stack bytes spilled and filled", "bytes");
     st.add("mem.cache_hit_rate", ms ? ms->hit_rate() : 0.0, "cache hits per line access", "fraction");
     if (ms) {
         st.add("mem.cache_hits", ms->hits, "cache line hits", "count");

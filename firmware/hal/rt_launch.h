@@ -8,6 +8,8 @@
 
 #include <stdint.h>
 
+#include "rt_regs.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -27,14 +29,14 @@ typedef struct {
     uint32_t err_status, err_ray, err_addr, err_unit;
     uint32_t cycles, rays, errors, box_busy, tri_busy;
     uint32_t mem_reqs, mem_read_bytes, mem_write_bytes;
-    uint32_t ctr[10];       /* per-ray counter sums, rt_trav_counters order */
+    uint32_t ctr[RT_REG_CTR_COUNT];         /* per-ray counter sums, rt_trav_counters order */
     /* execution-scheme counters: node fetches, leaf visits, triangle record
      * fetches, box issues and useful lane slots, triangle issues and useful
      * lane slots, packets */
     uint32_t node_fetches, leaf_visits, tri_fetches;
     uint32_t box_issues, box_useful, tri_issues, tri_useful, packets;
-    uint32_t stencil[12];   /* passes, enabled slots, occupied slots per pass kind */
-    uint32_t slots[7];      /* slot-cycles: busy, memory, grant, unit, result, held, idle */
+    uint32_t stencil[RT_REG_STENCIL_COUNT]; /* passes, enabled slots, occupied slots per pass kind */
+    uint32_t slots[RT_REG_SLOTS_COUNT];     /* slot-cycles by class (RT_CYC_*) */
     uint32_t lanes;         /* RT_REG_LANES: lanes, slots, whether slot-cycles are counted */
 } rt_launch_result;
 

@@ -149,7 +149,7 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
     st->mem_reqs += r->mem_reqs;
     st->mem_read_bytes += r->mem_read_bytes;
     st->mem_write_bytes += r->mem_write_bytes;
-    for (int k = 0; k < 10; k++)
+    for (uint32_t k = 0; k < RT_REG_CTR_COUNT; k++)
         st->ctr[k] += r->ctr[k];
     st->k_rays[kind] += r->rays;
     st->k_node_fetches[kind] += r->node_fetches;
@@ -160,9 +160,9 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
     st->k_tri_issues[kind] += r->tri_issues;
     st->k_tri_useful[kind] += r->tri_useful;
     st->k_mem_bytes[kind] += (uint64_t)r->mem_read_bytes + r->mem_write_bytes;
-    for (int k = 0; k < 12; k++)
+    for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
         st->stencil[k] += r->stencil[k];
-    for (int k = 0; k < 7; k++)
+    for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
         st->slots[k] += r->slots[k];
     st->slot_stats = r->lanes >> RT_LANES_SLOT_STATS & 1u;
     st->lanes = r->lanes;
@@ -291,7 +291,7 @@ static int shade(pt_ctx *c, pt_path *path, const uint8_t *h, uint8_t *ray, pt_sh
     const rt_fw_scene *sc = &c->sc;
     path->depth++;
     uint32_t prim = rt_le32(h + 12);
-    if (!(rt_le32(h + 16) & 1u) || prim >= sc->tri_count) {
+    if (!RT_HIT_FLAGS_HIT(rt_le32(h + 16)) || prim >= sc->tri_count) {
         path->flags = 0;   /* left the scene: no environment light */
         return 0;
     }
@@ -576,7 +576,7 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
                 const uint8_t *h = shits + 32ull * s;
                 count_ray(st, RT_RAY_SHADOW, h, s);
                 dump_ray(c, RT_RAY_SHADOW, pass, bounce, paths[sh->path].pixel, s, srays_addr, shits_addr);
-                int visible = !(rt_le32(h + 16) & 1u);
+                int visible = !RT_HIT_FLAGS_HIT(rt_le32(h + 16));
                 if (!visible && c->shadow_closest) {
                     uint32_t prim = rt_le32(h + 12);
                     visible = prim < sc->tri_count && c->tri_light[prim] == sh->light;

@@ -26,6 +26,7 @@
 
 #include "rt_bsdf.h"
 #include "rt_light.h"
+#include "rt_regs.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -101,7 +102,7 @@ typedef struct {
     uint64_t rays, extend_rays, shadow_rays, masked_rays;
     uint32_t bvh_nodes, bvh_bytes;
     uint64_t cycles, box_busy, tri_busy, mem_reqs, mem_read_bytes, mem_write_bytes;
-    uint64_t ctr[10];
+    uint64_t ctr[RT_REG_CTR_COUNT];    /* rt_trav_counters order */
     /* per bounce b (b = 0: camera rays): extend ray slots launched (live
      * and masked), live paths, and the extend launches' cycles and unit
      * busy cycles */
@@ -130,8 +131,8 @@ typedef struct {
      * from issue to result (rt_hal_ray_cycles; 0 untimed), summed over the
      * passes done; 0 before the buffers exist */
     uint32_t heat_addr;
-    uint64_t stencil[12];              /* passes, enabled, occupied slots per pass kind */
-    uint64_t slots[7];                 /* slot-cycles: busy, memory, grant, unit, result, held, idle */
+    uint64_t stencil[RT_REG_STENCIL_COUNT];   /* passes, enabled, occupied slots per pass kind */
+    uint64_t slots[RT_REG_SLOTS_COUNT];       /* slot-cycles by class (RT_CYC_*) */
     uint32_t slot_stats;               /* the accelerator counts slot-cycles (RT_REG_LANES) */
     uint32_t lanes;                    /* RT_REG_LANES of the last launch (0 before any) */
     uint32_t deepest;                  /* most extend launches in one pass */

@@ -102,6 +102,10 @@ typedef struct {
 } rt_trav_counters;
 
 #define RT_TRAV_COUNTER_FIELDS 10
+/* The counters as an array of RT_TRAV_COUNTER_FIELDS uint32_t, nodes first
+ * (the order of the CSR block's RT_REG_CTR_BASE and of rt_pkg::trav_ctr_t):
+ * the index of counter FIELD */
+#define RT_TRAV_CTR_INDEX(field) (offsetof(rt_trav_counters, field) / sizeof(uint32_t))
 
 /* Defaults for a launch over a BVH image whose header is at hdr. */
 void rt_trav_cfg_from_header(rt_trav_cfg *cfg, const rt_bvh_header *hdr, uint32_t image_addr);

@@ -1,10 +1,12 @@
 // rt_cli.cpp - the rtsim command line (see rt_cli.h).
 #include "rt_cli.h"
 
+#include "rt_codes.h"
 #include "rt_hit_dump.h"
 #include "rt_message.h"
 #include "rt_read_file.h"
 #include "rt_stats.h"
+#include "rt_trav.h"
 
 #include <cjson/cJSON.h>
 
@@ -79,7 +81,7 @@ const OptSpec kOpts[] = {
     {"set", O_SET, "NAME=VALUE", nullptr, "none", "set a parameter (below); repeatable; wins over --config"},
     {"engine", O_ENGINE, "rtl|golden", nullptr, "rtl", "traversal engine: RTL core or golden C model"},
     {"traversal", O_TRAVERSAL, "SCHEME", "accel.traversal", nullptr,
-     "full-stack|short-stack[:K]|restart-trail|parent-backtrack, K = 1..8; sets accel.traversal, accel.short_stack_k"},
+     "traversal scheme, a value of accel.traversal (below); short-stack:K also sets accel.short_stack_k = K"},
     {"exec", O_EXEC, "mimd|packet:W|stencil", "accel.exec", nullptr,
      "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
@@ -334,12 +336,18 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         case O_TRAVERSAL: {
             size_t colon = val.find(':');
             std::string scheme = val.substr(0, colon);
-            const Param *tp = work.find("accel.traversal");
-            bool known = tp && std::find(tp->choices.begin(), tp->choices.end(), scheme) != tp->choices.end();
-            if (!known) {
-                e = "rtsim: " + fv + ": expected full-stack, short-stack:K, restart-trail or parent-backtrack";
-            } else if (colon != std::string::npos && scheme != "short-stack") {
-                e = "rtsim: " + fv + ": only short-stack takes :K";
+            const CodeTable &schemes = traversal_codes();
+            const char *short_stack = schemes.name_of(RT_TRAV_SHORT_STACK);
+            if (!schemes.has(scheme)) {
+                std::string list;
+                for (size_t i = 0; i < schemes.entries().size(); i++) {
+                    const NamedCode &s = schemes.entries()[i];
+                    list += std::string(i == 0 ? "" : i + 1 == schemes.entries().size() ? " or " : ", ") + s.name +
+                            (s.code == RT_TRAV_SHORT_STACK ? ":K" : "");
+                }
+                e = "rtsim: " + fv + ": expected " + list;
+            } else if (colon != std::string::npos && scheme != short_stack) {
+                e = "rtsim: " + fv + ": only " + short_stack + " takes :K";
             } else if (colon != std::string::npos) {
                 std::string k = val.substr(colon + 1);
                 int64_t kv;
@@ -360,15 +368,14 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         }
         case O_EXEC: {
             std::string head = val.substr(0, val.find(':'));
-            if (val == "mimd" || val == "stencil" || val == "packet:4" || val == "packet:8" ||
-                val == "packet:16")
+            if (exec_codes().has(val))
                 e = param_op("accel.exec", val);
             else if (head == "packet")
                 e = "rtsim: " + fv + ": expected packet:4, packet:8 or packet:16";
             else if (head == "simd")
                 e = "rtsim: " + fv + ": not implemented yet (mimd, packet:W and stencil are)";
             else
-                e = "rtsim: " + fv + ": expected mimd, packet:4, packet:8, packet:16 or stencil";
+                e = "rtsim: " + fv + ": expected " + exec_codes().choices_prose();
             break;
         }
         case O_TRACE:
@@ -493,7 +500,7 @@ std::string single_run_output(const CliOptions &opt)
 std::string exec_conflict(const Params &params)
 {
     const std::string exec = params.get_string("accel.exec");
-    const int64_t w = starts_with(exec, "packet:") ? std::stoll(exec.substr(7)) : 1;
+    const int64_t w = packet_width_of(param_code(params, exec_codes()));
     for (const char *key : {"accel.box_lanes", "accel.tri_lanes"}) {
         const int64_t l = params.get_int(key);
         const std::string set = "rtsim: --set " + std::string(key) + "=" + std::to_string(l);
@@ -502,7 +509,7 @@ std::string exec_conflict(const Params &params)
         if (w > 1 && w % l != 0)
             return set + ": does not divide the packet width of --exec " + exec;
     }
-    if (w > 1 && params.get_string("accel.traversal") == "parent-backtrack")
+    if (w > 1 && param_code(params, traversal_codes()) == RT_TRAV_PARENT_BACKTRACK)
         return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
                "no masks for the climb; use full-stack, short-stack or restart-trail)";
     return "";
@@ -513,7 +520,7 @@ std::string engine_conflict(const Params &params, const std::string &engine)
     if (std::string e = exec_conflict(params); !e.empty())
         return e;
     const std::string exec = params.get_string("accel.exec");
-    if (engine != "rtl" || starts_with(exec, "packet:"))
+    if (engine != "rtl" || exec_mode_of(param_code(params, exec_codes())) == RT_MODE_EXEC_PACKET)
         return "";
     for (const char *key : {"accel.box_lanes", "accel.tri_lanes"})
         if (const int64_t l = params.get_int(key); l != 1)

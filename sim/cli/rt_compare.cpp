@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,12 @@
 
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
+#include "rt_codes.h"
 #include "rt_params.h"
 #include "rt_read_file.h"
 #include "rt_report.h"
 #include "rt_runs.h"
+#include "rt_trav.h"
 
 namespace rtsim {
 
@@ -94,21 +97,17 @@ double num(const std::map<std::string, std::string> &m, const std::string &k) { 
 
 // The scheme-specific traversal state of a slot in bits (docs/traversal.md,
 // State per ray): the stack or trail a scheme keeps on chip; "-" for packets.
-std::string state_bits(const Run &r, const Params &p)
+std::string state_bits(const Params &p)
 {
-    if (r.exec.rfind("packet", 0) == 0)
+    if (exec_mode_of(param_code(p, exec_codes())) == RT_MODE_EXEC_PACKET)
         return "-";
-    const std::string t = p.get_string("accel.traversal");
-    long bits = 0;
-    if (t == "full-stack")
-        bits = 8 * 64 + 32;
-    else if (t == "short-stack")
-        bits = 73 * p.get_int("accel.short_stack_k") + 192;
-    else if (t == "restart-trail")
-        bits = 192;
-    else
-        bits = 42;
-    return std::to_string(bits);
+    switch ((rt_trav_scheme)param_code(p, traversal_codes())) {
+    case RT_TRAV_FULL_STACK: return std::to_string(8 * 64 + 32);
+    case RT_TRAV_SHORT_STACK: return std::to_string(73 * p.get_int("accel.short_stack_k") + 192);
+    case RT_TRAV_RESTART_TRAIL: return std::to_string(192);
+    case RT_TRAV_PARENT_BACKTRACK: return std::to_string(42);
+    }
+    throw std::logic_error("state_bits: no state size for accel.traversal=" + p.get_string("accel.traversal"));
 }
 
 int fail2(const std::string &msg)
@@ -121,8 +120,7 @@ int fail2(const std::string &msg)
 
 int compare_main(int argc, char **argv, const std::string &self)
 {
-    std::vector<std::string> traversals = {"full-stack", "short-stack", "restart-trail",
-                                           "parent-backtrack"};
+    std::vector<std::string> traversals = traversal_codes().names();
     std::vector<std::string> execs = {"mimd"}, bvhs = {"2"}, pass;
     std::string out, vary_key;
     std::vector<std::string> vary_values = {""};
@@ -204,7 +202,7 @@ int compare_main(int argc, char **argv, const std::string &self)
                 if (std::string e = engine_conflict(params, opt.engine); !e.empty())
                     return fail2(e + " (in rtsim compare's " + r.name + ")");
                 r.clock_mhz = params.get_double("accel.clock_mhz");
-                r.stats["state_bits"] = state_bits(r, params);
+                r.stats["state_bits"] = state_bits(params);
                 runs.push_back(r);
             }
 

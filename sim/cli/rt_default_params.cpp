@@ -6,6 +6,8 @@
 // cross-field rules such as power-of-two line sizes itself).
 #include "rt_params.h"
 
+#include "rt_codes.h"
+
 #include <cstdint>
 #include <limits>
 
@@ -25,16 +27,13 @@ void register_default_params(Params &p)
               "full-stack entries per ray in all (on chip + spill) before stack overflow");
     p.add_int("accel.max_visits", 1048576, 1, u32max, "visits",
               "node + leaf visits per ray before the ray is aborted");
-    p.add_enum("accel.traversal", "short-stack",
-               {"full-stack", "short-stack", "restart-trail", "parent-backtrack"}, "",
-               "traversal scheme (docs/traversal.md)");
+    add_code_enum(p, traversal_codes(), "short-stack", "", "traversal scheme (docs/traversal.md)");
     p.add_int("accel.short_stack_k", 8, 1, 8, "entries",
               "short-stack ring entries per slot (short-stack only)");
-    p.add_enum("accel.bvh", "2", {"2", "4"}, "children",
-               "BVH arity: BVH2 or BVH4 nodes");
-    p.add_enum("accel.exec", "mimd", {"mimd", "packet:4", "packet:8", "packet:16", "stencil"}, "",
-               "execution scheme (docs/execution-schemes.md): mimd = every slot issues "
-               "independently, packet:W = W rays traverse as one, stencil = one step kind at a time");
+    add_code_enum(p, bvh_codes(), "2", "children", "BVH arity: BVH2 or BVH4 nodes");
+    add_code_enum(p, exec_codes(), "mimd", "",
+                  "execution scheme (docs/execution-schemes.md): mimd = every slot issues "
+                  "independently, packet:W = W rays traverse as one, stencil = one step kind at a time");
     p.add_int("accel.box_lanes", 1, 1, 16, "rays",
               "rays a box unit issue carries (a power of two dividing the packet width)");
     p.add_int("accel.tri_lanes", 1, 1, 16, "rays",
@@ -113,28 +112,28 @@ void register_default_params(Params &p)
               "random seed of the path tracer");
     p.add_int("render.max_depth", 0, 0, 1000000, "segments",
               "most segments per path (1 = direct lighting only); 0 = no limit (Russian roulette ends paths)");
-    p.add_enum("render.rr", "max", {"off", "half", "avg", "max"}, "",
-               "Russian roulette survival: off, 0.5, clamp(avg(rgb), 0.1, 0.9) or clamp(max(rgb), 0, 1)");
-    p.add_enum("render.rr_of", "albedo", {"albedo", "throughput"}, "",
-               "what Russian roulette's rgb is: the last vertex's albedo or the path throughput");
-    p.add_enum("render.hemisphere", "cosine", {"cosine", "uniform"}, "",
-               "diffuse bounce sampling: cosine-weighted or uniform hemisphere");
+    add_code_enum(p, rr_codes(), "max", "",
+                  "Russian roulette survival: off, 0.5, clamp(avg(rgb), 0.1, 0.9) or clamp(max(rgb), 0, 1)");
+    add_code_enum(p, rr_of_codes(), "albedo", "",
+                  "what Russian roulette's rgb is: the last vertex's albedo or the path throughput");
+    add_code_enum(p, hemisphere_codes(), "cosine", "",
+                  "diffuse bounce sampling: cosine-weighted or uniform hemisphere");
     p.add_bool("render.nee", true, "",
                "next event estimation (one shadow ray per diffuse vertex)");
     p.add_bool("render.mis", true, "",
                "multiple importance sampling (power heuristic) of NEE and BSDF sampling; needs render.nee");
-    p.add_enum("render.light_select", "power", {"uniform", "power"}, "",
-               "many-light selection probability: uniform or proportional to power");
+    add_code_enum(p, light_select_codes(), "power", "",
+                  "many-light selection probability: uniform or proportional to power");
     p.add_bool("render.learned_occlusion", false, "",
                "learn per screen tile each light's unoccluded contribution and select by it");
     p.add_int("render.occlusion_tile", 16, 1, 65536, "pixels",
               "tile size of the learned occlusion estimates");
     p.add_double("render.occlusion_floor", 0.05, 1e-6, 1, "",
                  "learned weights' floor, relative to the tile's largest (keeps every p_i > 0)");
-    p.add_enum("render.sphere_sampling", "cap", {"cap", "area"}, "",
-               "sphere lights: the visible cap by cone sampling, or the whole sphere's area");
-    p.add_enum("render.wavefront", "compact", {"compact", "stencil"}, "",
-               "live paths between bounces: compacted (dense launches) or under a stencil (dead lanes masked)");
+    add_code_enum(p, sphere_sampling_codes(), "cap", "",
+                  "sphere lights: the visible cap by cone sampling, or the whole sphere's area");
+    add_code_enum(p, wavefront_codes(), "compact", "",
+                  "live paths between bounces: compacted (dense launches) or under a stencil (dead lanes masked)");
     p.add_int("render.checkpoint_every", 0, 0, 65536, "passes",
               "write the images every N passes (0 = only at the end)");
     p.add_double("render.ray_eps", 1e-4, 0, 0.01, "",

@@ -25,12 +25,12 @@ rt_trav_cfg launch_cfg(const uint32_t *regs)
     cfg.tri_base = reg(regs, RT_REG_TRI_BASE);
     cfg.node_count = reg(regs, RT_REG_NODE_COUNT);
     cfg.tri_count = reg(regs, RT_REG_TRI_COUNT);
-    cfg.arity = (mode >> 8 & 1u) ? 4 : 2;
-    cfg.scheme = mode & 3u;
-    cfg.short_k = mode >> 4 & 15u;
+    cfg.arity = RT_MODE_GET(mode, ARITY4) ? 4 : 2;
+    cfg.scheme = RT_MODE_GET(mode, SCHEME);
+    cfg.short_k = RT_MODE_GET(mode, SHORT_K);
     cfg.stack_onchip = reg(regs, RT_REG_STACK_ONCHIP) & 0xffu;   // the RTL's port widths
     cfg.stack_capacity = reg(regs, RT_REG_STACK_CAPACITY) & 0xffffu;
-    cfg.any_hit = mode >> 9 & 1u;
+    cfg.any_hit = RT_MODE_GET(mode, ANY_HIT);
     cfg.max_visits = reg(regs, RT_REG_MAX_VISITS);
     return cfg;
 }
@@ -92,7 +92,7 @@ void golden_packet(const rt_mem &mem, const rt_trav_cfg &cfg, uint32_t w, uint32
 void golden_hit_record(const rt_hit &h, const rt_trav_counters &c, rt_trav_status st,
                        uint32_t rec[8])
 {
-    const uint32_t r[8] = {h.t, h.u, h.v, h.prim, h.hit | (uint32_t)st << 8, c.nodes, c.leaves,
+    const uint32_t r[8] = {h.t, h.u, h.v, h.prim, RT_HIT_FLAGS(h.hit, st), c.nodes, c.leaves,
                            c.tri_tests};
     std::memcpy(rec, r, sizeof r);
 }
@@ -259,7 +259,7 @@ void GoldenAccelerator::launch()
     done_ = false;
 
     const uint32_t mode = reg(reg_, RT_REG_MODE);
-    const uint32_t exec = mode >> 10 & 3u, w = 4u << (mode >> 12 & 3u);
+    const uint32_t exec = RT_MODE_GET(mode, EXEC), w = 4u << RT_MODE_GET(mode, PACKET_WCODE);
     const rt_trav_cfg cfg = launch_cfg(reg_);
     const bool onchip_too_deep = onchip_exceeds_core(cfg);
     DeviceBytes &m = mem_.bytes;
@@ -336,18 +336,19 @@ void GoldenAccelerator::launch()
     }
     if (packets) {
         // the packets' stacks (masks included) are the launch's stack traffic
-        ctr_[4] = (uint32_t)ec.restarts;
-        ctr_[5] = (uint32_t)ec.max_depth;
-        ctr_[6] = (uint32_t)ec.push_bytes;
-        ctr_[7] = (uint32_t)ec.pop_bytes;
-        ctr_[8] = (uint32_t)ec.spill_bytes;
-        ctr_[9] = (uint32_t)ec.fill_bytes;
+        ctr_[RT_TRAV_CTR_INDEX(restarts)] = (uint32_t)ec.restarts;
+        ctr_[RT_TRAV_CTR_INDEX(max_depth)] = (uint32_t)ec.max_depth;
+        ctr_[RT_TRAV_CTR_INDEX(push_bytes)] = (uint32_t)ec.push_bytes;
+        ctr_[RT_TRAV_CTR_INDEX(pop_bytes)] = (uint32_t)ec.pop_bytes;
+        ctr_[RT_TRAV_CTR_INDEX(spill_bytes)] = (uint32_t)ec.spill_bytes;
+        ctr_[RT_TRAV_CTR_INDEX(fill_bytes)] = (uint32_t)ec.fill_bytes;
     }
     // the memory traffic the hardware makes: one request per node fetch,
     // triangle record and stack entry moved
     reqs += ec.node_fetches + ec.tri_fetches + ec.spill_entries + ec.fill_entries;
-    rd += ec.node_fetches * node_bytes + ec.tri_fetches * RT_BVH_TRI_BYTES + ctr_[9];
-    wr += ctr_[8];
+    rd += ec.node_fetches * node_bytes + ec.tri_fetches * RT_BVH_TRI_BYTES +
+          ctr_[RT_TRAV_CTR_INDEX(fill_bytes)];
+    wr += ctr_[RT_TRAV_CTR_INDEX(spill_bytes)];
     if (stencil && rays > 0) {
         std::vector<rt_step_trace> tr(rays);
         for (uint64_t r = 0; r < rays; r++) {

@@ -60,7 +60,7 @@ class GoldenAccelerator : public sc_core::sc_module, public AccelEngine {
     std::string error_;
     bool irq_ = false, done_ = false, err_ = false, irq_en_ = false;
     uint32_t reg_[0x100 / 4] = {};   // the register file, by word offset
-    uint32_t ctr_[10] = {};
+    uint32_t ctr_[RT_REG_CTR_COUNT] = {};
     uint32_t stencil_[RT_REG_STENCIL_COUNT] = {};   // passes, enabled, occupied per kind
     // launch scratch: the rays of a packet, the step traces of a stencil launch
     std::vector<uint8_t> steps_;

@@ -309,7 +309,7 @@ void Accelerator::stop(const std::string &why)
 
 std::string compare_hit_record(uint32_t ray, const uint32_t got[8], const uint32_t want[8])
 {
-    bool error_status = (want[4] >> 8 & 15u) != 0;
+    bool error_status = RT_HIT_FLAGS_STATUS(want[4]) != RT_TRAV_OK;
     bool same = true;
     for (int k = 0; k < (error_status ? 5 : 8); k++)
         same = same && got[k] == want[k];
@@ -320,9 +320,9 @@ std::string compare_hit_record(uint32_t ray, const uint32_t got[8], const uint32
                   "--check: ray %u differs: RTL hit %u prim %u t %08x u %08x v %08x status %u "
                   "nodes %u leaves %u tris %u; C model hit %u prim %u t %08x u %08x v %08x "
                   "status %u nodes %u leaves %u tris %u",
-                  ray, got[4] & 1u, got[3], got[0], got[1], got[2], got[4] >> 8 & 15u, got[5],
-                  got[6], got[7], want[4] & 1u, want[3], want[0], want[1], want[2],
-                  want[4] >> 8 & 15u, want[5], want[6], want[7]);
+                  ray, RT_HIT_FLAGS_HIT(got[4]), got[3], got[0], got[1], got[2], RT_HIT_FLAGS_STATUS(got[4]),
+                  got[5], got[6], got[7], RT_HIT_FLAGS_HIT(want[4]), want[3], want[0], want[1], want[2],
+                  RT_HIT_FLAGS_STATUS(want[4]), want[5], want[6], want[7]);
     return msg;
 }
 
@@ -337,9 +337,9 @@ void Accelerator::check_hit(const Pending &p)
     const rt_trav_cfg cfg = launch_cfg(shadow_);
     const uint32_t mode = shadow_[RT_REG_MODE / 4];
     uint32_t want[8], got[8];
-    if ((mode >> 10 & 3u) == RT_MODE_EXEC_PACKET && !onchip_exceeds_core(cfg)) {
+    if (RT_MODE_GET(mode, EXEC) == RT_MODE_EXEC_PACKET && !onchip_exceeds_core(cfg)) {
         // the ray's packet, traced once when its first record is checked
-        const uint32_t w = 4u << (mode >> 12 & 3u), i0 = ray / w * w;
+        const uint32_t w = 4u << RT_MODE_GET(mode, PACKET_WCODE), i0 = ray / w * w;
         auto it = check_packets_.find(i0);
         if (it == check_packets_.end()) {
             const uint32_t n = shadow_[RT_REG_RAY_COUNT / 4];

@@ -16,6 +16,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "rt_codes.h"
 
 extern char **environ;
 
@@ -266,8 +267,8 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
     // Where the slot-cycles went, or the units' busy and idle cycles.
     if (st.has("slots.cycles")) {
         g << "$slots << EOD\n";
-        for (const char *c : {"busy", "memory", "grant", "unit", "result", "held", "idle"})
-            g << c << " " << stat_value(st, std::string("slots.") + c + "_fraction") << "\n";
+        for (const SlotCycleClass &c : kSlotCycleClasses)
+            g << c.stat << " " << stat_value(st, std::string("slots.") + c.stat + "_fraction") << "\n";
         g << "EOD\n";
         begin("Slot-cycles by what the slots did");
         g << "set ylabel 'share of slot-cycles'\nset yrange [0:*]\nset style fill solid 0.7 border -1\n"

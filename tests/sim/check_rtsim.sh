@@ -263,6 +263,15 @@ checks=$((checks + 1))
 [ -s "$tmp/toobig/stats.txt" ] && [ ! -e "$tmp/toobig/image.exr" ] ||
   fail "a frame too large for device memory: want stats and no image"
 expect 2 "unknown parameter" --scene "$scene" --set cache.wayz=4
+# a name that has no code (sim/cli/rt_codes.cpp) is refused, with the names that have one
+expect 2 "^rtsim: --set accel.traversal=bogus: not one of full-stack|short-stack|restart-trail|parent-backtrack$" \
+  --scene "$scene" --set accel.traversal=bogus
+expect 2 "^rtsim: --set accel.exec=simd: not one of mimd|packet:4|packet:8|packet:16|stencil$" \
+  --scene "$scene" --set accel.exec=simd
+expect 2 "^rtsim: --set render.wavefront=dense: not one of compact|stencil$" \
+  --scene "$scene" --set render.wavefront=dense
+expect 2 "^rtsim: --traversal bogus: expected full-stack, short-stack:K, restart-trail or parent-backtrack$" \
+  --scene "$scene" --traversal bogus
 expect 2 "expected WxH" --scene "$scene" --res 12by12
 expect 2 "cannot open" --scene "$tmp/no-such-scene.json"
 expect 2 "cannot create directory" --scene "$scene" --out "$tmp/ref/image.png/x"

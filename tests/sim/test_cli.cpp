@@ -8,8 +8,11 @@
 // sim/configs/presets.json), or pass the presets path as the first argument.
 // Every file it writes lives under a fresh /tmp directory, removed at the end.
 #include "rt_cli.h"
+#include "rt_codes.h"
 #include "rt_params.h"
+#include "rt_render.h"
 #include "rt_stats.h"
+#include "rt_trav.h"
 
 #include <cjson/cJSON.h>
 
@@ -22,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <dirent.h>
@@ -1312,6 +1316,106 @@ static void test_help()
     CHECK_EQ(cli_help(Params()), h);
 }
 
+// ------------------------------------------------------------------ codes
+
+// The name-to-code tables (rt_codes.h): each registered enum's choices are its
+// table's names, each name gives its code, and an unknown name is refused.
+static void test_codes()
+{
+    Params p;
+    register_default_params(p);
+    const std::vector<std::pair<const CodeTable *, std::vector<std::pair<std::string, uint32_t>>>> want = {
+        {&traversal_codes(), {{"full-stack", RT_TRAV_FULL_STACK}, {"short-stack", RT_TRAV_SHORT_STACK},
+                              {"restart-trail", RT_TRAV_RESTART_TRAIL},
+                              {"parent-backtrack", RT_TRAV_PARENT_BACKTRACK}}},
+        {&bvh_codes(), {{"2", 2}, {"4", 4}}},
+        {&exec_codes(), {{"mimd", 0x000}, {"packet:4", 0x400}, {"packet:8", 0x1400}, {"packet:16", 0x2400},
+                         {"stencil", 0x800}}},
+        {&rr_codes(), {{"off", RT_RR_OFF}, {"half", RT_RR_HALF}, {"avg", RT_RR_AVG}, {"max", RT_RR_MAX}}},
+        {&rr_of_codes(), {{"albedo", RT_RR_OF_ALBEDO}, {"throughput", RT_RR_OF_THROUGHPUT}}},
+        {&hemisphere_codes(), {{"cosine", RT_HEMI_COSINE}, {"uniform", RT_HEMI_UNIFORM}}},
+        {&light_select_codes(), {{"uniform", RT_LSEL_UNIFORM}, {"power", RT_LSEL_POWER}}},
+        {&sphere_sampling_codes(), {{"cap", RT_SPHERE_SAMPLE_CAP}, {"area", RT_SPHERE_SAMPLE_AREA}}},
+        {&wavefront_codes(), {{"compact", RT_WAVE_COMPACT}, {"stencil", RT_WAVE_STENCIL}}},
+    };
+    CHECK_NUM(code_tables().size(), want.size());
+    for (size_t i = 0; i < want.size() && i < code_tables().size(); i++) {
+        const CodeTable &t = *want[i].first;
+        CHECK(code_tables()[i] == &t);
+        const Param *reg = p.find(t.key());
+        CHECK(reg != nullptr && reg->type == ParamType::Enum);
+        if (reg)
+            CHECK(reg->choices == t.names());
+        CHECK_NUM(t.entries().size(), want[i].second.size());
+        for (const auto &[name, code] : want[i].second) {
+            uint32_t got = 0xdeadbeefu;
+            CHECK_EQ(t.code_of(name, got), "");
+            CHECK_NUM(got, code);
+            CHECK_EQ(std::string(t.name_of(code) ? t.name_of(code) : "(none)"), name);
+            Params q;
+            register_default_params(q);
+            CHECK_EQ(q.set_text(t.key(), name, "t"), "");
+            CHECK_NUM(param_code(q, t), code);
+        }
+        uint32_t got = 7;
+        CHECK_EQ(t.code_of("bogus", got),
+                 "rtsim: " + std::string(t.key()) + "=bogus: not one of " + t.choices_text());
+        CHECK_NUM(got, 7u);
+        CHECK(!t.has("bogus"));
+        CHECK(!t.has(""));
+    }
+    CHECK_EQ(traversal_codes().choices_text(), "full-stack|short-stack|restart-trail|parent-backtrack");
+    CHECK_EQ(exec_codes().choices_prose(), "mimd, packet:4, packet:8, packet:16 or stencil");
+    CHECK(traversal_codes().name_of(4) == nullptr);
+
+    // the exec codes are the MODE register's exec and packet width fields
+    const std::vector<std::tuple<std::string, uint32_t, uint32_t>> execs = {
+        {"mimd", RT_MODE_EXEC_MIMD, 1}, {"packet:4", RT_MODE_EXEC_PACKET, 4},
+        {"packet:8", RT_MODE_EXEC_PACKET, 8}, {"packet:16", RT_MODE_EXEC_PACKET, 16},
+        {"stencil", RT_MODE_EXEC_STENCIL, 1}};
+    for (const auto &[name, mode, width] : execs) {
+        uint32_t c = 0;
+        CHECK_EQ(exec_codes().code_of(name, c), "");
+        CHECK_NUM(exec_mode_of(c), mode);
+        CHECK_NUM(packet_width_of(c), width);
+        CHECK_NUM(c & ~RT_MODE_MASK, 0u);
+    }
+
+    // a table that lost a name the registry accepts fails loudly, naming both
+    const CodeTable short_rr("render.rr", {{"off", RT_RR_OFF}});
+    uint32_t c = 9;
+    CHECK_EQ(param_code(p, short_rr, c), "rtsim: render.rr=max: not one of off");
+    CHECK_NUM(c, 9u);
+    CHECK_THROWS(std::logic_error, param_code(p, short_rr));
+
+    // the MODE and hit flag helpers of rt_regs.h
+    const uint32_t mode = RT_MODE(RT_TRAV_PARENT_BACKTRACK, 8, 1, 1) | RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 2);
+    CHECK_NUM(mode, 0x2783u);
+    CHECK_NUM(RT_MODE_GET(mode, SCHEME), 3u);
+    CHECK_NUM(RT_MODE_GET(mode, SHORT_K), 8u);
+    CHECK_NUM(RT_MODE_GET(mode, ARITY4), 1u);
+    CHECK_NUM(RT_MODE_GET(mode, ANY_HIT), 1u);
+    CHECK_NUM(RT_MODE_GET(mode, EXEC), RT_MODE_EXEC_PACKET);
+    CHECK_NUM(RT_MODE_GET(mode, PACKET_WCODE), 2u);
+    CHECK_NUM(RT_MODE_GET(0xffffffffu, SHORT_K), 15u);
+    CHECK_NUM(RT_HIT_FLAGS(1, RT_TRAV_ERR_VISITS), 0x801u);
+    CHECK_NUM(RT_HIT_FLAGS_HIT(0x801u), 1u);
+    CHECK_NUM(RT_HIT_FLAGS_STATUS(0x801u), (uint32_t)RT_TRAV_ERR_VISITS);
+    CHECK_NUM(RT_HIT_FLAGS_HIT(0xf00u), 0u);
+    CHECK_NUM(RT_HIT_FLAGS_STATUS(0xf0ffu), 0u);
+
+    // the stat tables: slot-cycle classes in code order, counters named once
+    for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
+        CHECK_NUM(kSlotCycleClasses[k].code, k);
+    CHECK_EQ(std::string(kSlotCycleClasses[RT_CYC_MEM].stat), "memory");
+    CHECK_EQ(std::string(kSlotCycleClasses[RT_CYC_IDLE].stat), "idle");
+    for (uint32_t a = 0; a < RT_REG_CTR_COUNT; a++)
+        for (uint32_t b = a + 1; b < RT_REG_CTR_COUNT; b++)
+            CHECK(std::string(kTravCounterStats[a].name) != kTravCounterStats[b].name);
+    CHECK_EQ(std::string(kTravCounterStats[0].name), "nodes");
+    CHECK_EQ(std::string(kTravCounterStats[RT_REG_CTR_COUNT - 1].name), "fill_bytes");
+}
+
 int main(int argc, char **argv)
 {
     // A read that blocks (a FIFO taken for a scene) ends the suite as a failure.
@@ -1337,6 +1441,7 @@ int main(int argc, char **argv)
     test_config_json();
     test_stats();
     test_help();
+    test_codes();
 
     rm_rf(g_tmp);
     for (const std::string &f : g_tempfiles) ::unlink(f.c_str());
