@@ -967,7 +967,10 @@ int sc_main(int argc, char **argv)
         dh.height = sc.height;
         dh.spp = sc.spp;
         dh.seed = sc.seed;
-        dh.engine = opt.engine == "golden" ? 1 : 0;
+        if (std::string e = rtsim::engine_codes().code_of(opt.engine, dh.engine); !e.empty()) {
+            std::fprintf(stderr, "%s\n", e.c_str());
+            return 1;
+        }
         dh.arity = sc.arity;
         dh.bins = sc.bins;
         dh.leaf_max = sc.leaf_max;

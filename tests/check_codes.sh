@@ -8,7 +8,7 @@
 #   step_kind_e     <-> rt_step_kind (RT_STEP_*, rtl_model/cmodel/rt_exec.h)
 #   exec_mode_e     <-> RT_MODE_EXEC_* (firmware/hal/rt_regs.h)
 #   mode_t          <-> RT_MODE_<FIELD>_SHIFT / _BITS, RT_MODE_MASK
-#   HitFlag*        <-> RT_HIT_FLAG_*
+#   HitFlag*        <-> RT_HIT_FLAG_* and the hit dumps' Python reader's HIT_FLAG_*
 #   slot_cycle_e    <-> RT_CYC_* and the sim's slots.* table (sim/cli/rt_codes.cpp)
 #   trav_ctr_t      <-> rt_trav_counters' fields and the sim's trav.* table
 #   TravCounters, StepKinds, SlotCycleClasses <-> the C counts
@@ -20,7 +20,8 @@ trav_h=$root/rtl_model/cmodel/rt_trav.h
 exec_h=$root/rtl_model/cmodel/rt_exec.h
 regs_h=$root/firmware/hal/rt_regs.h
 codes_cpp=$root/sim/cli/rt_codes.cpp
-for f in "$sv" "$trav_h" "$exec_h" "$regs_h" "$codes_cpp"; do
+dump_py=$root/sim/report/rt_hit_dump.py
+for f in "$sv" "$trav_h" "$exec_h" "$regs_h" "$codes_cpp" "$dump_py"; do
   [ -r "$f" ] || { echo "FAIL codes: cannot read $f"; exit 1; }
 done
 
@@ -223,6 +224,12 @@ same "HitFlagHit (RT_HIT_FLAG_HIT)" "$(sv_param HitFlagHit)" "$(c_define RT_HIT_
 same "HitFlagStatus (RT_HIT_FLAG_STATUS)" "$(sv_param HitFlagStatus)" "$(c_define RT_HIT_FLAG_STATUS "$regs_h")"
 same "trav_status_e's width (RT_HIT_FLAG_STATUS_BITS)" "$(sv_enum_bits trav_status_e)" \
   "$(c_define RT_HIT_FLAG_STATUS_BITS "$regs_h")"
+py_const() { sed -n "s/^$1 = \([0-9]*\)\( .*\)\{0,1\}$/\1/p" "$dump_py"; }
+same "HitFlagHit (rt_hit_dump.py's HIT_FLAG_HIT)" "$(sv_param HitFlagHit)" "$(py_const HIT_FLAG_HIT)" rt_pkg.sv Python
+same "HitFlagStatus (rt_hit_dump.py's HIT_FLAG_STATUS)" "$(sv_param HitFlagStatus)" "$(py_const HIT_FLAG_STATUS)" \
+  rt_pkg.sv Python
+same "trav_status_e's width (rt_hit_dump.py's HIT_FLAG_STATUS_BITS)" "$(sv_enum_bits trav_status_e)" \
+  "$(py_const HIT_FLAG_STATUS_BITS)" rt_pkg.sv Python
 checks=$((checks + 1))
 [ -z "$(c_defines 'RT_HIT_FLAG_[A-Z0-9_]*' "$regs_h" | grep -Ev '^RT_HIT_FLAG_(HIT|STATUS|STATUS_BITS) ')" ] ||
   fail "hit flags: rt_regs.h has RT_HIT_FLAG_* constants rt_pkg.sv has no HitFlag* for"

@@ -23,6 +23,7 @@
 #include "rt_launch.h"
 #include "rt_regs.h"
 #include "rt_sample.h"
+#include "rt_trav.h"
 
 #define SPILL_SLOTS 64u       /* spill areas for up to this many accelerator slots */
 #define SPILL_STRIDE 2048u    /* 256 entries of 8 bytes per slot */
@@ -522,8 +523,8 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         st->b_box_useful[b] += r.box_useful;
         st->b_tri_issues[b] += r.tri_issues;
         st->b_tri_useful[b] += r.tri_useful;
-        st->b_nodes[b] += r.ctr[0];
-        st->b_tri_tests[b] += r.ctr[3];
+        st->b_nodes[b] += r.ctr[RT_TRAV_CTR_INDEX(nodes)];
+        st->b_tri_tests[b] += r.ctr[RT_TRAV_CTR_INDEX(tri_tests)];
         if (bounce + 1 > st->deepest)
             st->deepest = bounce + 1;
         /* the live rays' own counters: histograms, and the camera rays' heatmap */

@@ -330,7 +330,7 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
             break;
         }
         case O_ENGINE:
-            if (val != "rtl" && val != "golden") e = "rtsim: " + fv + ": expected rtl or golden";
+            if (!engine_codes().has(val)) e = "rtsim: " + fv + ": expected " + engine_codes().choices_prose();
             else o.engine = val;
             break;
         case O_TRAVERSAL: {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rt_hit_dump.h"
 #include "rt_render.h"
 #include "rt_trav.h"
 
@@ -130,11 +131,18 @@ const CodeTable &wavefront_codes()
     return t;
 }
 
+const CodeTable &engine_codes()
+{
+    static const CodeTable t("--engine", {{"rtl", RT_HIT_DUMP_ENGINE_RTL}, {"golden", RT_HIT_DUMP_ENGINE_GOLDEN}});
+    return t;
+}
+
 const std::vector<const CodeTable *> &code_tables()
 {
     static const std::vector<const CodeTable *> all = {
         &traversal_codes(), &bvh_codes(), &exec_codes(), &rr_codes(), &rr_of_codes(),
-        &hemisphere_codes(), &light_select_codes(), &sphere_sampling_codes(), &wavefront_codes()};
+        &hemisphere_codes(), &light_select_codes(), &sphere_sampling_codes(), &wavefront_codes(),
+        &engine_codes()};
     return all;
 }
 

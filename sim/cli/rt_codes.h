@@ -66,6 +66,8 @@ const CodeTable &hemisphere_codes();
 const CodeTable &light_select_codes();
 const CodeTable &sphere_sampling_codes();
 const CodeTable &wavefront_codes();
+// --engine: the hit dump header's engine (RT_HIT_DUMP_ENGINE_*).
+const CodeTable &engine_codes();
 // Every table above.
 const std::vector<const CodeTable *> &code_tables();
 

@@ -37,6 +37,8 @@ extern "C" {
 
 /* Ray kinds (the record's kind; bit k of the header's kinds). */
 enum { RT_HIT_DUMP_CAMERA = 0, RT_HIT_DUMP_EXTEND = 1, RT_HIT_DUMP_SHADOW = 2, RT_HIT_DUMP_KINDS = 3 };
+/* The header's engine */
+enum { RT_HIT_DUMP_ENGINE_RTL = 0, RT_HIT_DUMP_ENGINE_GOLDEN = 1 };
 
 /* "camera", "extend", "shadow"; NULL for another value. */
 static inline const char *rt_hit_dump_kind_name(uint32_t kind)
@@ -57,7 +59,7 @@ typedef struct {
     uint32_t kinds;          /* ray kinds dumped, bit k = kind k */
     uint32_t tri_count;      /* triangles of the scene (--dump-geometry's order) */
     uint32_t width, height, spp, seed;
-    uint32_t engine;         /* 0 rtl, 1 golden */
+    uint32_t engine;         /* RT_HIT_DUMP_ENGINE_*: 0 rtl, 1 golden */
     uint32_t arity, bins, leaf_max;          /* BVH build: accel.bvh, bvh.bins, bvh.leaf_max */
     uint32_t scheme, short_k;                /* traversal (0 full stack .. 3 parent backtrack) */
     uint32_t stack_onchip, stack_capacity, max_visits;

@@ -27,6 +27,11 @@ VERSION = 1
 HEADER_BYTES = 128
 RECORD_BYTES = 96
 KINDS = ("camera", "extend", "shadow")
+# The hit record's flags word (firmware/hal/rt_regs.h's RT_HIT_FLAG_*; suite
+# codes checks these against rtl_model/rtl/rt_pkg.sv): the hit bit, the status
+HIT_FLAG_HIT = 0
+HIT_FLAG_STATUS = 8
+HIT_FLAG_STATUS_BITS = 4
 
 HEADER_FIELDS = ("magic", "version", "header_bytes", "record_bytes", "kinds", "tri_count",
                  "width", "height", "spp", "seed", "engine", "arity", "bins", "leaf_max",
@@ -67,8 +72,8 @@ def parse_record(data, offset):
     for k, name in enumerate(("tmin", "tmax", "t", "u", "v")):
         r[name] = f[6 + k]
         r[name + "_bits"] = fb[6 + k]
-    r["hit"] = r["flags"] & 1
-    r["status"] = r["flags"] >> 8 & 15
+    r["hit"] = r["flags"] >> HIT_FLAG_HIT & 1
+    r["status"] = r["flags"] >> HIT_FLAG_STATUS & ((1 << HIT_FLAG_STATUS_BITS) - 1)
     return r
 
 

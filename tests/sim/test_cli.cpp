@@ -9,6 +9,7 @@
 // Every file it writes lives under a fresh /tmp directory, removed at the end.
 #include "rt_cli.h"
 #include "rt_codes.h"
+#include "rt_hit_dump.h"
 #include "rt_params.h"
 #include "rt_render.h"
 #include "rt_stats.h"
@@ -1337,13 +1338,16 @@ static void test_codes()
         {&light_select_codes(), {{"uniform", RT_LSEL_UNIFORM}, {"power", RT_LSEL_POWER}}},
         {&sphere_sampling_codes(), {{"cap", RT_SPHERE_SAMPLE_CAP}, {"area", RT_SPHERE_SAMPLE_AREA}}},
         {&wavefront_codes(), {{"compact", RT_WAVE_COMPACT}, {"stencil", RT_WAVE_STENCIL}}},
+        {&engine_codes(), {{"rtl", RT_HIT_DUMP_ENGINE_RTL}, {"golden", RT_HIT_DUMP_ENGINE_GOLDEN}}},
     };
     CHECK_NUM(code_tables().size(), want.size());
     for (size_t i = 0; i < want.size() && i < code_tables().size(); i++) {
         const CodeTable &t = *want[i].first;
         CHECK(code_tables()[i] == &t);
+        // a parameter's table, or a flag's (--engine)
+        const bool is_param = t.key()[0] != '-';
         const Param *reg = p.find(t.key());
-        CHECK(reg != nullptr && reg->type == ParamType::Enum);
+        CHECK(is_param == (reg != nullptr && reg->type == ParamType::Enum));
         if (reg)
             CHECK(reg->choices == t.names());
         CHECK_NUM(t.entries().size(), want[i].second.size());
@@ -1352,10 +1356,12 @@ static void test_codes()
             CHECK_EQ(t.code_of(name, got), "");
             CHECK_NUM(got, code);
             CHECK_EQ(std::string(t.name_of(code) ? t.name_of(code) : "(none)"), name);
-            Params q;
-            register_default_params(q);
-            CHECK_EQ(q.set_text(t.key(), name, "t"), "");
-            CHECK_NUM(param_code(q, t), code);
+            if (is_param) {
+                Params q;
+                register_default_params(q);
+                CHECK_EQ(q.set_text(t.key(), name, "t"), "");
+                CHECK_NUM(param_code(q, t), code);
+            }
         }
         uint32_t got = 7;
         CHECK_EQ(t.code_of("bogus", got),
