@@ -84,10 +84,10 @@ module rt_packet_core #(
   input  logic [1023:0]   mem_rsp_data_i,
 
   input  logic            stat_clear_i,
-  // launch counters as rt_trav_core's stat_ctr_o, except restarts (field 4:
-  // the packets' returns to the root), most stack entries (5: the deepest
-  // packet stack) and the stack bytes (6 .. 9: the packets' entries)
-  output logic [319:0]    stat_ctr_o,
+  // launch counters as rt_trav_core's stat_ctr_o, except restarts (the
+  // packets' returns to the root), max_depth (the deepest packet stack) and
+  // the stack bytes (the packets' entries)
+  output rt_pkg::trav_ctr_t stat_ctr_o,
   // node fetches, leaf visits, triangle fetches, box issues, box useful,
   // triangle issues, triangle useful, packets (32 bits each)
   output logic [255:0]    stat_exec_o,
@@ -472,40 +472,46 @@ module rt_packet_core #(
 
   // ---- launch counters: the rays' shares as each result is taken, the
   // packet's own counters with its last result ----
-  logic [31:0] sum_q [10];
+  rt_pkg::trav_ctr_t sum_q;
   logic [31:0] ex_q [8];
   logic [31:0] rays_q, errors_q;
   /* verilator tracing_off */
   always_ff @(posedge clk or negedge rst_ni) begin
     if (!rst_ni) begin
-      for (int i = 0; i < 10; i++) sum_q[i] <= '0;
+      sum_q <= '0;
       for (int i = 0; i < 8; i++) ex_q[i] <= '0;
       rays_q   <= '0;
       errors_q <= '0;
     end else if (stat_clear_i) begin
-      for (int i = 0; i < 10; i++) sum_q[i] <= '0;
+      sum_q <= '0;
       for (int i = 0; i < 8; i++) ex_q[i] <= '0;
       rays_q   <= '0;
       errors_q <= '0;
     end else if (res_valid && res_ready_i) begin
       logic [415:0] pc;
       pc = p_pkt_ctr[res_idx];
-      for (int i = 0; i < 4; i++) sum_q[i] <= sum_q[i] + res_ctr_o[32*i +: 32];
+      // the ray's share: its visits and tests
+      sum_q.nodes     <= sum_q.nodes + res_ctr_o.nodes;
+      sum_q.leaves    <= sum_q.leaves + res_ctr_o.leaves;
+      sum_q.box_tests <= sum_q.box_tests + res_ctr_o.box_tests;
+      sum_q.tri_tests <= sum_q.tri_tests + res_ctr_o.tri_tests;
       rays_q <= rays_q + 32'd1;
       if (res_status_o != rt_pkg::StatusOk) errors_q <= errors_q + 32'd1;
+      // the packet's restarts and stack traffic, with its last ray
       if (p_res_last[res_idx]) begin
         for (int i = 0; i < 7; i++) ex_q[i] <= ex_q[i] + pc[32*i +: 32];
         ex_q[7]  <= ex_q[7] + 32'd1;
-        sum_q[4] <= sum_q[4] + pc[32*7 +: 32];
-        if (pc[32*12 +: 32] > sum_q[5]) sum_q[5] <= pc[32*12 +: 32];
-        for (int i = 0; i < 4; i++) sum_q[6+i] <= sum_q[6+i] + pc[32*(8+i) +: 32];
+        sum_q.restarts <= sum_q.restarts + pc[32*7 +: 32];
+        if (pc[32*12 +: 32] > sum_q.max_depth) sum_q.max_depth <= pc[32*12 +: 32];
+        sum_q.push_bytes  <= sum_q.push_bytes + pc[32*8 +: 32];
+        sum_q.pop_bytes   <= sum_q.pop_bytes + pc[32*9 +: 32];
+        sum_q.spill_bytes <= sum_q.spill_bytes + pc[32*10 +: 32];
+        sum_q.fill_bytes  <= sum_q.fill_bytes + pc[32*11 +: 32];
       end
     end
   end
   /* verilator tracing_on */
-  for (genvar i = 0; i < 10; i++) begin : g_sum
-    assign stat_ctr_o[32*i +: 32] = sum_q[i];
-  end
+  assign stat_ctr_o = sum_q;
   for (genvar i = 0; i < 8; i++) begin : g_ex
     assign stat_exec_o[32*i +: 32] = ex_q[i];
   end

@@ -673,7 +673,7 @@ module rt_trav_core #(
       error_q <= 1'b0;
     end else begin
       if (res_valid && res_ready_i) begin
-        for (int i = 0; i < 10; i++) sum_q[32*i +: 32] <= sum_q[32*i +: 32] + res_ctr_o[32*i +: 32];
+        for (int i = 0; i < rt_pkg::TravCounters; i++) sum_q[32*i +: 32] <= sum_q[32*i +: 32] + res_ctr_o[32*i +: 32];
         rays_q <= rays_q + 32'd1;
         if (res_status_o != rt_pkg::StatusOk) begin
           errors_q <= errors_q + 32'd1;
