@@ -216,40 +216,47 @@ package rt_pkg;
     logic [7:0] obyte;
     logic [3:0] seen;
     logic       first;
-    node_dec_t  n;
+    logic [2:0]   cnt;
+    logic [127:0] refs;
+    logic [31:0]  parent;
+    logic [7:0]   sord;
+    logic [3:0]   err;
+    logic         order_ok;
     meta     = arity4 ? d[928 +: 32] : d[480 +: 32];
-    n.parent = arity4 ? d[896 +: 32] : d[448 +: 32];
-    n.cnt    = meta[2:0];
+    parent = arity4 ? d[896 +: 32] : d[448 +: 32];
+    cnt    = meta[2:0];
     axis     = meta[5:4];
-    for (int k = 0; k < 4; k++) n.refs[32*k +: 32] = arity4 ? d[768 + 32*k +: 32] : d[384 + 32*k +: 32];
-    n.err = 4'd0;
-    if (n.cnt == 3'd0 || n.cnt > (arity4 ? 3'd4 : 3'd2)) begin
-      n.err = 4'd2;
+    for (int k = 0; k < 4; k++) refs[32*k +: 32] = arity4 ? d[768 + 32*k +: 32] : d[384 + 32*k +: 32];
+    err = 4'd0;
+    if (cnt == 3'd0 || cnt > (arity4 ? 3'd4 : 3'd2)) begin
+      err = 4'd2;
     end else begin
       for (int k = 3; k >= 0; k--) begin
-        if (3'(k) < n.cnt) begin
-          if (!n.refs[32*k+31] && {1'b0, n.refs[32*k +: 31]} >= node_count) n.err = 4'd3;
-          if (n.refs[32*k+31] &&
-              ({5'b0, n.refs[32*k+4 +: 27]} + {28'b0, n.refs[32*k +: 4]} + 32'd1) > tri_count)
-            n.err = 4'd4;
+        if (3'(k) < cnt) begin
+          if (!refs[32*k+31] && {1'b0, refs[32*k +: 31]} >= node_count) err = 4'd3;
+          if (refs[32*k+31] &&
+              ({5'b0, refs[32*k+4 +: 27]} + {28'b0, refs[32*k +: 4]} + 32'd1) > tri_count)
+            err = 4'd4;
         end
       end
     end
     seen = '0;
     if (arity4) begin
       obyte  = d[960 + 8*signs +: 8];
-      n.sord = obyte;
+      sord = obyte;
       for (int j = 0; j < 4; j++) begin
-        if (3'(j) < n.cnt) seen[obyte[2*j +: 2]] = 1'b1;
+        if (3'(j) < cnt) seen[obyte[2*j +: 2]] = 1'b1;
       end
     end else begin
       obyte  = '0;
-      first  = (n.cnt == 3'd2 && axis != 2'd3) ? signs[axis] : 1'b0;
-      n.sord = {5'b0, !first, 1'b0, first};
-      seen   = (axis == 2'd3) ? 4'b0 : ((n.cnt == 3'd2) ? 4'b0011 : 4'b0001);
+      first  = (cnt == 3'd2 && axis != 2'd3) ? signs[axis] : 1'b0;
+      sord = {5'b0, !first, 1'b0, first};
+      seen   = (axis == 2'd3) ? 4'b0 : ((cnt == 3'd2) ? 4'b0011 : 4'b0001);
     end
-    n.order_ok = seen == 4'((5'd1 << n.cnt) - 5'd1);
-    node_decode = n;
+    order_ok = seen == 4'((5'd1 << cnt) - 5'd1);
+    // node_dec_t's fields in order: yosys 0.23 cannot resolve a struct
+    // variable's members inside a function, so the fields are plain locals.
+    node_decode = {cnt, refs, parent, sord, err, order_ok};
   endfunction
 
 endpackage
