@@ -463,6 +463,9 @@ module rt_trav_packet #(
 
   // ---- the state machine ----
   /* verilator tracing_off */
+  /* verilator lint_off UNUSEDSIGNAL */
+  rt_pkg::node_dec_t nd;   // PNodeWait's node (not in its block: yosys 0.23 reads no members there)
+  /* verilator lint_on UNUSEDSIGNAL */
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= PIdle;
@@ -601,12 +604,11 @@ module rt_trav_packet #(
         PNodeWait: if (mem_rsp_i) begin
           // decode and check the node (rt_pkg::node_decode) with the sign
           // order of the leader, ray 0, which must name each child once
-          /* verilator lint_off UNUSEDSIGNAL */
-          rt_pkg::node_dec_t nd;   // (its parent is for the parent scheme)
-          /* verilator lint_on UNUSEDSIGNAL */
           logic [3:0] derr;
+          /* verilator lint_off BLKSEQ */
           nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[0][95], inv_q[0][63], inv_q[0][31]},
                                    cfg_node_count_i, cfg_tri_count_i);
+          /* verilator lint_on BLKSEQ */
           derr = nd.err;
           if (derr == StOk && !nd.order_ok) derr = StNode;
           if (mem_err_i) begin

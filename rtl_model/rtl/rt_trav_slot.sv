@@ -459,6 +459,7 @@ module rt_trav_slot #(
   // simulator then schedules the slot's logic on one trigger, its clock, and
   // not on a second one for the reset.
   /* verilator tracing_off */
+  rt_pkg::node_dec_t nd;   // SNodeWait's node (not in its block: yosys 0.23 reads no members there)
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       state_q <= SIdle;
@@ -550,10 +551,11 @@ module rt_trav_slot #(
         SNodeWait: if (mem_rsp_i) begin
           // decode and check the node (rt_pkg::node_decode); the sign order
           // is the parent scheme's, which also needs it to name each child
-          rt_pkg::node_dec_t nd;
           logic [3:0] dec_err;
+          /* verilator lint_off BLKSEQ */
           nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[95], inv_q[63], inv_q[31]},
                                    cfg_node_count_i, cfg_tri_count_i);
+          /* verilator lint_on BLKSEQ */
           dec_err = nd.err;
           if (dec_err == StOk && scheme_q == Parent && !nd.order_ok) dec_err = StNode;
           if (mem_err_i) begin
