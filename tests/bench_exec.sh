@@ -10,9 +10,12 @@
 # engine under mimd and the stencil: cycles per ray and cycles over the
 # throughput bound. Every figure
 # comes from the runs' stats.txt (docs/execution-schemes.md).
+# BENCH_QUICK=1: a 16 x 16 frame at 1 spp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scene=${SCENE:-scenes/cornell-bunny.json}
+frame=(--res 128x128 --spp 2)
+if [ -n "${BENCH_QUICK:-}" ]; then frame=(--res 16x16 --spp 1); fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 stat() { awk -v k="$2" '$1 == k { print $2 }' "$1/stats.txt"; }
@@ -21,7 +24,7 @@ digest=""
 for x in $schemes; do
   lanes=1
   case "$x" in packet:*) lanes=${x#packet:} ;; esac
-  build/rtsim --scene "$scene" --res 128x128 --spp 2 --engine golden --exec "$x" \
+  build/rtsim --scene "$scene" "${frame[@]}" --engine golden --exec "$x" \
     --set accel.box_lanes="$lanes" --set accel.tri_lanes="$lanes" --out "$tmp/$x" --quiet
   d=$(stat "$tmp/$x" image.digest)
   [ -z "$digest" ] && digest=$d
@@ -30,7 +33,7 @@ for x in $schemes; do
     exit 1
   fi
 done
-echo "Execution schemes, $scene, 128x128, 2 spp, golden engine (the same image under each: digest $digest)"
+echo "Execution schemes, $scene, ${frame[1]}, ${frame[3]} spp, golden engine (the same image under each: digest $digest)"
 printf '  %-10s %-7s %8s %10s %10s %9s\n' scheme rays simd_eff nodes/ray bytes/ray enabled
 for x in $schemes; do
   o=$tmp/$x
@@ -47,7 +50,7 @@ for x in $schemes; do
   done
 done
 for x in mimd packet:4 packet:8 packet:16 stencil; do
-  build/rtsim --scene "$scene" --res 128x128 --spp 2 --engine rtl --exec "$x" --out "$tmp/rtl-$x" --quiet
+  build/rtsim --scene "$scene" "${frame[@]}" --engine rtl --exec "$x" --out "$tmp/rtl-$x" --quiet
   o=$tmp/rtl-$x
   if [ "$(stat "$o" image.digest)" != "$digest" ]; then
     echo "bench_exec.sh: --engine rtl --exec $x rendered another image" >&2

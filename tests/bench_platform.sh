@@ -11,9 +11,14 @@
 # share a core: on this machine the speed of each core changes over time
 # with the host's load (the same frame took up to 1.4 times as long on one
 # core as on the other, and minutes later the other way round).
+# BENCH_QUICK=1: a 16 x 16 frame at 1 spp, one run (RUNS=1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-runs=${RUNS:-3}
+quick=${BENCH_QUICK:-}
+runs=${RUNS:-${quick:+1}}
+runs=${runs:-3}
+frame=()   # the scene's own 128 x 128 at 2 spp
+if [ -n "$quick" ]; then frame=(--res 16x16 --spp 1); fi
 cpu=${BENCH_CPU:-0}
 taskset -c "$cpu" true 2> /dev/null || { echo "bench_platform.sh: cannot run on CPU $cpu (BENCH_CPU)" >&2; exit 2; }
 baseline=${BASELINE:-}
@@ -33,7 +38,7 @@ median() { printf '%s\n' "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
 run_one() {
   local bin=$1 label=$2 engine=$3 run=$4 dir="$tmp/$2$3$4" s
   s=$(date +%s%N)
-  taskset -c "$cpu" "$bin" --scene scenes/cornell.json --out "$dir" --engine "$engine" --quiet \
+  taskset -c "$cpu" "$bin" --scene scenes/cornell.json ${frame[@]+"${frame[@]}"} --out "$dir" --engine "$engine" --quiet \
     > /dev/null 2>&1
   echo "$(awk -v ns=$(( $(date +%s%N) - s )) 'BEGIN { printf "%.3f", ns / 1e9 }') \
 $(stat "$dir" sim.cycles_per_host_second) $(stat "$dir" sim.rays_per_host_second)" >> "$tmp/$label$engine"
@@ -52,7 +57,7 @@ report() {
 mkdir "$tmp/new.bin" "$tmp/base.bin"
 cp build/rtsim "$tmp/new.bin/rtsim"
 if [ -n "$baseline" ]; then cp "$baseline" "$tmp/base.bin/rtsim"; fi
-echo "Platform: Cornell box 128x128, 2 spp, build/rtsim end to end, median of $runs runs on CPU $cpu"
+echo "Platform: Cornell box ${frame[1]:-128x128}, ${frame[3]:-2} spp, build/rtsim end to end, median of $runs runs on CPU $cpu"
 for engine in ${ENGINES:-rtl golden}; do
   for run in $(seq "$runs"); do
     run_one "$tmp/new.bin/rtsim" new "$engine" "$run"

@@ -5,6 +5,9 @@
  * raw bit patterns, which the host fast path leaves to the op-by-op path),
  * then on scene-like rays and geometry (Cornell box scale, all in the fast
  * path's domain), then op by op on the integer reference for comparison.
+ *
+ * usage: bench_cmodel [operations]   (per FP operation, 5 to 2,000,000, the
+ *                                     default; a fifth as many tests)
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,12 +27,13 @@ static rt_ray_prep scene_rays[N_ISECT];
 static rt_box scene_boxes[N_ISECT];
 static rt_tri scene_tris[N_ISECT];
 static volatile uint32_t sink;
+static int n_ops = N_OPS, n_isect = N_ISECT;   /* the cases timed */
 
 static double run_op(int op)
 {
     double t0 = rt_seconds();
     uint32_t acc = 0;
-    for (int i = 0; i < N_OPS; i++) {
+    for (int i = 0; i < n_ops; i++) {
         switch (op) {
         case 0: acc ^= rt_fp_add(ops_a[i], ops_b[i]); break;
         case 1: acc ^= rt_fp_mul(ops_a[i], ops_b[i]); break;
@@ -51,7 +55,7 @@ static double run_isect(int kind)
     const rt_tri *t = kind < 2 ? tris : scene_tris;
     double t0 = rt_seconds();
     uint32_t acc = 0;
-    for (int i = 0; i < N_ISECT; i++) {
+    for (int i = 0; i < n_isect; i++) {
         switch (kind) {
         case 0: case 2: acc += (uint32_t)rt_box_test(&r[i], &b[i]).hit; break;
         case 1: case 3: acc += (uint32_t)rt_tri_test(&r[i], &t[i]).hit; break;
@@ -88,13 +92,23 @@ static void scene_case(rt_rng *r, int i)
     scene_rays[i] = rt_ray_setup(&ray);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (argc > 1) {
+        char *end;
+        long n = strtol(argv[1], &end, 10);
+        if (*end != '\0' || n < 5 || n > N_OPS) {
+            fprintf(stderr, "bench_cmodel: operations '%s' is not a count from 5 to %d\n", argv[1], N_OPS);
+            return 2;
+        }
+        n_ops = (int)n;
+        n_isect = n_ops / 5;
+    }
     rt_rng r;
     rt_rng_seed(&r, 42);
-    for (int i = 0; i < N_OPS; i++)
+    for (int i = 0; i < n_ops; i++)
         rt_gen_pair(&r, (uint64_t)i, &ops_a[i], &ops_b[i]);
-    for (int i = 0; i < N_ISECT; i++) {
+    for (int i = 0; i < n_isect; i++) {
         rt_ray ray;
         rt_gen_box_case(&r, (uint64_t)i, &ray, &boxes[i]);
         rt_gen_tri_case(&r, (uint64_t)i, &ray, &tris[i]);
@@ -105,12 +119,13 @@ int main(void)
                                   "box test, scene-like", "tri test, scene-like",
                                   "box test, scene-like, integer reference",
                                   "tri test, scene-like, integer reference"};
-    printf("C model throughput, median of %d runs (one core)\n", RUNS);
+    printf("C model throughput, median of %d runs of %d operations or %d tests (one core)\n", RUNS, n_ops,
+           n_isect);
     for (int k = 0; k < 11; k++) {
         double t[RUNS];
         for (int j = 0; j < RUNS; j++)
             t[j] = k < 5 ? run_op(k) : run_isect(k - 5);
-        double n = k < 5 ? N_OPS : N_ISECT;
+        double n = k < 5 ? n_ops : n_isect;
         printf("  %-40s %8.1f M/s\n", names[k], n / rt_median(t, RUNS) / 1e6);
     }
     return 0;
