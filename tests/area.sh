@@ -43,6 +43,7 @@ for spec in $units; do
     done
   fi
   log=build/area/$name.log stat=build/area/$name.stat
+  rm -f "$log" "$stat" "$stat.sum"
   start=$(date +%s%N)
   if ! yosys -q -l "$log" -p "$script synth -top $u; tee -o $stat stat" > /dev/null 2>&1; then
     echo "area: yosys failed on $spec: $(grep -m 1 'ERROR' "$log" || echo 'no ERROR line'); see $log" >&2

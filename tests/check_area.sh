@@ -13,6 +13,7 @@ suite=area
 . tests/sim/check_lib.sh
 core=rt_trav_core:NumSlots=1
 boxes="rt_box_unit rt_tri_unit rt_ray_setup"
+rm -f build/area/rt_fp_cmp.* build/area/rt_trav_core_NumSlots-1.*   # no figures of an earlier run
 make --no-print-directory area AREA_UNITS="rt_fp_cmp $core" AREA_BLACKBOX="$boxes" > "$tmp/area.out" 2>&1
 rc=$?
 ok '[ $rc = 0 ]' "make area failed: $(tail -n 3 "$tmp/area.out")"
