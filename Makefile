@@ -3,8 +3,11 @@
 #   make build  C model, BVH builder, tests and Verilated units into build/
 #   make run    deps + build + a short self-check + rtsim on the Cornell box (out/cornell)
 #   make test   deps + build + every test suite; ends with "N passed, N failed"
-#   make bench  C-model and Verilated throughput, BVH build speed, traversal cost per scheme
-#   make area   yosys synthesis of each unit, cell counts
+#   make bench  C-model and Verilated throughput, BVH build speed, traversal cost per scheme,
+#               the frame on both engines, the execution schemes (BENCH_QUICK=1: tiny inputs)
+#   make area   yosys synthesis of each unit, cell and flip-flop counts (AREA_UNITS=...)
+#   make lint   Verilator -Wall lint of every unit (make test runs it first)
+#   make calibrate-cpu  the control CPU's cost per firmware kernel, under qemu-riscv32
 #   make clean  remove build/ and out/
 
 SHELL := /bin/bash
@@ -30,15 +33,12 @@ CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror -Isim/mem -Itests/sim
 JOBS      ?= $(shell nproc 2>/dev/null || echo 2)
 VERILATOR := verilator
 # The C++ of a Verilated model is compiled by Verilator's generated makefile,
-# whose OPT_FAST (the per-cycle code) defaults to -Os: -O2 runs the frame
-# about 1.25 times as fast. -O3 was 1.04 times faster again while the model
-# was split into several files; in one file (--output-split 0, below) -O2 is
-# about 1% faster than -O3 (docs/benchmarks.md).
+# whose OPT_FAST (the per-cycle code) defaults to -Os; -O2 gives faster
+# per-cycle code (docs/benchmarks.md has the measured ratios of these flags).
 # The unit testbenches pass it through -MAKEFLAGS, so keep it one word for
 # them; the accelerator library (rtsim, the platform test) takes any flags,
 # and ACCEL_LIB_OPT adds its own: no control-flow protection instrumentation
-# (Debian's gcc enables -fcf-protection by default; without it the frame
-# runs about 1.007 times as fast, docs/benchmarks.md).
+# (Debian's gcc enables -fcf-protection by default; it costs time per cycle).
 ACCEL_OPT ?= -O2
 ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
 VFLAGS    := --cc --exe --build -Wall -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
@@ -105,20 +105,20 @@ build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS) $(BENCHES) $(SIM_TESTS) $(BUILD)/rts
 
 # The Verilated accelerator top as a library, shared by the platform test and
 # rtsim, and Verilator's runtime. -fno-split keeps each slot's state machine
-# one block of C++ (about 3% faster than split); --output-split 0 puts the
-# model in one C++ file, so the compiler inlines its functions into the
-# scheduler (about 2% faster, one compile job instead of several); -fno-dfg
-# skips Verilator's data-flow graph pass and -fno-table its case-to-table
-# conversion (about 1% each; docs/benchmarks.md).
+# one block of C++; --output-split 0 puts the model in one C++ file, so the
+# compiler inlines its functions into the scheduler (one compile job instead
+# of several); -fno-dfg skips Verilator's data-flow graph pass and -fno-table
+# its case-to-table conversion. Each makes the frame faster
+# (docs/benchmarks.md).
 VL_ROOT   := $(shell $(VERILATOR) --getenv VERILATOR_ROOT 2>/dev/null)
 VL_INC    := $(VL_ROOT)/include
 ACCEL_DIR := $(BUILD)/vl/accel_lib
 ACCEL_LIB := $(ACCEL_DIR)/Vrt_accel__ALL.a
 VL_DEFS   := -DVM_COVERAGE=0 -DVM_SC=0 -DVM_TRACE=1 -DVM_TRACE_FST=1 -DVM_TRACE_VCD=0
 # ACCEL_SLOT_STATS=1 builds the core's slot-cycle counters into rtsim's
-# accelerator (slots.* in stats.txt); they cost about 8% of the frame's
-# simulation speed, so the default build leaves them out (the testbenches
-# build and test them; docs/execution-schemes.md).
+# accelerator (slots.* in stats.txt); they slow the frame's simulation
+# (docs/benchmarks.md), so the default build leaves them out (the
+# testbenches build and test them; docs/execution-schemes.md).
 ACCEL_SLOT_STATS ?= 0
 ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg -fno-table \
                 --x-assign fast --x-initial fast --trace-fst
@@ -371,6 +371,7 @@ lint:
 # The suites `make test` runs: "name|command".
 TEST_SUITES := \
   "rtl-cache|tests/sim/check_rtl_cache.sh" \
+  "area|tests/check_area.sh" \
   "cmodel-fp-vs-host-ieee|$(BUILD)/test_fp_ieee 2000000" \
   "cmodel-isect|$(BUILD)/test_isect" \
   "cmodel-isect-fast|$(BUILD)/test_isect_fast" \
@@ -379,6 +380,7 @@ TEST_SUITES := \
   "cmodel-exec|$(BUILD)/test_exec" \
   "firmware-rv32imf|tests/check_rv32.sh" \
   "cpu-calibration|tests/firmware/cpu/check_cpu_calibration.sh" \
+  "calibrate-cpu|tests/firmware/cpu/check_calibrate.sh" \
   "firmware-pt-math|$(BUILD)/test_pt_math" \
   $(foreach u,$(FP_UNITS),"rtl-fp-$(u)|$(BUILD)/tb_fp_$(u) 2000000") \
   "rtl-box-unit|$(BUILD)/tb_box_unit 500000" \
@@ -405,6 +407,7 @@ TEST_SUITES := \
   "rtsim-report|tests/sim/check_report.sh" \
   "rtsim-dumps|tests/sim/check_dumps.sh" \
   "timing-goldens|tests/sim/check_timing_goldens.sh" \
+  "bench|tests/check_bench.sh" \
   "render-physics|$(BUILD)/test_render"
 
 # The self-check `make run` performs until the platform exists: a shorter
@@ -428,14 +431,10 @@ run: deps
 	@tests/run_suites.sh $(RUN_SUITES)
 	$(BUILD)/rtsim --scene scenes/cornell.json --out out/cornell
 
+# make bench BENCH_QUICK=1: every part on a tiny input, once (suite bench).
 bench: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) build
-	@tests/bench_datapath.sh
-	@echo "BVH build, 1,000,000 triangles (median of 5 builds)"
-	@$(BUILD)/bench_bvh
-	@$(BUILD)/bench_trav
-	@tests/bench_platform.sh
-	@tests/bench_exec.sh
+	@tests/bench.sh
 
 # The scene-loader fuzzer (libFuzzer, clang) for FUZZ_SECONDS; crashing
 # inputs go to tests/fuzz/corpus/, which the sanitizers suite replays.
@@ -443,8 +442,11 @@ FUZZ_SECONDS ?= 60
 fuzz: deps
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run_fuzz.sh
 
+# yosys area of every unit by default; AREA_UNITS="rt_fp_cmp rt_trav_core:NumSlots=2"
+# for others, AREA_BLACKBOX="rt_tri_unit ..." to leave modules out (tests/area.sh).
+AREA_UNITS ?=
 area: deps
-	@tests/area.sh
+	@tests/area.sh $(AREA_UNITS)
 
 # The control CPU's cost table, sim/platform/rt_cpu_costs.h, measured under
 # qemu-riscv32 on the firmware built for rv32imf (docs/timing.md); rebuild
