@@ -35,7 +35,7 @@ module rt_step_sched #(
   input  logic [7:0]          cfg_pass_switch_i,   // cycles between two passes
 
   input  logic [NumSlots-1:0] step_valid_i,        // the slot holds a ray and is not ending it
-  input  rt_pkg::step_kind_e [NumSlots-1:0] step_kind_i,
+  input  logic [2*NumSlots-1:0] step_kind_i,       // slot s's rt_pkg::step_kind_e at 2 s
   input  logic [NumSlots-1:0] step_fresh_i,        // at the start of its step
   input  logic [NumSlots-1:0] tick_i,              // its state machine takes an edge
   output logic [NumSlots-1:0] hold_o,              // keep the slot's state
@@ -64,8 +64,12 @@ module rt_step_sched #(
     logic [CntW-1:0]      tally [K];
     logic [CntW-1:0]      occupied;
     logic [1:0]           pick;   // a step kind
+    logic [1:0]           kind [GroupSize];
 
     assign valid = step_valid_i[Base +: GroupSize];
+    for (genvar i = 0; i < GroupSize; i++) begin : g_kind
+      assign kind[i] = step_kind_i[2*(Base+i) +: 2];
+    end
     assign fresh = step_fresh_i[Base +: GroupSize];
     // the enabled slots that have not yet reached their next step
     assign run   = {GroupSize{run_q}} & en_q & valid & ~(begun_q & fresh);
@@ -79,7 +83,7 @@ module rt_step_sched #(
       occupied = '0;
       for (int i = 0; i < GroupSize; i++) begin
         if (valid[i]) begin
-          tally[step_kind_i[Base + i]] = tally[step_kind_i[Base + i]] + 1'b1;
+          tally[kind[i]] = tally[kind[i]] + 1'b1;
           occupied = occupied + 1'b1;
         end
       end
@@ -114,7 +118,7 @@ module rt_step_sched #(
       end else if (pass_start[g]) begin
         run_q   <= 1'b1;
         begun_q <= '0;
-        for (int i = 0; i < GroupSize; i++) en_q[i] <= valid[i] && step_kind_i[Base + i] == pick;
+        for (int i = 0; i < GroupSize; i++) en_q[i] <= valid[i] && kind[i] == pick;
       end
     end
     /* verilator tracing_on */

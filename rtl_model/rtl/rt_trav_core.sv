@@ -150,7 +150,8 @@ module rt_trav_core #(
   logic [TagW+31:0] tri_tag_d [TU];
 
   logic [R-1:0]  s_hold, s_step_valid, s_step_fresh;
-  rt_pkg::step_kind_e [R-1:0] s_step_kind;
+  rt_pkg::step_kind_e s_step_kind [R];
+  logic [2*R-1:0] s_step_kinds;   // slot s's at 2 s, for the step scheduler
   /* verilator lint_off UNUSEDSIGNAL */
   rt_pkg::slot_activity_e s_activity [R];   // read only when SlotStats != 0
   /* verilator lint_on UNUSEDSIGNAL */
@@ -486,6 +487,9 @@ module rt_trav_core #(
   // ---- step scheduler: which slots may issue (mimd: all; stencil: the
   // slots at the step kind the array runs, docs/execution-schemes.md) ----
   logic [R-1:0] tick;
+  for (genvar s = 0; s < R; s++) begin : g_step_kind
+    assign s_step_kinds[2*s +: 2] = s_step_kind[s];
+  end
   // the cycles a slot's state machine takes an edge
   assign tick = ClockGate ? s_clk_en : {R{1'b1}};
   rt_step_sched #(
@@ -498,7 +502,7 @@ module rt_trav_core #(
     .cfg_policy_i      (cfg_stencil_i ? rt_pkg::SchedStencil : rt_pkg::SchedMimd),
     .cfg_pass_switch_i (cfg_pass_switch_i),
     .step_valid_i      (s_step_valid),
-    .step_kind_i       (s_step_kind),
+    .step_kind_i       (s_step_kinds),
     .step_fresh_i      (s_step_fresh),
     .tick_i            (tick),
     .hold_o            (s_hold),
