@@ -935,9 +935,10 @@ module rt_trav_packet #(
   assert property (@(posedge clk_i) disable iff (!rst_ni)
                    state_q inside {PTriReq, PTriWait, PTriIssue, PTriDrain, PLeafEnd} |-> (lm_q & ~all_q) == '0)
     else $error("rt_trav_packet: the leaf's mask %0h names a lane without a ray (rays %0h)", lm_q, all_q);
+  logic [W-1:0] cm_any;   // rays that hit any child of the held node
+  assign cm_any = cm_q[0] | cm_q[1] | cm_q[2] | cm_q[3];
   assert property (@(posedge clk_i) disable iff (!rst_ni)
-                   state_q == PDecide || state_q == PPush |->
-                   ((cm_q[0] | cm_q[1] | cm_q[2] | cm_q[3]) & ~m_q) == '0)
+                   state_q == PDecide || state_q == PPush |-> (cm_any & ~m_q) == '0)
     else $error("rt_trav_packet: a child's mask names a lane not active at its node (node %0h)", m_q);
   assert property (@(posedge clk_i) disable iff (!rst_ni) 32'(used_q) <= StackDepth)
     else $error("rt_trav_packet: %0d stack entries on chip, %0d built", used_q, StackDepth);
