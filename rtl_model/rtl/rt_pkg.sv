@@ -123,6 +123,16 @@ package rt_pkg;
     logic [31:0] nodes;
   } trav_ctr_t;
 
+  // A ray slot's stack entry (rt_trav_stack): the child to enter, its entry
+  // distance and, for the short stack, where it sits in the trail
+  typedef struct packed {
+    logic        last;    // the last child of its node that needed a visit
+    logic [1:0]  pos;     // its position in the node's order
+    logic [5:0]  level;   // the node's level
+    logic [31:0] tnear;
+    logic [31:0] cref;    // child reference
+  } stack_entry_t;
+
   // What a traversal slot's memory request reads or writes (rt_trav_core
   // forms the address): a BVH node, a triangle record, a stack entry.
   typedef enum logic [1:0] {

@@ -145,9 +145,6 @@ module rt_trav_packet #(
   function automatic logic f_le(input logic [31:0] a, input logic [31:0] b);
     f_le = rt_pkg::fp_lt(a, b) || rt_pkg::fp_eq(a, b);
   endfunction
-  function automatic logic [MaxDepth-1:0] keep_last(input logic [5:0] l);
-    keep_last = ~({MaxDepth{1'b1}} << (32'(l) + 1));
-  endfunction
   function automatic logic [5:0] popc(input logic [W-1:0] x);
     popc = '0;
     for (int i = 0; i < W; i++) popc = popc + 6'(x[i]);
@@ -207,19 +204,18 @@ module rt_trav_packet #(
   logic [31:0]  idx_q;
   logic [6:0]   level_q;
   logic signed [7:0] pop_level_q;
-  logic [MaxDepth-1:0] tpos1_q, tpos0_q, tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;
   logic [W-1:0] cmask_q;
 
   // stack: ref, entry distance, mask, level, position, last
-  logic [31:0]  stk_ref_q   [StackDepth];
-  logic [31:0]  stk_tnear_q [StackDepth];
-  logic [W-1:0] stk_mask_q  [StackDepth];
-  logic [5:0]   stk_level_q [StackDepth];
-  logic [1:0]   stk_pos_q   [StackDepth];
-  logic         stk_last_q  [StackDepth];
-  logic [SpW-1:0] top_q;
+  // (rt_trav_stack, below: its top and oldest on-chip entries, each the
+  // rays' mask beside the ray slot's entry, and their counts)
+  rt_pkg::stack_entry_t stk_top;
+  logic [W-1:0] stk_top_mask, stk_bot_mask;
+  /* verilator lint_off UNUSEDSIGNAL */
+  rt_pkg::stack_entry_t stk_bot;   // a spill writes its child and distance
+  /* verilator lint_on UNUSEDSIGNAL */
   logic [SpW:0] used_q;
   logic [15:0]  depth_q, sp_q;
 
@@ -271,8 +267,8 @@ module rt_trav_packet #(
     tn = '0;
     m = '0;
     if (state_q == PPop || state_q == PFillWait) begin
-      tn = (state_q == PPop) ? stk_tnear_q[top_q - 1'b1] : mem_data_i[63:32];
-      m  = ((state_q == PPop) ? stk_mask_q[top_q - 1'b1] : mem_data_i[64 +: W]) & ~done_q;
+      tn = (state_q == PPop) ? stk_top.tnear : mem_data_i[63:32];
+      m  = ((state_q == PPop) ? stk_top_mask : mem_data_i[64 +: W]) & ~done_q;
       for (int r = 0; r < W; r++) begin
         if (m[r] && !f_le(tn, tmax_s_q[r])) m[r] = 1'b0;
       end
@@ -282,6 +278,11 @@ module rt_trav_packet #(
   end
   /* verilator tracing_on */
 
+  // the restart trail's read ports (rt_trav_trail, below)
+  logic       tr_found;
+  logic [5:0] tr_level;
+  logic [1:0] tr_rd_pos, tr_found_pos;
+
   // ---- decisions on the held node: the first child at or after the
   // start position that an active ray hit, and the last one ----
   logic [2:0] dec_start, dec_q, dec_lastp;
@@ -289,7 +290,7 @@ module rt_trav_packet #(
   logic [3:0] hp;
   /* verilator tracing_off */
   always_comb begin
-    dec_start = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
+    dec_start = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tr_rd_pos};
     hp = '0;
     if (state_q == PDecide || state_q == PPush) begin
       for (int p = 0; p < 4; p++) hp[p] = (3'(p) < cnt_q) && (cm_q[ord_q[2*p +: 2]] != '0);
@@ -309,30 +310,106 @@ module rt_trav_packet #(
   end
   /* verilator tracing_on */
 
-  // trail: the deepest level at or above pop_level with a child left
-  logic       tr_found;
-  logic [5:0] tr_level;
-  /* verilator tracing_off */
-  always_comb begin
-    tr_found = 1'b0;
-    tr_level = '0;
-    if (state_q == PPop) begin
-      for (int l = 0; l < MaxDepth; l++) begin
-        if (8'(l) <= pop_level_q && pop_level_q >= 0 && !tlast_q[l]) begin
-          tr_found = 1'b1;
-          tr_level = 6'(l);
-        end
-      end
-    end
-  end
-  /* verilator tracing_on */
-
-  logic [SpW-1:0] top_m1, bot;
-  assign top_m1 = top_q - 1'b1;
-  assign bot    = top_q - SpW'(used_q);
   logic trail_scheme, pushes;
   assign trail_scheme = (scheme_q == rt_pkg::TravShortStack) || (scheme_q == rt_pkg::TravRestartTrail);
   assign pushes       = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
+
+  // ---- the restart trail (short stack, restart trail): its write of
+  // this cycle, as the state machine below takes its edge ----
+  logic       tr_wr, tr_keep, tr_last;
+  logic [5:0] tr_wr_level;
+  logic [1:0] tr_pos;
+  always_comb begin
+    tr_wr       = 1'b0;
+    tr_keep     = 1'b0;
+    tr_wr_level = level_q[5:0];
+    tr_pos      = dec_q[1:0];
+    tr_last     = dec_lastp == dec_q;
+    unique case (state_q)
+      // the child taken at this level; a new path below it unless it is
+      // the one the trail held
+      PDecide: begin
+        tr_wr   = dec_found && trail_scheme;
+        tr_keep = dec_q == dec_start;
+      end
+      PPop: if (scheme_q != rt_pkg::TravFullStack) begin
+        if (used_q != '0) begin
+          // a short-stack entry puts its level's position back
+          tr_wr       = 1'b1;
+          tr_wr_level = stk_top.level;
+          tr_pos      = stk_top.pos;
+          tr_last     = stk_top.last;
+        end else if (tr_found) begin
+          // restart: the position at the level found moves on by one
+          tr_wr       = 1'b1;
+          tr_wr_level = tr_level;
+          tr_pos      = tr_found_pos + 2'd1;
+          tr_last     = 1'b0;
+        end
+      end
+      default: ;
+    endcase
+  end
+  // ---- the stack (full stack, short stack): its operation of this cycle ----
+  logic stk_push, stk_pop, stk_spill, stk_fill;
+  logic push_full, push_spill;   // PPush: the full stack is at its capacity, its on-chip share
+  logic [1:0] push_s;            // PPush: the child slot at the position pushed
+  rt_pkg::stack_entry_t stk_entry;
+  assign push_full  = 32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack;
+  assign push_spill = used_q == (SpW+1)'(cfg_stack_onchip_i);
+  assign push_s     = ord_q[2*push_p_q[1:0] +: 2];
+  always_comb begin
+    stk_push  = 1'b0;
+    stk_pop   = 1'b0;
+    stk_spill = 1'b0;
+    stk_fill  = 1'b0;
+    unique case (state_q)
+      PPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
+                              (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
+      PSpillWait: stk_spill = mem_rsp_i && !mem_err_i;
+      PPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
+      PFillWait:  stk_fill  = mem_rsp_i && !mem_err_i;
+      default: ;
+    endcase
+    stk_entry.last  = push_p_q == lastp_q;
+    stk_entry.pos   = push_p_q[1:0];
+    stk_entry.level = level_q[5:0];
+    stk_entry.tnear = ct_q[push_s];
+    stk_entry.cref  = node_ref_q[push_s];
+  end
+  rt_trav_stack #(.Depth (StackDepth), .EntryW (W + $bits(rt_pkg::stack_entry_t))) u_stack (
+    .clk_i        (clk_i),
+    .clear_i      (state_q == PCheck),
+    .push_i       (stk_push),
+    .push_entry_i ({cm_q[push_s], stk_entry}),
+    .wrap_i       (scheme_q != rt_pkg::TravFullStack),
+    .wrap_k_i     (cfg_short_k_i),
+    .pop_i        (stk_pop),
+    .spill_i      (stk_spill),
+    .fill_i       (stk_fill),
+    .top_o        ({stk_top_mask, stk_top}),
+    .bot_o        ({stk_bot_mask, stk_bot}),
+    .used_o       (used_q),
+    .depth_o      (depth_q),
+    .spilled_o    (sp_q)
+  );
+
+  rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
+    .clk_i         (clk_i),
+    .clear_i       (state_q == PCheck),
+    .wr_i          (tr_wr),
+    .wr_level_i    (tr_wr_level),
+    .wr_pos_i      (tr_pos),
+    .wr_last_i     (tr_last),
+    .wr_keep_i     (tr_keep),
+    .rd_level_i    (level_q[5:0]),
+    .rd_pos_o      (tr_rd_pos),
+    .search_i      (state_q == PPop),
+    .pop_level_i   (pop_level_q),
+    .found_o       (tr_found),
+    .found_level_o (tr_level),
+    .found_pos_o   (tr_found_pos)
+  );
   logic [31:0] short_k, eb, seb;
   assign short_k = {28'b0, cfg_short_k_i};
   assign eb      = {24'b0, cfg_entry_bytes_i};
@@ -360,7 +437,7 @@ module rt_trav_packet #(
         mem_kind_o  = rt_pkg::MemStack;
         mem_index_o = {16'b0, sp_q};
         mem_we_o    = 1'b1;
-        mem_wdata_o = 128'({stk_mask_q[bot], stk_tnear_q[bot], stk_ref_q[bot]});
+        mem_wdata_o = 128'({stk_bot_mask, stk_bot.tnear, stk_bot.cref});
       end
       PFillReq: begin
         mem_req_o   = 1'b1;
@@ -543,13 +620,6 @@ module rt_trav_packet #(
           visits_left_q <= cfg_max_visits_i;
           idx_q    <= '0;
           level_q  <= '0;
-          tpos1_q  <= '0;
-          tpos0_q  <= '0;
-          tlast_q  <= '0;
-          top_q    <= '0;
-          used_q   <= '0;
-          depth_q  <= '0;
-          sp_q     <= '0;
           status_q <= rt_pkg::StatusOk;
           rr_q     <= '0;
           for (int r = 0; r < W; r++) begin
@@ -661,16 +731,6 @@ module rt_trav_packet #(
             pop_level_q <= 8'(level_q) - 8'sd1;
             state_q     <= PPop;
           end else begin
-            if (trail_scheme) begin
-              if (dec_q != dec_start) begin
-                tpos1_q <= tpos1_q & keep_last(level_q[5:0]);
-                tpos0_q <= tpos0_q & keep_last(level_q[5:0]);
-                tlast_q <= tlast_q & keep_last(level_q[5:0]);
-              end
-              tpos1_q[level_q[5:0]] <= dec_q[1];
-              tpos0_q[level_q[5:0]] <= dec_q[0];
-              tlast_q[level_q[5:0]] <= (dec_lastp == dec_q);
-            end
             q_q      <= dec_q;
             lastp_q  <= dec_lastp;
             push_p_q <= cnt_q - 3'd1;
@@ -681,39 +741,23 @@ module rt_trav_packet #(
         end
 
         PPush: begin
-          logic [1:0] s;
-          s = ord_q[2*push_p_q[1:0] +: 2];
           if (push_p_q <= q_q) begin
             state_q <= PChild;
           end else if (!hp[push_p_q[1:0]]) begin
             push_p_q <= push_p_q - 3'd1;
           end else if (scheme_q == rt_pkg::TravFullStack) begin
-            if (32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack) begin
+            if (push_full) begin
               status_q <= rt_pkg::StatusStack;
               state_q  <= PDone;
-            end else if (used_q == (SpW+1)'(cfg_stack_onchip_i)) begin
+            end else if (push_spill) begin
               state_q <= PSpillReq;
             end else begin
-              stk_ref_q[top_q]   <= node_ref_q[s];
-              stk_tnear_q[top_q] <= ct_q[s];
-              stk_mask_q[top_q]  <= cm_q[s];
-              top_q    <= top_q + 1'b1;
-              used_q   <= used_q + 1'b1;
-              depth_q  <= depth_q + 16'd1;
               p_push_q <= p_push_q + eb;
               if (32'(depth_q) + 32'd1 > p_maxd_q) p_maxd_q <= 32'(depth_q) + 32'd1;
               push_p_q <= push_p_q - 3'd1;
             end
           end else begin
-            stk_ref_q[top_q]   <= node_ref_q[s];
-            stk_tnear_q[top_q] <= ct_q[s];
-            stk_mask_q[top_q]  <= cm_q[s];
-            stk_level_q[top_q] <= level_q[5:0];
-            stk_pos_q[top_q]   <= push_p_q[1:0];
-            stk_last_q[top_q]  <= (push_p_q == lastp_q);
-            top_q <= top_q + 1'b1;
             if (32'(used_q) < short_k) begin
-              used_q <= used_q + 1'b1;
               if (32'(used_q) + 32'd1 > p_maxd_q) p_maxd_q <= 32'(used_q) + 32'd1;
             end
             p_push_q <= p_push_q + seb;
@@ -728,8 +772,6 @@ module rt_trav_packet #(
             status_q <= rt_pkg::StatusMem;
             state_q  <= PDone;
           end else begin
-            sp_q      <= sp_q + 16'd1;
-            used_q    <= used_q - 1'b1;
             p_spill_q <= p_spill_q + eb;
             state_q   <= PPush;
           end
@@ -757,12 +799,9 @@ module rt_trav_packet #(
             end else begin
               logic [W-1:0] em;
               em = pop_em;
-              top_q    <= top_m1;
-              used_q   <= used_q - 1'b1;
-              depth_q  <= depth_q - 16'd1;
               p_pop_q  <= p_pop_q + eb;
               if (em != '0) begin
-                cref_q  <= stk_ref_q[top_m1];
+                cref_q  <= stk_top.cref;
                 cmask_q <= em;
                 state_q <= PChild;
               end
@@ -770,20 +809,12 @@ module rt_trav_packet #(
           end else if (used_q != '0) begin
             logic [5:0] el;
             logic [W-1:0] em;
-            el = stk_level_q[top_m1];
+            el = stk_top.level;
             em = pop_em;
-            top_q   <= top_m1;
-            used_q  <= used_q - 1'b1;
             p_pop_q <= p_pop_q + seb;
-            tpos1_q <= tpos1_q & keep_last(el);
-            tpos0_q <= tpos0_q & keep_last(el);
-            tlast_q <= tlast_q & keep_last(el);
-            tpos1_q[el] <= stk_pos_q[top_m1][1];
-            tpos0_q[el] <= stk_pos_q[top_m1][0];
-            tlast_q[el] <= stk_last_q[top_m1];
             pop_level_q <= 8'(el);
             if (em != '0) begin
-              cref_q  <= stk_ref_q[top_m1];
+              cref_q  <= stk_top.cref;
               cmask_q <= em;
               level_q <= 7'(el);
               state_q <= PChild;
@@ -791,12 +822,6 @@ module rt_trav_packet #(
           end else if (!tr_found) begin
             state_q <= PDone;
           end else begin
-            tpos1_q <= tpos1_q & keep_last(tr_level);
-            tpos0_q <= tpos0_q & keep_last(tr_level);
-            tlast_q <= tlast_q & keep_last(tr_level);
-            tpos1_q[tr_level] <= tpos1_q[tr_level] ^ tpos0_q[tr_level];
-            tpos0_q[tr_level] <= !tpos0_q[tr_level];
-            tlast_q[tr_level] <= 1'b0;
             p_rst_q <= p_rst_q + 32'd1;
             for (int r = 0; r < W; r++) begin
               if (all_q[r] && !done_q[r]) c_rst_q[r] <= c_rst_q[r] + 32'd1;
@@ -817,8 +842,6 @@ module rt_trav_packet #(
           end else begin
             logic [W-1:0] em;
             em = fill_em;
-            sp_q      <= sp_q - 16'd1;
-            depth_q   <= depth_q - 16'd1;
             p_fill_q  <= p_fill_q + eb;
             p_pop_q   <= p_pop_q + eb;
             if (em != '0) begin

@@ -143,11 +143,6 @@ module rt_trav_slot #(
     end
   endfunction
 
-  // trail masks: keep levels 0..l, clear the deeper ones
-  function automatic logic [MaxDepth-1:0] keep_last(input logic [5:0] l);
-    keep_last = ~({MaxDepth{1'b1}} << (32'(l) + 1));
-  endfunction
-
   // ---- state ----
   state_e       state_q, prev_q;      // prev_q: the state before the last edge
   rt_pkg::trav_status_e status_q;
@@ -176,23 +171,17 @@ module rt_trav_slot #(
   logic [31:0]  tnear_q [4];
   logic [2:0]   next_q;           // parent scheme: next position to look at
   logic signed [7:0] pop_level_q; // trail schemes: levels below are finished
-  // trail: position (2 bits: tpos1_q, tpos0_q) and last flag per level,
-  // one bit per level in each vector, so that a whole trail is cleared in
-  // one step and no vector is wider than 64 bits
-  logic [MaxDepth-1:0] tpos1_q, tpos0_q;
-  logic [MaxDepth-1:0] tlast_q;
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
   rt_pkg::trav_scheme_e scheme_q;  // cfg_scheme_i and cfg_arity4_i of the ray's launch
   logic         arity4_q;
 
   // stack: ref, tnear, level, position, last
-  logic [31:0]  stk_ref_q   [StackDepth];
-  logic [31:0]  stk_tnear_q [StackDepth];
-  logic [5:0]   stk_level_q [StackDepth];
-  logic [1:0]   stk_pos_q   [StackDepth];
-  logic         stk_last_q  [StackDepth];
-  logic [SpW-1:0] top_q;          // next free ring entry
+  // (rt_trav_stack, below: its top and oldest on-chip entries, their counts)
+  rt_pkg::stack_entry_t stk_top;
+  /* verilator lint_off UNUSEDSIGNAL */
+  rt_pkg::stack_entry_t stk_bot;  // a spill writes its child and distance
+  /* verilator lint_on UNUSEDSIGNAL */
   logic [SpW:0] used_q;           // entries on chip
   logic [15:0]  depth_q;          // FULL_STACK: entries in all
   logic [15:0]  sp_q;             // FULL_STACK: entries in device memory
@@ -266,12 +255,17 @@ module rt_trav_slot #(
   end
   /* verilator tracing_on */
 
+  // the restart trail's read ports (rt_trav_trail, below)
+  logic       tr_found;
+  logic [5:0] tr_level;
+  logic [1:0] tr_rd_pos, tr_found_pos;
+
   // first hit position at or after the start, and the last hit position
   logic [2:0] dec_start, dec_q, dec_lastp, scan_p;
   logic       dec_found, scan_found;
   /* verilator tracing_off */
   always_comb begin
-    dec_start  = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tpos1_q[level_q[5:0]], tpos0_q[level_q[5:0]]};
+    dec_start  = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tr_rd_pos};
     dec_found  = 1'b0;
     dec_q      = '0;
     dec_lastp  = '0;
@@ -282,24 +276,6 @@ module rt_trav_slot #(
       {scan_found, scan_p} = first_from(hlive, next_q);
       for (int p = 0; p < 4; p++) begin
         if (hp[p] && 3'(p) >= dec_q) dec_lastp = 3'(p);
-      end
-    end
-  end
-  /* verilator tracing_on */
-
-  // trail: the deepest level at or above pop_level with a child left
-  logic       tr_found;
-  logic [5:0] tr_level;
-  /* verilator tracing_off */
-  always_comb begin
-    tr_found = 1'b0;
-    tr_level = '0;
-    if (state_q == SPop) begin
-      for (int l = 0; l < MaxDepth; l++) begin
-        if (8'(l) <= pop_level_q && pop_level_q >= 0 && !tlast_q[l]) begin
-          tr_found = 1'b1;
-          tr_level = 6'(l);
-        end
       end
     end
   end
@@ -323,9 +299,6 @@ module rt_trav_slot #(
   end
   /* verilator tracing_on */
 
-  logic [SpW-1:0] top_m1, bot;
-  assign top_m1 = top_q - 1'b1;
-  assign bot    = top_q - SpW'(used_q);
 
 
   logic [31:0] short_k;
@@ -334,6 +307,108 @@ module rt_trav_slot #(
   assign trail_scheme = (scheme_q == rt_pkg::TravShortStack) || (scheme_q == rt_pkg::TravRestartTrail);
   logic pushes;
   assign pushes = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
+
+  // ---- the restart trail (short stack, restart trail): its write of
+  // this cycle, as the state machine below takes its edge ----
+  logic       tr_clear, tr_wr, tr_keep, tr_last;
+  logic [5:0] tr_wr_level;
+  logic [1:0] tr_pos;
+  always_comb begin
+    tr_clear    = !hold_i && state_q == SIdle && start_i;
+    tr_wr       = 1'b0;
+    tr_keep     = 1'b0;
+    tr_wr_level = level_q[5:0];
+    tr_pos      = dec_q[1:0];
+    tr_last     = dec_lastp == dec_q;
+    if (!hold_i) begin
+      unique case (state_q)
+        // the child taken at this level; a new path below it unless it
+        // is the one the trail held
+        SDecide: begin
+          tr_wr   = dec_found && trail_scheme;
+          tr_keep = dec_q == dec_start;
+        end
+        SPop: if (scheme_q != rt_pkg::TravFullStack) begin
+          if (used_q != '0) begin
+            // a short-stack entry puts its level's position back
+            tr_wr       = 1'b1;
+            tr_wr_level = stk_top.level;
+            tr_pos      = stk_top.pos;
+            tr_last     = stk_top.last;
+          end else if (tr_found) begin
+            // restart: the position at the level found moves on by one
+            tr_wr       = 1'b1;
+            tr_wr_level = tr_level;
+            tr_pos      = tr_found_pos + 2'd1;
+            tr_last     = 1'b0;
+          end
+        end
+        default: ;
+      endcase
+    end
+  end
+  // ---- the stack (full stack, short stack): its operation of this cycle ----
+  logic stk_clear, stk_push, stk_pop, stk_spill, stk_fill;
+  logic push_full, push_spill;    // SPush: the full stack is at its capacity, its on-chip share
+  rt_pkg::stack_entry_t stk_entry;
+  assign push_full  = 32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack;
+  assign push_spill = used_q == (SpW+1)'(cfg_stack_onchip_i);
+  always_comb begin
+    stk_clear = !hold_i && state_q == SIdle && start_i;
+    stk_push  = 1'b0;
+    stk_pop   = 1'b0;
+    stk_spill = 1'b0;
+    stk_fill  = 1'b0;
+    if (!hold_i) begin
+      unique case (state_q)
+        SPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
+                                (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
+        SSpillWait: stk_spill = mem_rsp_i && !mem_err_i;
+        SPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
+        SFillWait:  stk_fill  = mem_rsp_i && !mem_err_i;
+        default: ;
+      endcase
+    end
+    stk_entry.last  = push_p_q == lastp_q;
+    stk_entry.pos   = push_p_q[1:0];
+    stk_entry.level = level_q[5:0];
+    stk_entry.tnear = tnear_q[ord[push_p_q[1:0]]];
+    stk_entry.cref  = node_ref_q[ord[push_p_q[1:0]]];
+  end
+  rt_trav_stack #(.Depth (StackDepth), .EntryW ($bits(rt_pkg::stack_entry_t))) u_stack (
+    .clk_i        (clk_i),
+    .clear_i      (stk_clear),
+    .push_i       (stk_push),
+    .push_entry_i (stk_entry),
+    .wrap_i       (scheme_q != rt_pkg::TravFullStack),
+    .wrap_k_i     (cfg_short_k_i),
+    .pop_i        (stk_pop),
+    .spill_i      (stk_spill),
+    .fill_i       (stk_fill),
+    .top_o        (stk_top),
+    .bot_o        (stk_bot),
+    .used_o       (used_q),
+    .depth_o      (depth_q),
+    .spilled_o    (sp_q)
+  );
+
+  rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
+    .clk_i         (clk_i),
+    .clear_i       (tr_clear),
+    .wr_i          (tr_wr),
+    .wr_level_i    (tr_wr_level),
+    .wr_pos_i      (tr_pos),
+    .wr_last_i     (tr_last),
+    .wr_keep_i     (tr_keep),
+    .rd_level_i    (level_q[5:0]),
+    .rd_pos_o      (tr_rd_pos),
+    .search_i      (state_q == SPop),
+    .pop_level_i   (pop_level_q),
+    .found_o       (tr_found),
+    .found_level_o (tr_level),
+    .found_pos_o   (tr_found_pos)
+  );
+
 
   // ---- requests ----
   always_comb begin
@@ -358,7 +433,7 @@ module rt_trav_slot #(
         mem_kind_o  = rt_pkg::MemStack;
         mem_index_o = {16'b0, sp_q};
         mem_we_o    = 1'b1;
-        mem_wdata_o = {stk_tnear_q[bot], stk_ref_q[bot]};
+        mem_wdata_o = {stk_bot.tnear, stk_bot.cref};
       end
       SFillReq: begin
         mem_req_o  = 1'b1;
@@ -488,13 +563,6 @@ module rt_trav_slot #(
           idx_q       <= '0;
           level_q     <= '0;
           up_q        <= 1'b0;
-          top_q       <= '0;
-          used_q      <= '0;
-          depth_q     <= '0;
-          sp_q        <= '0;
-          tlast_q     <= '0;
-          tpos1_q     <= '0;
-          tpos0_q     <= '0;
           scheme_q    <= cfg_scheme_i;
           arity4_q    <= cfg_arity4_i;
           state_q     <= SInit;
@@ -584,16 +652,6 @@ module rt_trav_slot #(
             pop_level_q <= 8'(level_q) - 8'sd1;
             state_q     <= SPop;
           end else begin
-            if (trail_scheme) begin
-              if (dec_q != dec_start) begin
-                tpos1_q <= tpos1_q & keep_last(level_q[5:0]);
-                tpos0_q <= tpos0_q & keep_last(level_q[5:0]);
-                tlast_q <= tlast_q & keep_last(level_q[5:0]);
-              end
-              tpos1_q[level_q[5:0]] <= dec_q[1];
-              tpos0_q[level_q[5:0]] <= dec_q[0];
-              tlast_q[level_q[5:0]]       <= (dec_lastp == dec_q);
-            end
             q_q      <= dec_q;
             lastp_q  <= dec_lastp;
             push_p_q <= cnt_q - 3'd1;
@@ -608,31 +666,19 @@ module rt_trav_slot #(
           end else if (!hp[push_p_q[1:0]]) begin
             push_p_q <= push_p_q - 3'd1;
           end else if (scheme_q == rt_pkg::TravFullStack) begin
-            if (32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack) begin
+            if (push_full) begin
               status_q <= rt_pkg::StatusStack;
               state_q  <= SDrain;
-            end else if (used_q == (SpW+1)'(cfg_stack_onchip_i)) begin
+            end else if (push_spill) begin
               state_q <= SSpillReq;
             end else begin
-              stk_ref_q[top_q]   <= node_ref_q[ord[push_p_q[1:0]]];
-              stk_tnear_q[top_q] <= tnear_q[ord[push_p_q[1:0]]];
-              top_q    <= top_q + 1'b1;
-              used_q   <= used_q + 1'b1;
-              depth_q  <= depth_q + 16'd1;
               c_push_q <= c_push_q + FullEntryBytes;
               if (32'(depth_q) + 32'd1 > c_maxd_q) c_maxd_q <= 32'(depth_q) + 32'd1;
               push_p_q <= push_p_q - 3'd1;
             end
           end else begin
             // short stack: the oldest entry is lost when all k are in use
-            stk_ref_q[top_q]   <= node_ref_q[ord[push_p_q[1:0]]];
-            stk_tnear_q[top_q] <= tnear_q[ord[push_p_q[1:0]]];
-            stk_level_q[top_q] <= level_q[5:0];
-            stk_pos_q[top_q]   <= push_p_q[1:0];
-            stk_last_q[top_q]  <= (push_p_q == lastp_q);
-            top_q    <= top_q + 1'b1;
             if (32'(used_q) < short_k) begin
-              used_q <= used_q + 1'b1;
               if (32'(used_q) + 32'd1 > c_maxd_q) c_maxd_q <= 32'(used_q) + 32'd1;
             end
             c_push_q <= c_push_q + ShortEntryBytes;
@@ -647,8 +693,6 @@ module rt_trav_slot #(
             status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
-            sp_q      <= sp_q + 16'd1;
-            used_q    <= used_q - 1'b1;
             c_spill_q <= c_spill_q + FullEntryBytes;
             state_q   <= SPush;
           end
@@ -673,44 +717,24 @@ module rt_trav_slot #(
             end else if (used_q == '0) begin
               state_q <= SFillReq;
             end else begin
-              top_q    <= top_m1;
-              used_q   <= used_q - 1'b1;
-              depth_q  <= depth_q - 16'd1;
               c_pop_q  <= c_pop_q + FullEntryBytes;
-              if (f_le(stk_tnear_q[top_m1], tmax_s_q)) begin
-                cref_q  <= stk_ref_q[top_m1];
+              if (f_le(stk_top.tnear, tmax_s_q)) begin
+                cref_q  <= stk_top.cref;
                 state_q <= SChild;
               end
             end
           end else if (used_q != '0) begin
-            logic [5:0] el;
-            el = stk_level_q[top_m1];
-            top_q   <= top_m1;
-            used_q  <= used_q - 1'b1;
             c_pop_q <= c_pop_q + ShortEntryBytes;
-            tpos1_q <= tpos1_q & keep_last(el);
-            tpos0_q <= tpos0_q & keep_last(el);
-            tlast_q <= tlast_q & keep_last(el);
-            tpos1_q[el] <= stk_pos_q[top_m1][1];
-            tpos0_q[el] <= stk_pos_q[top_m1][0];
-            tlast_q[el]       <= stk_last_q[top_m1];
-            pop_level_q <= 8'(el);
-            if (f_le(stk_tnear_q[top_m1], tmax_s_q)) begin
+            pop_level_q <= 8'(stk_top.level);
+            if (f_le(stk_top.tnear, tmax_s_q)) begin
               // enter the child at level el + 1
-              cref_q  <= stk_ref_q[top_m1];
-              level_q <= 7'(el);
+              cref_q  <= stk_top.cref;
+              level_q <= 7'(stk_top.level);
               state_q <= SChild;
             end
           end else if (!tr_found) begin
             state_q <= SDone;
           end else begin
-            tpos1_q <= tpos1_q & keep_last(tr_level);
-            tpos0_q <= tpos0_q & keep_last(tr_level);
-            tlast_q <= tlast_q & keep_last(tr_level);
-            // the position at tr_level moves on by one
-            tpos1_q[tr_level] <= tpos1_q[tr_level] ^ tpos0_q[tr_level];
-            tpos0_q[tr_level] <= !tpos0_q[tr_level];
-            tlast_q[tr_level]       <= 1'b0;
             c_restarts_q <= c_restarts_q + 32'd1;
             idx_q   <= '0;
             level_q <= '0;
@@ -725,8 +749,6 @@ module rt_trav_slot #(
             status_q <= rt_pkg::StatusMem;
             state_q  <= SDrain;
           end else begin
-            sp_q     <= sp_q - 16'd1;
-            depth_q  <= depth_q - 16'd1;
             c_fill_q <= c_fill_q + FullEntryBytes;
             c_pop_q  <= c_pop_q + FullEntryBytes;
             if (f_le(mem_data_i[63:32], tmax_s_q)) begin
