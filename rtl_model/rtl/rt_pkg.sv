@@ -132,6 +132,9 @@ package rt_pkg;
     logic [31:0] tnear;
     logic [31:0] cref;    // child reference
   } stack_entry_t;
+  // its width, for parameters (yosys 0.23 takes no $bits of a type; the
+  // slot checks the two agree)
+  localparam int unsigned StackEntryBits = 1 + 2 + 6 + 32 + 32;
 
   // What a traversal slot's memory request reads or writes (rt_trav_core
   // forms the address): a BVH node, a triangle record, a stack entry.

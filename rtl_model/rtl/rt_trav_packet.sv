@@ -377,7 +377,7 @@ module rt_trav_packet #(
     stk_entry.tnear = ct_q[push_s];
     stk_entry.cref  = node_ref_q[push_s];
   end
-  rt_trav_stack #(.Depth (StackDepth), .EntryW (W + $bits(rt_pkg::stack_entry_t))) u_stack (
+  rt_trav_stack #(.Depth (StackDepth), .EntryW (W + rt_pkg::StackEntryBits)) u_stack (
     .clk_i        (clk_i),
     .clear_i      (state_q == PCheck),
     .push_i       (stk_push),

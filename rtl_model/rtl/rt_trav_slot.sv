@@ -375,7 +375,12 @@ module rt_trav_slot #(
     stk_entry.tnear = tnear_q[ord[push_p_q[1:0]]];
     stk_entry.cref  = node_ref_q[ord[push_p_q[1:0]]];
   end
-  rt_trav_stack #(.Depth (StackDepth), .EntryW ($bits(rt_pkg::stack_entry_t))) u_stack (
+`ifndef SYNTHESIS
+  if ($bits(rt_pkg::stack_entry_t) != rt_pkg::StackEntryBits) begin : g_entry_bits
+    $error("rt_pkg::StackEntryBits is not the width of rt_pkg::stack_entry_t");
+  end
+`endif
+  rt_trav_stack #(.Depth (StackDepth), .EntryW (rt_pkg::StackEntryBits)) u_stack (
     .clk_i        (clk_i),
     .clear_i      (stk_clear),
     .push_i       (stk_push),
