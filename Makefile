@@ -41,7 +41,7 @@ VERILATOR := verilator
 # (Debian's gcc enables -fcf-protection by default; it costs time per cycle).
 ACCEL_OPT ?= -O2
 ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
-VFLAGS    := --cc --exe --build -Wall --assert -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
+VFLAGS    := --cc --exe --build -Wall --assert +define+RT_ASSERTIONS -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
 VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
@@ -377,7 +377,7 @@ $(BUILD)/tb_accel: tests/rtl/tb_accel.cpp $(TIMED_TB_DEPS)
 RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_rr_arb rt_step_sched rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
-	  $(VERILATOR) --lint-only -Wall rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
+	  $(VERILATOR) --lint-only -Wall +define+RT_ASSERTIONS rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \
 	    --top-module $$top || exit 1; \
 	done; echo "lint: $(words $(RTL_UNITS)) units clean under verilator -Wall"
 

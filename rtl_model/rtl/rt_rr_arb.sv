@@ -59,7 +59,7 @@ module rt_rr_arb #(
     end
   end
 
-`ifndef SYNTHESIS
+`ifdef RT_ASSERTIONS
   // Every grant goes to a requester, grants come in order (grant g only
   // after grant g - 1) and no requester gets two.
   for (genvar g = 0; g < Grants; g++) begin : g_assert

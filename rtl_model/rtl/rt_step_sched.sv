@@ -173,7 +173,7 @@ module rt_step_sched #(
     end
   end
   /* verilator tracing_on */
-`ifndef SYNTHESIS
+`ifdef RT_ASSERTIONS
   // Only the stencil holds slots, and only slots that hold a ray.
   assert property (@(posedge clk_i) disable iff (!rst_ni) !stencil |-> hold_o == '0)
     else $error("rt_step_sched: slots %0h held under mimd", hold_o);

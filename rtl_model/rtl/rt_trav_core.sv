@@ -699,7 +699,7 @@ module rt_trav_core #(
   assign busy_o          = !(&s_idle) || (|reserved_q);
   assign error_o         = error_q;
 
-`ifndef SYNTHESIS
+`ifdef RT_ASSERTIONS
   // ---- assertions (built with Verilator --assert) ----
   // The memory port: a slot has at most one request outstanding, and every
   // response answers one (none dropped, none duplicated).

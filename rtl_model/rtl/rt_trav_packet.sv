@@ -366,9 +366,9 @@ module rt_trav_packet #(
     unique case (state_q)
       PPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
                               (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
-      PSpillWait: stk_spill = mem_rsp_i && !mem_err_i;
+      PSpillWait: stk_spill = 1'b1;
       PPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
-      PFillWait:  stk_fill  = mem_rsp_i && !mem_err_i;
+      PFillWait:  stk_fill  = 1'b1;
       default: ;
     endcase
     stk_entry.last  = push_p_q == lastp_q;
@@ -379,6 +379,9 @@ module rt_trav_packet #(
   end
   rt_trav_stack #(.Depth (StackDepth), .EntryW (W + rt_pkg::StackEntryBits)) u_stack (
     .clk_i        (clk_i),
+    .hold_i       (1'b0),
+    .mem_rsp_i    (mem_rsp_i),
+    .mem_err_i    (mem_err_i),
     .clear_i      (state_q == PCheck),
     .push_i       (stk_push),
     .push_entry_i ({cm_q[push_s], stk_entry}),
@@ -396,6 +399,7 @@ module rt_trav_packet #(
 
   rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
     .clk_i         (clk_i),
+    .hold_i        (1'b0),
     .clear_i       (state_q == PCheck),
     .wr_i          (tr_wr),
     .wr_level_i    (tr_wr_level),
@@ -946,7 +950,7 @@ module rt_trav_packet #(
   end
   /* verilator tracing_on */
 
-`ifndef SYNTHESIS
+`ifdef RT_ASSERTIONS
   // ---- assertions (built with Verilator --assert) ----
   // A legal state; every mask within the packet's rays; the on-chip stack
   // within its entries.

@@ -173,7 +173,9 @@ module rt_trav_slot #(
   logic signed [7:0] pop_level_q; // trail schemes: levels below are finished
   logic [2:0]   q_q, lastp_q, push_p_q;
   logic [31:0]  cref_q;           // child to enter next
-  rt_pkg::trav_scheme_e scheme_q;  // cfg_scheme_i and cfg_arity4_i of the ray's launch
+  rt_pkg::trav_scheme_e scheme_q;  // cfg_scheme_i, cfg_arity4_i and the full stack's
+  logic [SpW:0] onchip_q;         // on-chip share and capacity of the ray's launch
+  logic [15:0]  capacity_q;
   logic         arity4_q;
 
   // stack: ref, tnear, level, position, last
@@ -314,61 +316,61 @@ module rt_trav_slot #(
   logic [5:0] tr_wr_level;
   logic [1:0] tr_pos;
   always_comb begin
-    tr_clear    = !hold_i && state_q == SIdle && start_i;
+    // a new ray's trail and stack are cleared as it leaves SInit (the
+    // slot's only edge there: it sleeps until its tmax product arrives)
+    tr_clear    = state_q == SInit;
     tr_wr       = 1'b0;
     tr_keep     = 1'b0;
     tr_wr_level = level_q[5:0];
     tr_pos      = dec_q[1:0];
     tr_last     = dec_lastp == dec_q;
-    if (!hold_i) begin
-      unique case (state_q)
-        // the child taken at this level; a new path below it unless it
-        // is the one the trail held
-        SDecide: begin
-          tr_wr   = dec_found && trail_scheme;
-          tr_keep = dec_q == dec_start;
+    unique case (state_q)
+      // the child taken at this level; a new path below it unless it is
+      // the one the trail held
+      SDecide: begin
+        tr_wr   = dec_found && trail_scheme;
+        tr_keep = dec_q == dec_start;
+      end
+      SPop: if (scheme_q != rt_pkg::TravFullStack) begin
+        if (used_q != '0) begin
+          // a short-stack entry puts its level's position back
+          tr_wr       = 1'b1;
+          tr_wr_level = stk_top.level;
+          tr_pos      = stk_top.pos;
+          tr_last     = stk_top.last;
+        end else if (tr_found) begin
+          // restart: the position at the level found moves on by one
+          tr_wr       = 1'b1;
+          tr_wr_level = tr_level;
+          tr_pos      = tr_found_pos + 2'd1;
+          tr_last     = 1'b0;
         end
-        SPop: if (scheme_q != rt_pkg::TravFullStack) begin
-          if (used_q != '0) begin
-            // a short-stack entry puts its level's position back
-            tr_wr       = 1'b1;
-            tr_wr_level = stk_top.level;
-            tr_pos      = stk_top.pos;
-            tr_last     = stk_top.last;
-          end else if (tr_found) begin
-            // restart: the position at the level found moves on by one
-            tr_wr       = 1'b1;
-            tr_wr_level = tr_level;
-            tr_pos      = tr_found_pos + 2'd1;
-            tr_last     = 1'b0;
-          end
-        end
-        default: ;
-      endcase
-    end
+      end
+      default: ;
+    endcase
   end
+
+
   // ---- the stack (full stack, short stack): its operation of this cycle ----
   logic stk_clear, stk_push, stk_pop, stk_spill, stk_fill;
   logic push_full, push_spill;    // SPush: the full stack is at its capacity, its on-chip share
   rt_pkg::stack_entry_t stk_entry;
-  assign push_full  = 32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack;
-  assign push_spill = used_q == (SpW+1)'(cfg_stack_onchip_i);
+  assign push_full  = 32'(depth_q) >= 32'(capacity_q) || 32'(depth_q) >= MaxStack;
+  assign push_spill = used_q == onchip_q;
   always_comb begin
-    stk_clear = !hold_i && state_q == SIdle && start_i;
+    stk_clear = state_q == SInit;
     stk_push  = 1'b0;
     stk_pop   = 1'b0;
     stk_spill = 1'b0;
     stk_fill  = 1'b0;
-    if (!hold_i) begin
-      unique case (state_q)
-        SPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
-                                (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
-        SSpillWait: stk_spill = mem_rsp_i && !mem_err_i;
-        SPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
-        SFillWait:  stk_fill  = mem_rsp_i && !mem_err_i;
-        default: ;
-      endcase
-    end
+    unique case (state_q)
+      SPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
+                              (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
+      SSpillWait: stk_spill = 1'b1;
+      SPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
+      SFillWait:  stk_fill  = 1'b1;
+      default: ;
+    endcase
     stk_entry.last  = push_p_q == lastp_q;
     stk_entry.pos   = push_p_q[1:0];
     stk_entry.level = level_q[5:0];
@@ -382,6 +384,9 @@ module rt_trav_slot #(
 `endif
   rt_trav_stack #(.Depth (StackDepth), .EntryW (rt_pkg::StackEntryBits)) u_stack (
     .clk_i        (clk_i),
+    .hold_i       (hold_i),
+    .mem_rsp_i    (mem_rsp_i),
+    .mem_err_i    (mem_err_i),
     .clear_i      (stk_clear),
     .push_i       (stk_push),
     .push_entry_i (stk_entry),
@@ -399,6 +404,7 @@ module rt_trav_slot #(
 
   rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
     .clk_i         (clk_i),
+    .hold_i        (hold_i),
     .clear_i       (tr_clear),
     .wr_i          (tr_wr),
     .wr_level_i    (tr_wr_level),
@@ -569,6 +575,8 @@ module rt_trav_slot #(
           level_q     <= '0;
           up_q        <= 1'b0;
           scheme_q    <= cfg_scheme_i;
+          onchip_q    <= (SpW+1)'(cfg_stack_onchip_i);
+          capacity_q  <= cfg_stack_capacity_i;
           arity4_q    <= cfg_arity4_i;
           state_q     <= SInit;
         end
@@ -899,7 +907,7 @@ module rt_trav_slot #(
   end
   /* verilator tracing_on */
 
-`ifndef SYNTHESIS
+`ifdef RT_ASSERTIONS
   // ---- assertions (built with Verilator --assert) ----
   // A legal state; the on-chip stack within its entries and, under the full
   // stack, within the launch's on-chip share and capacity; under the short

@@ -4,7 +4,7 @@
 // child that needed a visit. Used by the ray slot (rt_trav_slot) and the
 // packet slot (rt_trav_packet) under the short stack and the restart trail.
 //
-// One write a cycle (wr_i): level wr_level_i takes position wr_pos_i and
+// One write a cycle (wr_i, taken at the clock edge unless hold_i): level wr_level_i takes position wr_pos_i and
 // last flag wr_last_i; with wr_keep_i clear, the levels below it (deeper)
 // are cleared as well, which is how a new path through the tree starts
 // there. clear_i empties the trail for a new ray.
@@ -18,6 +18,7 @@ module rt_trav_trail #(
   localparam int unsigned LW = $clog2(MaxDepth)
 ) (
   input  logic              clk_i,
+  input  logic              hold_i,
   input  logic              clear_i,
   input  logic              wr_i,
   input  logic [LW-1:0]     wr_level_i,
@@ -43,7 +44,9 @@ module rt_trav_trail #(
   endfunction
 
   always_ff @(posedge clk_i) begin
-    if (clear_i) begin
+    if (hold_i) begin
+      // the slot keeps its state
+    end else if (clear_i) begin
       pos1_q <= '0;
       pos0_q <= '0;
       last_q <= '0;
