@@ -126,7 +126,7 @@ ACCEL_VFLAGS ?= -O3 -fno-split --output-split 0 --output-split-cfuncs 0 -fno-dfg
 # The parameters of rtsim's linked accelerator (rt_accel.sv's names); any
 # other set is built on demand into the RTL cache (rt_rtl_cache.h), with the
 # same flags.
-ACCEL_PARAMS := NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=1 TriLanes=1 SlotStats=$(ACCEL_SLOT_STATS)
+ACCEL_PARAMS := NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=1 TriLanes=1 BoxUnits=1 TriUnits=1 SlotStats=$(ACCEL_SLOT_STATS)
 ACCEL_PARAM_DEFS := $(addprefix -DRT_RTL_,$(ACCEL_PARAMS))
 $(ACCEL_LIB): $(RTL_SRC) $(ACCEL_FLAGS_STAMP)
 	@rm -rf $(ACCEL_DIR)

@@ -58,7 +58,7 @@ const uint32_t kSceneAddr = 0x100;
 const uint32_t kDataAddr = 0x1000;
 
 // The build parameters of the Verilated accelerator these parameters ask
-// for: the slots, the lanes, the packets in flight, the slot-cycle counters
+// for: the slots, the lanes, the units, the packets in flight, the slot-cycle counters
 // and, for a full stack deeper than the 8 entries every build holds, the
 // on-chip stack depth.
 rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
@@ -74,6 +74,10 @@ rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
     if (params.get_string("accel.exec").rfind("packet:", 0) == 0) {
         p.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
         p.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
+    } else {
+        // The units are the slot array's (exec_conflict refuses them under packets).
+        p.box_units = (uint32_t)params.get_int("accel.box_units");
+        p.tri_units = (uint32_t)params.get_int("accel.tri_units");
     }
     p.slot_stats = params.get_bool("accel.slot_stats");
     // The linked build's slot-cycle counters cost nothing but speed: a run
@@ -269,6 +273,26 @@ double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
 // The frame's execution-scheme totals over both ray kinds and the stencil's
 // pass kinds, for the stats and the terminal summary.
+// The units the launches' tests were spread over: the slot array's under
+// mimd and the stencil (the engine's UNITS register), one box and one
+// triangle unit, as wide as the lanes, under packet:W. BOX_BUSY and TRI_BUSY
+// count tests accepted by all units (unit-cycles), so a unit's share of the
+// cycles divides by these.
+struct ExecUnits {
+    uint32_t box = 1, tri = 1;
+};
+
+ExecUnits exec_units(rtsim::AccelEngine &accel, const rtsim::Params &params)
+{
+    ExecUnits u;
+    if (params.get_string("accel.exec").rfind("packet:", 0) == 0)
+        return u;
+    const uint32_t reg = accel.units();
+    u.box = std::max(1u, reg >> RT_UNITS_BOX_SHIFT & 0xffu);
+    u.tri = std::max(1u, reg >> RT_UNITS_TRI_SHIFT & 0xffu);
+    return u;
+}
+
 struct ExecTotals {
     uint64_t box_issues = 0, box_useful = 0, tri_issues = 0, tri_useful = 0;
     uint64_t node_fetches = 0, tri_fetches = 0, packets = 0, passes = 0, enabled = 0;
@@ -302,7 +326,7 @@ uint64_t dram_bytes(const rt_render_stats &rs, const rtsim::MemStats *ms)
 // The execution scheme's counters: lane use, node sharing, the stencil's
 // passes, and the throughput bound beside the cycles (docs/execution-schemes.md).
 void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
-                    uint64_t cycles, const rtsim::MemStats *ms)
+                    const ExecUnits &units, uint64_t cycles, const rtsim::MemStats *ms)
 {
     const double bl = pc.box_lanes, tl = pc.tri_lanes;
     const ExecTotals t = exec_totals(rs);
@@ -316,6 +340,10 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "ray-triangle tests per issued triangle lane slot", "fraction");
     st.add("exec.box_lanes", pc.box_lanes, "rays a box unit issue carries", "lanes");
     st.add("exec.tri_lanes", pc.tri_lanes, "rays a triangle unit issue carries", "lanes");
+    st.add("exec.box_units", units.box,
+           "box units the tests were spread over (the UNITS register; 1 under packet:W)", "units");
+    st.add("exec.tri_units", units.tri,
+           "triangle units the tests were spread over (the UNITS register; 1 under packet:W)", "units");
     if (rs.lanes)
         st.add("exec.hw_slots", rs.lanes >> RT_LANES_SLOTS_SHIFT & 0xffu,
                "ray slots of the accelerator as its LANES register reports them", "slots");
@@ -346,10 +374,10 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
         const std::string p = std::string("exec.") + kind[k] + ".";
         const std::string of = std::string(" of the ") + kind[k] + " launches";
         st.add(p + "cycles", k_cycles[k], "cycles" + of, "cycles");
-        st.add(p + "util_box", ratio((double)k_box_busy[k], (double)k_cycles[k]),
-               "box unit issue slots used" + of, "fraction");
-        st.add(p + "util_tri", ratio((double)k_tri_busy[k], (double)k_cycles[k]),
-               "triangle unit issue slots used" + of, "fraction");
+        st.add(p + "util_box", ratio((double)k_box_busy[k], (double)k_cycles[k] * units.box),
+               "box unit issue slots used, per unit" + of, "fraction");
+        st.add(p + "util_tri", ratio((double)k_tri_busy[k], (double)k_cycles[k] * units.tri),
+               "triangle unit issue slots used, per unit" + of, "fraction");
         st.add(p + "simd_efficiency",
                ratio((double)(rs.k_box_useful[k] + rs.k_tri_useful[k]),
                      bl * rs.k_box_issues[k] + tl * rs.k_tri_issues[k]),
@@ -416,9 +444,10 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
     // dram.bytes_per_cycle per bank and cycle.
     const double dram = (double)dram_bytes(rs, ms);
     const uint64_t dram_c = (uint64_t)std::ceil(dram / ((double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks));
-    const uint64_t bound = std::max(std::max(bi, ti), dram_c);
-    st.add("bound.box_cycles", bi, "box unit issues at one per cycle", "cycles");
-    st.add("bound.tri_cycles", ti, "triangle unit issues at one per cycle", "cycles");
+    const uint64_t box_c = (bi + units.box - 1) / units.box, tri_c = (ti + units.tri - 1) / units.tri;
+    const uint64_t bound = std::max(std::max(box_c, tri_c), dram_c);
+    st.add("bound.box_cycles", box_c, "box unit issues at one per cycle and unit", "cycles");
+    st.add("bound.tri_cycles", tri_c, "triangle unit issues at one per cycle and unit", "cycles");
     st.add("bound.dram_cycles", dram_c, "DRAM bytes at the banks' peak bandwidth", "cycles");
     st.add("bound.cycles", bound, "the largest of the three: no schedule is faster", "cycles");
     st.add("bound.achieved_over_bound", ratio((double)cycles, (double)bound),
@@ -464,7 +493,7 @@ void add_mem_kind_stats(rtsim::Stats &st, const rtsim::MemStats &ms)
 
 // The timeline's samples as intervals: the report's fractions (into
 // `report`) and timeline.csv's counts (returned).
-std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
+std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl, const ExecUnits &units,
                                std::vector<rtsim::ReportSample> &report)
 {
     std::string csv = "cycle,cycles,dram_bytes,cache_line_accesses,cache_hits,box_busy_cycles,"
@@ -475,7 +504,7 @@ std::string timeline_intervals(const std::vector<rtsim::TimelineSample> &tl,
         const uint64_t la = t.line_accesses - prev.line_accesses, hits = t.cache_hits - prev.cache_hits;
         const uint64_t box = t.box_busy - prev.box_busy, tri = t.tri_busy - prev.tri_busy;
         report.push_back({(double)t.cycle, ratio((double)dram, (double)dc), la ? (double)hits / (double)la : -1.0,
-                          ratio((double)box, (double)dc), ratio((double)tri, (double)dc)});
+                          ratio((double)box, (double)dc * units.box), ratio((double)tri, (double)dc * units.tri)});
         char line[192];
         std::snprintf(line, sizeof line, "%llu,%llu,%llu,%llu,%llu,%llu,%llu\n", (unsigned long long)t.cycle,
                       (unsigned long long)dc, (unsigned long long)dram, (unsigned long long)la,
@@ -540,8 +569,8 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
            "control CPU time: its cycles at cpu.clock_mhz", "s");
 }
 
-void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, uint64_t cycles,
-                   double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
+void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, const ExecUnits &units,
+                   uint64_t cycles, double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
                    const std::string &out)
 {
     const double rays = (double)rs.rays;
@@ -568,8 +597,8 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
                              ratio((double)t.node_fetches, rays)));
     row("triangle tests per ray", fmt("%.2f", ratio((double)rs.ctr[3], rays)));
     if (cycles)
-        row("unit busy", fmt("box %.1f %%, triangle %.1f %%", 100.0 * rs.box_busy / cycles,
-                             100.0 * rs.tri_busy / cycles));
+        row("unit busy", fmt("box %.1f %%, triangle %.1f %%", 100.0 * rs.box_busy / ((double)cycles * units.box),
+                             100.0 * rs.tri_busy / ((double)cycles * units.tri)));
     row("simd efficiency", fmt("%.3f", ratio((double)(t.box_useful + t.tri_useful),
                                              (double)pc.box_lanes * t.box_issues +
                                                  (double)pc.tri_lanes * t.tri_issues)));
@@ -591,24 +620,28 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, u
 }
 
 const char kRtlBuildUsage[] =
-    "usage: rtsim rtl-build [--dry-run] [rtsim options: --set K=V, --config F, --preset P, --traversal, "
-    "--exec, ...]\n"
+    "usage: rtsim rtl-build [--dry-run | --area] [rtsim options: --set K=V, --config F, --preset P, "
+    "--traversal, --exec, ...]\n"
     "  Builds the Verilated accelerator these options ask for into the RTL cache, if it is not\n"
     "  there yet, and prints its directory; --dry-run only says whether it is there (exit 0 if\n"
-    "  it is, 1 if it must be built or cannot be named, 2 for a bad command line). The cache is\n"
-    "  $RTSIM_CACHE_DIR, else $XDG_CACHE_HOME/rtsim,\n"
-    "  else ~/.cache/rtsim (docs/platform.md).\n";
+    "  it is, 1 if it must be built or cannot be named, 2 for a bad command line). --area builds\n"
+    "  nothing: it prints the yosys area (generic cells, flip-flops) of the engine the options run\n"
+    "  on (rt_trav_core for mimd and the stencil, rt_packet_core for packet:W), synthesised once\n"
+    "  into the cache (exit 1 when yosys fails). The cache is $RTSIM_CACHE_DIR, else\n"
+    "  $XDG_CACHE_HOME/rtsim, else ~/.cache/rtsim (docs/platform.md).\n";
 
 // rtsim rtl-build: a Verilated build made ahead of the runs that need it
 // (before a sweep on a cluster, whose tasks would otherwise all wait for
 // the first to build it).
 int rtl_build_main(int argc, char **argv)
 {
-    bool dry = false;
+    bool dry = false, area = false;
     std::vector<char *> args = {argv[0]};
     for (int i = 1; i < argc; i++) {
         if (std::strcmp(argv[i], "--dry-run") == 0)
             dry = true;
+        else if (std::strcmp(argv[i], "--area") == 0)
+            area = true;
         else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
             std::fputs(kRtlBuildUsage, stdout);
             return 0;
@@ -627,6 +660,26 @@ int rtl_build_main(int argc, char **argv)
         !xe.empty()) {
         std::fprintf(stderr, "%s\n", xe.c_str());
         return 2;
+    }
+    if (dry && area) {
+        std::fprintf(stderr, "rtsim rtl-build: --dry-run and --area: give one (--area builds nothing)\n");
+        return 2;
+    }
+    if (area) {
+        // The area of the configuration, whichever engine runs it.
+        rtsim::RtlCacheOptions co;
+        co.quiet = opt.quiet;
+        rtsim::RtlArea a;
+        std::string entry;
+        const bool packet = params.get_string("accel.exec").rfind("packet:", 0) == 0;
+        if (!rtsim::rtl_area(rtl_params_of(params), packet, co, a, entry, err)) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 1;
+        }
+        std::printf("%s %s: %llu cells, %llu flip-flops (%s %s)\n", a.engine.c_str(), a.params.c_str(),
+                    (unsigned long long)a.cells, (unsigned long long)a.flops,
+                    a.reused ? "cached in" : "computed by yosys into", entry.c_str());
+        return 0;
     }
     if (opt.engine != "rtl") {
         std::printf("--engine %s: no RTL build needed\n", opt.engine.c_str());
@@ -765,6 +818,8 @@ int sc_main(int argc, char **argv)
     pc.slots = (uint32_t)params.get_int("accel.slots");
     pc.box_lanes = (uint32_t)params.get_int("accel.box_lanes");
     pc.tri_lanes = (uint32_t)params.get_int("accel.tri_lanes");
+    pc.box_units = (uint32_t)params.get_int("accel.box_units");
+    pc.tri_units = (uint32_t)params.get_int("accel.tri_units");
     pc.mem.cache.enabled = params.get_bool("cache.enabled");
     pc.mem.cache.capacity_bytes = (uint32_t)params.get_int("cache.capacity_bytes");
     pc.mem.cache.line_bytes = (uint32_t)params.get_int("cache.line_bytes");
@@ -1134,6 +1189,7 @@ int sc_main(int argc, char **argv)
         digest = (digest ^ u) * 1099511628211ull;
     }
     const uint64_t cycles = p.accel.cycles();
+    const ExecUnits units = exec_units(p.accel, params);
     const double rays = (double)rs.rays;
     rtsim::Stats st;
     st.add("sim.cycles", cycles, "simulated accelerator cycles", "cycles");
@@ -1176,10 +1232,10 @@ int sc_main(int argc, char **argv)
         st.add(k + "live_fraction", rs.b_slots[b] ? (double)rs.b_live[b] / (double)rs.b_slots[b] : 0.0,
                "live paths per launched slot" + which, "fraction");
         st.add(k + "cycles", rs.b_cycles[b], "cycles of the extend launches" + which, "cycles");
-        st.add(k + "util_box", rs.b_cycles[b] ? (double)rs.b_box_busy[b] / (double)rs.b_cycles[b] : 0.0,
-               "box unit issue slots used in the extend launches" + which, "fraction");
-        st.add(k + "util_tri", rs.b_cycles[b] ? (double)rs.b_tri_busy[b] / (double)rs.b_cycles[b] : 0.0,
-               "triangle unit issue slots used in the extend launches" + which, "fraction");
+        st.add(k + "util_box", ratio((double)rs.b_box_busy[b], (double)rs.b_cycles[b] * units.box),
+               "box unit issue slots used, per unit, in the extend launches" + which, "fraction");
+        st.add(k + "util_tri", ratio((double)rs.b_tri_busy[b], (double)rs.b_cycles[b] * units.tri),
+               "triangle unit issue slots used, per unit, in the extend launches" + which, "fraction");
         st.add(k + "nodes", rs.b_nodes[b], "interior nodes visited by the extend rays" + which, "count");
         st.add(k + "tri_tests", rs.b_tri_tests[b], "triangle tests of the extend rays" + which, "count");
     }
@@ -1208,11 +1264,11 @@ int sc_main(int argc, char **argv)
            "interior node fetches per ray", "nodes/ray");
     st.add("trav.tri_tests_per_ray", rays > 0 ? (double)rs.ctr[3] / rays : 0.0,
            "triangle tests per ray", "tests/ray");
-    st.add("util.box_unit", cycles ? (double)rs.box_busy / (double)cycles : 0.0,
-           "box unit issue slots used (0 for the untimed golden engine)", "fraction");
-    st.add("util.tri_unit", cycles ? (double)rs.tri_busy / (double)cycles : 0.0,
-           "triangle unit issue slots used (0 for the untimed golden engine)", "fraction");
-    add_exec_stats(st, rs, pc, cycles, p.accel.mem_stats());
+    st.add("util.box_unit", cycles ? (double)rs.box_busy / ((double)cycles * units.box) : 0.0,
+           "box unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
+    st.add("util.tri_unit", cycles ? (double)rs.tri_busy / ((double)cycles * units.tri) : 0.0,
+           "triangle unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
+    add_exec_stats(st, rs, pc, units, cycles, p.accel.mem_stats());
     if (opt.check) {
         const auto &rtl = dynamic_cast<const rtsim::Accelerator &>(p.accel);
         st.add("check.hits_compared", rtl.checked(),
@@ -1257,7 +1313,7 @@ int sc_main(int argc, char **argv)
             ri.heatmaps.push_back({heat_title[c], "heat_" + heat[c].name + ".png", heat[c].lo / rs.passes,
                                    heat[c].hi / rs.passes});
         const std::vector<rtsim::TimelineSample> tl = p.accel.timeline();
-        const std::string csv = timeline_intervals(tl, ri.timeline);
+        const std::string csv = timeline_intervals(tl, units, ri.timeline);
         ri.dram_peak_bytes_per_cycle = (double)pc.mem.dram.bytes_per_cycle * pc.mem.dram.banks;
         if (!tl.empty())
             werr = rtsim::write_text(opt.out_dir + "/timeline.csv", csv);
@@ -1276,7 +1332,7 @@ int sc_main(int argc, char **argv)
         return exit_code == 0 || exit_code == 128 + g_stop_signal ? 1 : exit_code;
     }
     if (!opt.quiet && exit_code == 0)
-        print_summary(rs, pc, cycles, sc_core::sc_time_stamp().to_seconds(),
+        print_summary(rs, pc, units, cycles, sc_core::sc_time_stamp().to_seconds(),
                       (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms,
                       opt.out_dir);
     return exit_code;

@@ -502,6 +502,18 @@ std::string exec_conflict(const Params &params)
         if (w > 1 && w % l != 0)
             return set + ": does not divide the packet width of --exec " + exec;
     }
+    // Units are the slot array's (mimd, stencil); a packet's lanes are its units.
+    const int64_t slots = params.get_int("accel.slots");
+    for (const char *key : {"accel.box_units", "accel.tri_units"}) {
+        const int64_t u = params.get_int(key);
+        const std::string set = "rtsim: --set " + std::string(key) + "=" + std::to_string(u);
+        if (u > slots)
+            return set + ": more units than accel.slots=" + std::to_string(slots) +
+                   " (a unit serves one slot at a time)";
+        if (w > 1 && u != 1)
+            return set + ": --exec " + exec + " has one box and one triangle unit, its lanes (set "
+                   "accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)";
+    }
     if (w > 1 && params.get_string("accel.traversal") == "parent-backtrack")
         return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
                "no masks for the climb; use full-stack, short-stack or restart-trail)";

@@ -123,8 +123,10 @@ std::string cli_help(const Params &params);
 // sweep refuse them, as their runs would all write that one file.
 std::string single_run_output(const CliOptions &opt);
 
-// "" when the execution scheme, its lanes and the traversal scheme go
-// together, else the one-line error (rtsim: ...).
+// "" when the execution scheme, its lanes, its units and the traversal
+// scheme go together, else the one-line error (rtsim: ...): the units
+// (accel.box_units, accel.tri_units) at most accel.slots, and 1 under
+// packet:W, whose one box and one triangle unit are as wide as its lanes.
 std::string exec_conflict(const Params &params);
 
 // exec_conflict's error, else "" unless the RTL engine is given lanes

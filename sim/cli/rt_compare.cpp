@@ -27,7 +27,7 @@ namespace {
 
 const char *const kUsage =
     "usage: rtsim compare --scene S [--preset [FILE:]NAME] [--traversal A,B,...] [--exec X,Y,...]\n"
-    "                     [--bvh 2,4] [--vary KEY=V1,V2,...] [-j N] --out DIR [rtsim options ...]\n"
+    "                     [--bvh 2,4] [--vary KEY=V1,V2,...] [--area] [-j N] --out DIR [rtsim options ...]\n"
     "Runs the same workload under every combination (default: the four traversal schemes, mimd,\n"
     "BVH2), each in DIR/<combination>/, checks that the images are bit-identical and prints the\n"
     "figures side by side, and as ratios to the first run (also DIR/compare.csv, compare.json and\n"
@@ -35,7 +35,11 @@ const char *const kUsage =
     "(\"comparisons\" in sim/configs/presets.json, e.g. barringer2013). --vary adds a parameter\n"
     "as one more axis (--set KEY=V per run): one that leaves the image alone (cache.*, dram.*,\n"
     "bvh.*, accel.*) compares like the schemes; one that changes it (render.seed, render.spp)\n"
-    "makes compare name the runs whose images differ and exit 1.\n";
+    "makes compare name the runs whose images differ and exit 1. --area adds each configuration's\n"
+    "area: yosys's generic cells and flip-flops of the engine it runs on (rt_trav_core for mimd and\n"
+    "the stencil, rt_packet_core for packet:W), synthesised once per configuration into the RTL\n"
+    "cache (rtsim rtl-build --area; minutes the first time); a configuration whose synthesis fails\n"
+    "is one line and has no area, and the compare goes on.\n";
 
 // A comparison of a presets file: its lists into the arguments. "" or the
 // problem in one line.
@@ -111,6 +115,25 @@ std::string state_bits(const Run &r, const Params &p)
     return std::to_string(bits);
 }
 
+// `rtsim rtl-build --area`'s answer, "ENGINE PARAMS: N cells, M flip-flops
+// (...)", into the run's stats (area.cells, area.flops): false when the log
+// has no such line.
+bool read_area(const std::string &log, Run &r)
+{
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+        const size_t colon = line.find(": ");
+        unsigned long long cells = 0, flops = 0;
+        if (line.compare(0, 7, "rtsim: ") != 0 && colon != std::string::npos &&
+            std::sscanf(line.c_str() + colon + 2, "%llu cells, %llu flip-flops", &cells, &flops) == 2) {
+            r.stats["area.cells"] = std::to_string(cells);
+            r.stats["area.flops"] = std::to_string(flops);
+            return true;
+        }
+    }
+    return false;
+}
+
 int fail2(const std::string &msg)
 {
     std::fprintf(stderr, "%s\n", msg.c_str());
@@ -127,7 +150,7 @@ int compare_main(int argc, char **argv, const std::string &self)
     std::string out, vary_key;
     std::vector<std::string> vary_values = {""};
     long jobs = sysconf(_SC_NPROCESSORS_ONLN);
-    bool quiet = false;
+    bool quiet = false, area = false;
     for (int i = 1; i < argc; i++) {
         std::string a = argv[i], v;
         auto value = [&](const char *name) { return option_value(argc, argv, i, name, v); };
@@ -157,6 +180,8 @@ int compare_main(int argc, char **argv, const std::string &self)
                 return fail2("rtsim compare: -j " + v + ": expected a count of 1..256");
         } else if (a == "--quiet" || a == "-q") {
             quiet = true;
+        } else if (a == "--area") {
+            area = true;
         } else {
             pass.push_back(a);
         }
@@ -230,6 +255,27 @@ int compare_main(int argc, char **argv, const std::string &self)
         std::fprintf(stderr, "rtsim compare: %s\n", err.c_str());
         return 1;
     }
+    // The areas: rtsim rtl-build --area per run (the cache's lock lets one
+    // yosys run per configuration; the others wait for it and reuse it).
+    if (area) {
+        std::vector<ChildRun> akids(runs.size());
+        for (size_t i = 0; i < runs.size(); i++) {
+            akids[i].argv = {self, "rtl-build", "--area"};
+            for (size_t k = 1; k < runs[i].args.size(); k++)
+                if (runs[i].args[k] != "--quiet")
+                    akids[i].argv.push_back(runs[i].args[k]);
+            akids[i].log = runs[i].dir + "/area.log";
+        }
+        err = run_children(akids, jobs, [&](size_t) {});
+        if (!err.empty()) {
+            std::fprintf(stderr, "rtsim compare: %s\n", err.c_str());
+            return 1;
+        }
+        for (size_t i = 0; i < runs.size(); i++)
+            if (akids[i].status != 0 || !read_area(akids[i].log, runs[i]))
+                std::fprintf(stderr, "rtsim compare: %s has no area: %s\n", runs[i].name.c_str(),
+                             run_error(akids[i].log).c_str());
+    }
 
     // Results: the table, the files, the image check.
     int rc = 0;
@@ -251,9 +297,13 @@ int compare_main(int argc, char **argv, const std::string &self)
     struct Col {
         const char *head, *fmt;
         double (*get)(const Run &);
+        const char *needs = nullptr;   // a stat the figure needs (the area's), else none
     };
-    static const Col cols[] = {
+    std::vector<Col> cols = {
         {"cycles", "%.0f", [](const Run &r) { return num(r.stats, "sim.cycles"); }},
+        {"cycles/ray", "%.2f", [](const Run &r) {
+             double n = num(r.stats, "rays.total");
+             return n > 0 ? num(r.stats, "sim.cycles") / n : 0.0; }},
         {"Mrays/s", "%.2f", [](const Run &r) {
              double c = num(r.stats, "sim.cycles");
              return c > 0 ? num(r.stats, "rays.total") / (c / (r.clock_mhz * 1e6)) / 1e6 : 0.0; }},
@@ -272,13 +322,22 @@ int compare_main(int argc, char **argv, const std::string &self)
         {"box busy %", "%.1f", [](const Run &r) { return 100.0 * num(r.stats, "util.box_unit"); }},
         {"simd eff", "%.3f", [](const Run &r) { return num(r.stats, "util.simd_efficiency"); }},
     };
+    if (area) {
+        cols.push_back({"cells", "%.0f", [](const Run &r) { return num(r.stats, "area.cells"); }, "area.cells"});
+        cols.push_back({"flip-flops", "%.0f", [](const Run &r) { return num(r.stats, "area.flops"); },
+                        "area.flops"});
+    }
+    // A figure is there when its run succeeded and it has what it needs.
+    auto has = [](const Run &r, const Col &c) { return r.status == 0 && (!c.needs || r.stats.count(c.needs)); };
     // Each figure also as a ratio to the first run's (the first column of
     // the comparison).
     const Run *first = runs.empty() || runs[0].status != 0 ? nullptr : &runs[0];
-    const size_t ncols = sizeof cols / sizeof cols[0];
+    const size_t ncols = cols.size();
     auto ratio = [&](const Run &r, const Col &c, char *b, size_t n) -> bool {
-        const double base = first ? c.get(*first) : 0.0;
-        if (r.status != 0 || !first || base == 0.0)
+        if (!has(r, c) || !first || !has(*first, c))
+            return false;
+        const double base = c.get(*first);
+        if (base == 0.0)
             return false;
         std::snprintf(b, n, "%.3f", c.get(r) / base);
         return true;
@@ -307,10 +366,11 @@ int compare_main(int argc, char **argv, const std::string &self)
         for (size_t k = 0; k < ncols; k++) {
             const Col &c = cols[k];
             char b[64], q[64];
-            std::snprintf(b, sizeof b, c.fmt, r.status == 0 ? c.get(r) : 0.0);
-            row.push_back(r.status == 0 ? b : "failed");
-            csv += std::string(",") + (r.status == 0 ? b : "");
-            json += std::string(", \"") + c.head + "\": " + (r.status == 0 ? b : "null");
+            const bool there = has(r, c);
+            std::snprintf(b, sizeof b, c.fmt, there ? c.get(r) : 0.0);
+            row.push_back(there ? b : r.status == 0 ? "-" : "failed");
+            csv += std::string(",") + (there ? b : "");
+            json += std::string(", \"") + c.head + "\": " + (there ? b : "null");
             const bool has = ratio(r, c, q, sizeof q);
             rrow.push_back(has ? q : "-");
             rj += std::string(k ? ", \"" : "\"") + c.head + "\": " + (has ? q : "null");
@@ -361,7 +421,7 @@ int compare_main(int argc, char **argv, const std::string &self)
             g << "$d" << k << " << EOD\n";
             size_t n = 0;
             for (const Run &r : runs)
-                if (r.status == 0) {
+                if (has(r, cols[k])) {
                     char b[64];
                     std::snprintf(b, sizeof b, "%zu %.9g ", n++, cols[k].get(r));
                     g << b << "\"" << r.name << "\"\n";

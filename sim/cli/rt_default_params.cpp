@@ -39,6 +39,12 @@ void register_default_params(Params &p)
               "rays a box unit issue carries (a power of two dividing the packet width)");
     p.add_int("accel.tri_lanes", 1, 1, 16, "rays",
               "rays a triangle unit issue carries (a power of two dividing the packet width)");
+    p.add_int("accel.box_units", 1, 1, 64, "units",
+              "box units of the slot array (mimd, stencil), at most accel.slots; packet:W has one, "
+              "accel.box_lanes wide");
+    p.add_int("accel.tri_units", 1, 1, 64, "units",
+              "triangle units of the slot array (mimd, stencil), at most accel.slots; packet:W has "
+              "one, accel.tri_lanes wide");
     p.add_int("accel.packet_slots", 2, 1, 32, "packets",
               "packets in flight in the packet engine (RTL; the golden engine is untimed)");
     p.add_bool("accel.slot_stats", false, "",

@@ -122,7 +122,8 @@ bool GoldenAccelerator::known(uint32_t off, bool *read_only)
                                   RT_REG_EXEC_NODE_FETCHES, RT_REG_EXEC_LEAF_VISITS,
                                   RT_REG_EXEC_TRI_FETCHES, RT_REG_EXEC_BOX_ISSUES,
                                   RT_REG_EXEC_BOX_USEFUL, RT_REG_EXEC_TRI_ISSUES,
-                                  RT_REG_EXEC_TRI_USEFUL, RT_REG_EXEC_PACKETS, RT_REG_LANES};
+                                  RT_REG_EXEC_TRI_USEFUL, RT_REG_EXEC_PACKETS, RT_REG_LANES,
+                                  RT_REG_UNITS};
     *read_only = false;
     for (uint32_t r : rw)
         if (off == r)
@@ -190,6 +191,8 @@ void GoldenAccelerator::b_transport(tlm::tlm_generic_payload &gp, sc_core::sc_ti
         else if (off == RT_REG_LANES)
             v = cfg_.box_lanes << RT_LANES_BOX_SHIFT | cfg_.tri_lanes << RT_LANES_TRI_SHIFT |
                 cfg_.slots << RT_LANES_SLOTS_SHIFT;
+        else if (off == RT_REG_UNITS)
+            v = units();
         else if (off >= RT_REG_SLOTS_BASE)
             v = 0;   // slot-cycles: untimed (LANES says they are not built)
         else if (off >= RT_REG_STENCIL_BASE)

@@ -52,6 +52,10 @@ class GoldenAccelerator : public sc_core::sc_module, public AccelEngine {
     const MemStats *mem_stats() const override { return nullptr; }
     const std::string &error() const override { return error_; }
     bool stopped() const override { return false; }
+    uint32_t units() override   // the configured counts
+    {
+        return cfg_.box_units << RT_UNITS_BOX_SHIFT | cfg_.tri_units << RT_UNITS_TRI_SHIFT;
+    }
 
   private:
     const PlatformConfig cfg_;

@@ -200,6 +200,8 @@ uint32_t Accelerator::peek_csr(uint32_t offset)
     return v;
 }
 
+uint32_t Accelerator::units() { return peek_csr(RT_REG_UNITS); }
+
 // The busy registers count the current launch from its start; a value
 // below the last one read means a new launch began.
 void Accelerator::read_busy()

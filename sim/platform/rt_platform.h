@@ -58,6 +58,7 @@ struct PlatformConfig {
     // The accelerator's build parameters as the golden engine models them.
     uint32_t slots = 16;                        // ray slots (stencil schedule)
     uint32_t box_lanes = 1, tri_lanes = 1;      // rays per box / triangle unit issue
+    uint32_t box_units = 1, tri_units = 1;      // the slot array's box / triangle units (UNITS)
     uint64_t sample_cycles = 0;                 // rtl: timeline sample period (cycles), 0 = none
 };
 
@@ -135,6 +136,10 @@ class AccelEngine {
     // rt_hal_ray_cycles: ray `ray`'s cycles from its record's fetch request
     // to its hit record's write request in the last launch (0 untimed).
     virtual uint32_t ray_cycles(uint32_t) const { return 0; }
+    // The UNITS register as the engine answers it: the slot array's box
+    // units [7:0] and triangle units [15:8] (RT_UNITS_*_SHIFT). Read
+    // between launches.
+    virtual uint32_t units() = 0;
     // Set when the run must stop (watchdog) or a CSR access failed.
     virtual const std::string &error() const = 0;
     virtual bool stopped() const = 0;
@@ -156,6 +161,7 @@ class Accelerator : public sc_core::sc_module, public AccelEngine {
     const std::string &error() const override { return error_; }
     bool stopped() const override { return stopped_; }
     uint64_t checked() const { return checked_; }   // hit records compared (--check)
+    uint32_t units() override;
     std::vector<TimelineSample> timeline() const override;
     uint32_t ray_cycles(uint32_t ray) const override
     {

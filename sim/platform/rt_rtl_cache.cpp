@@ -42,7 +42,8 @@ std::string RtlBuildParams::verilator_names() const
 {
     return "NumSlots=" + std::to_string(slots) + " StackDepth=" + std::to_string(stack_depth) +
            " PacketSlots=" + std::to_string(packet_slots) + " BoxLanes=" + std::to_string(box_lanes) +
-           " TriLanes=" + std::to_string(tri_lanes) + " SlotStats=" + std::to_string(slot_stats);
+           " TriLanes=" + std::to_string(tri_lanes) + " BoxUnits=" + std::to_string(box_units) +
+           " TriUnits=" + std::to_string(tri_units) + " SlotStats=" + std::to_string(slot_stats);
 }
 
 RtlBuildParams builtin_rtl_params()
@@ -107,12 +108,9 @@ std::string first_line(const char *cmd)
     return out;
 }
 
-// The files a build reads, relative to the source tree: the RTL as
-// rt_files.f lists it, the file list, the lint waivers and the glue.
-std::string build_inputs(const std::string &src, std::vector<std::string> &files)
+// The RTL as rt_files.f lists it, relative to the source tree (appended).
+std::string rtl_files(const std::string &src, std::vector<std::string> &files)
 {
-    files = {"rtl_model/rtl/rt_files.f", "rtl_model/rtl/lint_waivers.vlt", "sim/platform/rt_rtl_model.h",
-             "sim/platform/rt_rtl_model.cpp", "sim/platform/rt_rtl_model.map"};
     std::string list;
     std::string e = read_regular_file(src + "/rtl_model/rtl/rt_files.f", kMaxSource, list);
     if (!e.empty())
@@ -122,6 +120,29 @@ std::string build_inputs(const std::string &src, std::vector<std::string> &files
         std::vector<std::string> w = words(line);
         if (!w.empty() && w[0].compare(0, 2, "//") != 0)
             files.push_back(w[0]);
+    }
+    return "";
+}
+
+// The files a build reads, relative to the source tree: the file list, the
+// lint waivers, the glue and the RTL.
+std::string build_inputs(const std::string &src, std::vector<std::string> &files)
+{
+    files = {"rtl_model/rtl/rt_files.f", "rtl_model/rtl/lint_waivers.vlt", "sim/platform/rt_rtl_model.h",
+             "sim/platform/rt_rtl_model.cpp", "sim/platform/rt_rtl_model.map"};
+    return rtl_files(src, files);
+}
+
+// Adds each file's name and bytes to `h`: "" or the first that cannot be read.
+std::string hash_files(const std::string &src, const std::vector<std::string> &files, Fnv &h)
+{
+    for (const std::string &f : files) {
+        std::string bytes;
+        std::string err = read_regular_file(src + "/" + f, kMaxSource, bytes);
+        if (!err.empty())
+            return src + "/" + f + ": " + err;
+        h.add(f);
+        h.add(bytes);
     }
     return "";
 }
@@ -147,19 +168,15 @@ std::string make_entry(const RtlBuildParams &p, const std::string &src, const st
     if (vl.empty())
         return "cannot run verilator (the RTL for these parameters is built with it)";
     h.add(vl);
-    for (const std::string &f : files) {
-        std::string bytes;
-        err = read_regular_file(src + "/" + f, kMaxSource, bytes);
-        if (!err.empty())
-            return src + "/" + f + ": " + err + hint;
-        h.add(f);
-        h.add(bytes);
-    }
+    err = hash_files(src, files, h);
+    if (!err.empty())
+        return err + hint;
     e.src = src;
     e.root = root;
     e.name = "rt_accel-slots" + std::to_string(p.slots) + "-stack" + std::to_string(p.stack_depth) + "-pkt" +
              std::to_string(p.packet_slots) + "-box" + std::to_string(p.box_lanes) + "-tri" +
-             std::to_string(p.tri_lanes) + "-stats" + std::to_string(p.slot_stats) + "-" + hex64(h.h);
+             std::to_string(p.tri_lanes) + "-boxu" + std::to_string(p.box_units) + "-triu" +
+             std::to_string(p.tri_units) + "-stats" + std::to_string(p.slot_stats) + "-" + hex64(h.h);
     e.dir = root + "/" + e.name;
     e.key_text = p.verilator_names() + "\n" + vl + "\n";
     return "";
@@ -434,6 +451,183 @@ RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions
     }
     close(lock);   // releases the lock
     return f;
+}
+
+namespace {
+
+const char kAreaVersion[] = "area 1";   // the script and the entry's format below
+
+// The engine a configuration runs on and the parameters chparam sets.
+void area_engine(const RtlBuildParams &p, bool packet, std::string &top,
+                 std::vector<std::pair<std::string, uint32_t>> &set)
+{
+    if (packet) {
+        top = "rt_packet_core";
+        set = {{"NumPackets", p.packet_slots}, {"BoxLanes", p.box_lanes}, {"TriLanes", p.tri_lanes},
+               {"StackDepth", p.stack_depth}};
+    } else {
+        top = "rt_trav_core";
+        set = {{"NumSlots", p.slots}, {"StackDepth", p.stack_depth}, {"BoxUnits", p.box_units},
+               {"TriUnits", p.tri_units}, {"SlotStats", p.slot_stats}};
+    }
+}
+
+// yosys's stat of one flat module: its cell count and the flip-flops among
+// them (cell types $_..DFF.._); false when the text has no cell count.
+bool parse_stat(const std::string &text, uint64_t &cells, uint64_t &flops)
+{
+    bool found = false;
+    cells = flops = 0;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> w = words(line);
+        if (w.size() == 4 && w[0] == "Number" && w[1] == "of" && w[2] == "cells:") {
+            cells = std::strtoull(w[3].c_str(), nullptr, 10);
+            found = true;
+        } else if (w.size() == 2 && w[0].compare(0, 2, "$_") == 0 && w[0].find("DFF") != std::string::npos) {
+            flops += std::strtoull(w[1].c_str(), nullptr, 10);
+        }
+    }
+    return found;
+}
+
+// The cached area: "" when `text` is an entry for `key` (filling `a`), else why not.
+std::string read_area(const std::string &text, const std::string &key, RtlArea &a)
+{
+    if (text.compare(0, key.size(), key) != 0)
+        return "it is not for these parameters";
+    std::istringstream in(text.substr(key.size()));
+    std::string w1, w2, w3;
+    uint64_t cells = 0, flops = 0;
+    double secs = 0;
+    if (!(in >> w1 >> cells >> w2 >> flops >> w3 >> secs) || w1 != "cells" || w2 != "flops" || w3 != "seconds")
+        return "it has no cells, flops and seconds";
+    a.cells = cells;
+    a.flops = flops;
+    a.seconds = secs;
+    return "";
+}
+
+// ": <yosys's first ERROR line>" from its log, or "".
+std::string yosys_error(const std::string &log)
+{
+    std::string text;
+    if (!read_regular_file(log, 1u << 26, text).empty())
+        return "";
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (line.find("ERROR: ") != std::string::npos)
+            return ": " + line;
+    return "";
+}
+
+}  // namespace
+
+bool rtl_area(const RtlBuildParams &p, bool packet, const RtlCacheOptions &o, RtlArea &area, std::string &entry,
+              std::string &error)
+{
+    std::vector<std::pair<std::string, uint32_t>> set;
+    area = RtlArea();
+    area_engine(p, packet, area.engine, set);
+    std::string chparam, tag;
+    for (const auto &kv : set) {
+        area.params += (area.params.empty() ? "" : " ") + kv.first + "=" + std::to_string(kv.second);
+        chparam += " -set " + kv.first + " " + std::to_string(kv.second);
+        tag += "-" + kv.first + std::to_string(kv.second);
+    }
+    const std::string what = area.engine + " with " + area.params;
+    const std::string src = source_dir(o), root = rtl_cache_dir(o);
+    const std::string hint = " (set RTSIM_SOURCE_DIR to rtsim's source tree)";
+    std::vector<std::string> files = {"rtl_model/rtl/rt_files.f"};
+    std::string err = rtl_files(src, files);
+    if (!err.empty()) {
+        error = "rtsim: the area of " + what + " needs the RTL, but " + err + hint;
+        return false;
+    }
+    const std::string yosys = first_line("yosys -V 2>/dev/null");
+    if (yosys.empty()) {
+        error = "rtsim: the area of " + what + " needs yosys, which cannot run";
+        return false;
+    }
+    std::string sources;
+    for (size_t i = 1; i < files.size(); i++)
+        sources += " " + files[i];
+    const std::string script_tail = "; chparam" + chparam + " " + area.engine + "; synth -flatten -top " +
+                                    area.engine + "; tee -q -o ";
+    Fnv h;
+    h.add(kAreaVersion);
+    h.add(script_tail);
+    h.add(yosys);
+    err = hash_files(src, files, h);
+    if (!err.empty()) {
+        error = "rtsim: the area of " + what + " needs the RTL, but " + err + hint;
+        return false;
+    }
+    std::error_code ec;
+    fs::create_directories(root, ec);
+    if (ec) {
+        error = "rtsim: cannot create the RTL cache " + root + ": " + ec.message();
+        return false;
+    }
+    const std::string name = "area-" + area.engine + tag + "-" + hex64(h.h);
+    entry = root + "/" + name;
+    const std::string key = kAreaVersion + std::string("\n") + what + "\n" + yosys + "\n";
+    const std::string lock_path = entry + ".lock";
+    int lock = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock < 0) {
+        error = "rtsim: cannot open " + lock_path + ": " + std::strerror(errno);
+        return false;
+    }
+    if (flock(lock, LOCK_EX | LOCK_NB) != 0) {
+        if (!o.quiet)
+            std::fprintf(stderr, "rtsim: waiting for another rtsim computing %s\n", entry.c_str());
+        while (flock(lock, LOCK_EX) != 0 && errno == EINTR) {
+        }
+    }
+    std::string text, problem = "missing";
+    if (fs::exists(entry, ec)) {
+        problem = read_regular_file(entry, 1 << 16, text);
+        if (problem.empty())
+            problem = read_area(text, key, area);
+    }
+    if (problem.empty()) {
+        area.reused = true;
+    } else {
+        if (!o.quiet) {
+            if (problem != "missing")
+                std::fprintf(stderr, "rtsim: the cached area %s is stale or corrupt (%s); recomputing\n",
+                             entry.c_str(), problem.c_str());
+            std::fprintf(stderr, "rtsim: synthesising %s in yosys for its area (once) into %s\n", what.c_str(),
+                         entry.c_str());
+        }
+        const std::string stat = entry + ".stat", log = entry + ".log";
+        fs::remove(stat, ec);
+        const auto t0 = std::chrono::steady_clock::now();
+        const int rc = run_logged({"yosys", "-p", "read_verilog -sv" + sources + script_tail + stat +
+                                   " stat"}, src, log, false);
+        area.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::string st;
+        if (rc < 0)
+            error = "rtsim: the area of " + what + ": cannot start yosys: " + std::strerror(errno);
+        else if (rc != 0)
+            error = "rtsim: the area of " + what + ": yosys failed (exit " + std::to_string(rc) + yosys_error(log) +
+                    "; its log: " + log + ")";
+        else if (!read_regular_file(stat, 1 << 24, st).empty() || !parse_stat(st, area.cells, area.flops))
+            error = "rtsim: the area of " + what + ": yosys wrote no cell count (its log: " + log + ")";
+        fs::remove(stat, ec);
+        if (error.empty()) {
+            char figures[96];
+            std::snprintf(figures, sizeof figures, "cells %llu\nflops %llu\nseconds %.1f\n",
+                          (unsigned long long)area.cells, (unsigned long long)area.flops, area.seconds);
+            text = key + figures;
+            if (std::string e = write_file_atomic(entry, text.data(), text.size()); !e.empty())
+                error = "rtsim: " + e;
+        }
+        if (error.empty() && !o.quiet)
+            std::fprintf(stderr, "rtsim: yosys took %.0f s\n", area.seconds);
+    }
+    close(lock);
+    return error.empty();
 }
 
 }  // namespace rtsim

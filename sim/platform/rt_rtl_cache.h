@@ -3,7 +3,8 @@
 //
 // rtsim links the Verilated rt_accel of `make` (the default parameters).
 // Any other parameters (accel.slots, accel.stack_onchip above 8,
-// accel.packet_slots, accel.box_lanes, accel.tri_lanes, accel.slot_stats)
+// accel.packet_slots, accel.box_lanes, accel.tri_lanes, accel.box_units,
+// accel.tri_units, accel.slot_stats)
 // name an entry of the cache: a shared library holding that build of the
 // RTL and rt_rtl_model.cpp, made by Verilator from the RTL sources the
 // first time it is asked for, then loaded with dlopen. An entry's name
@@ -17,6 +18,7 @@
 #ifndef RT_RTL_CACHE_H
 #define RT_RTL_CACHE_H
 
+#include <cstdint>
 #include <string>
 
 #include "rt_rtl_model.h"
@@ -49,6 +51,30 @@ RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions
 // built and loads, "missing", or why it is stale or corrupt.
 bool rtl_entry_state(const RtlBuildParams &p, const RtlCacheOptions &o, std::string &entry, std::string &state,
                      std::string &error);
+
+// The area of the traversal engine a configuration runs on, from yosys's
+// generic cells: rt_trav_core with NumSlots, StackDepth, BoxUnits, TriUnits
+// and SlotStats (mimd, stencil), or rt_packet_core with NumPackets
+// (PacketSlots), BoxLanes, TriLanes and StackDepth (packet:W), each set
+// with chparam, synthesised flat (synth -flatten). Computed once per
+// parameters, RTL and yosys version into the cache beside the RTL builds
+// (area-<engine>-<parameters>-<hash>, its .lock and .log), under the same
+// lock discipline. docs/platform.md, "Area per configuration".
+struct RtlArea {
+    std::string engine;    // "rt_trav_core" or "rt_packet_core"
+    std::string params;    // its parameters as chparam sets them: "NumSlots=2 ..."
+    uint64_t cells = 0;    // yosys generic cells
+    uint64_t flops = 0;    // of which flip-flops ($_*DFF*_ cells)
+    double seconds = 0;    // how long yosys took (when it ran)
+    bool reused = false;   // read from the cache, yosys not run
+};
+
+// `packet`: the configuration runs packet:W (the packet engine). false with
+// `error` set (one line: the parameters and the log, or why yosys could not
+// start) when yosys fails; nothing is cached then. `entry` is the cached
+// file's path.
+bool rtl_area(const RtlBuildParams &p, bool packet, const RtlCacheOptions &o, RtlArea &area, std::string &entry,
+              std::string &error);
 
 }  // namespace rtsim
 

@@ -13,8 +13,9 @@
 // whoever compiles it: -DRT_RTL_NumSlots=16 ..., RtlBuildParams's
 // verilator_names() with the prefix).
 #if !defined(RT_RTL_NumSlots) || !defined(RT_RTL_StackDepth) || !defined(RT_RTL_PacketSlots) || \
-    !defined(RT_RTL_BoxLanes) || !defined(RT_RTL_TriLanes) || !defined(RT_RTL_SlotStats)
-#error "define RT_RTL_NumSlots, RT_RTL_StackDepth, RT_RTL_PacketSlots, RT_RTL_BoxLanes, RT_RTL_TriLanes, RT_RTL_SlotStats"
+    !defined(RT_RTL_BoxLanes) || !defined(RT_RTL_TriLanes) || !defined(RT_RTL_BoxUnits) || \
+    !defined(RT_RTL_TriUnits) || !defined(RT_RTL_SlotStats)
+#error "define RT_RTL_NumSlots, RT_RTL_StackDepth, RT_RTL_PacketSlots, RT_RTL_BoxLanes, RT_RTL_TriLanes, RT_RTL_BoxUnits, RT_RTL_TriUnits, RT_RTL_SlotStats"
 #endif
 
 namespace {
@@ -93,6 +94,8 @@ __attribute__((visibility("default"))) void rt_rtl_model_params(rtsim::RtlBuildP
     p->packet_slots = RT_RTL_PacketSlots;
     p->box_lanes = RT_RTL_BoxLanes;
     p->tri_lanes = RT_RTL_TriLanes;
+    p->box_units = RT_RTL_BoxUnits;
+    p->tri_units = RT_RTL_TriUnits;
     p->slot_stats = RT_RTL_SlotStats;
 }
 

@@ -1,7 +1,8 @@
 // rt_rtl_model.h - one Verilated rt_accel, whatever its build parameters.
 //
 // Verilator turns each set of rt_accel's parameters (NumSlots, StackDepth,
-// PacketSlots, BoxLanes, TriLanes, SlotStats) into a different C++ class
+// PacketSlots, BoxLanes, TriLanes, BoxUnits, TriUnits, SlotStats) into a
+// different C++ class
 // under the same name, so the platform (rt_platform.cpp) never includes
 // Vrt_accel.h: it drives the model through this interface, which
 // rt_rtl_model.cpp implements against one Verilated build. rtsim links the
@@ -24,12 +25,15 @@ struct RtlBuildParams {
     uint32_t packet_slots = 2;   // PacketSlots
     uint32_t box_lanes = 1;      // BoxLanes
     uint32_t tri_lanes = 1;      // TriLanes
+    uint32_t box_units = 1;      // BoxUnits: the slot array's box units
+    uint32_t tri_units = 1;      // TriUnits: the slot array's triangle units
     uint32_t slot_stats = 0;     // SlotStats: the slot-cycle counters built
 
     bool operator==(const RtlBuildParams &o) const
     {
         return slots == o.slots && stack_depth == o.stack_depth && packet_slots == o.packet_slots &&
-               box_lanes == o.box_lanes && tri_lanes == o.tri_lanes && slot_stats == o.slot_stats;
+               box_lanes == o.box_lanes && tri_lanes == o.tri_lanes && box_units == o.box_units &&
+               tri_units == o.tri_units && slot_stats == o.slot_stats;
     }
     bool operator!=(const RtlBuildParams &o) const { return !(*this == o); }
     // "NumSlots=16 StackDepth=8 ...": the parameters as Verilator's -G
@@ -72,7 +76,7 @@ class RtlModel {
 // The entry points of a model library (and of the model linked into
 // rtsim): its interface version (the layout above; a library of another
 // version is rebuilt), the parameters it was built with, and a new model.
-constexpr uint32_t kRtlModelAbi = 1;
+constexpr uint32_t kRtlModelAbi = 2;   // 2: RtlBuildParams has the units
 using RtlModelFactory = RtlModel *(*)();
 
 }  // namespace rtsim

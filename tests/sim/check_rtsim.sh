@@ -281,9 +281,14 @@ expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine gol
   --traversal parent-backtrack
 expect 2 "the RTL's lanes are its packet engine's; --exec stencil issues one ray per unit" --scene "$scene" \
   --exec stencil --set accel.box_lanes=4
+# units: at most one per slot, and the slot array's (a packet's units are its lanes)
+expect 2 "accel.box_units=8: more units than accel.slots=4" --scene "$scene" --set accel.slots=4 \
+  --set accel.box_units=8
+expect 2 "accel.tri_units=2: --exec packet:8 has one box and one triangle unit, its lanes" --scene "$scene" \
+  --exec packet:8 --set accel.tri_units=2
 # an accelerator that needs a build, without the sources to build it from
 RTSIM_SOURCE_DIR=$tmp/nosrc RTSIM_CACHE_DIR=$tmp/rtlcache expect 1 \
-  "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 SlotStats=0 needs a build, but" \
+  "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 BoxUnits=1 TriUnits=1 SlotStats=0 needs a build, but" \
   --scene "$scene" --exec packet:8 --set accel.box_lanes=8 --out "$tmp/nosrc_out"
 expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
   --set accel.tri_lanes=8

@@ -251,6 +251,8 @@ static void test_registry()
         {"accel.exec", "mimd", ""},
         {"accel.box_lanes", "1", "rays"},
         {"accel.tri_lanes", "1", "rays"},
+        {"accel.box_units", "1", "units"},
+        {"accel.tri_units", "1", "units"},
         {"accel.packet_slots", "2", "packets"},
         {"accel.slot_stats", "false", ""},
         {"accel.pass_switch_cycles", "2", "cycles"},
@@ -584,6 +586,20 @@ static void test_cli_good()
          "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (a packet keeps no masks for "
          "the climb; use full-stack, short-stack or restart-trail)"},
         {{"--exec", "packet:8", "--set", "accel.box_lanes=2"}, ""},
+        // Units: the slot array's, at most one per slot; none under packets.
+        {{"--set", "accel.box_units=2"}, ""},
+        {{"--exec", "stencil", "--set", "accel.box_units=4", "--set", "accel.tri_units=2"}, ""},
+        {{"--set", "accel.slots=4", "--set", "accel.box_units=4", "--set", "accel.tri_units=4"}, ""},
+        {{"--set", "accel.box_units=17"},
+         "rtsim: --set accel.box_units=17: more units than accel.slots=16 (a unit serves one slot at a time)"},
+        {{"--set", "accel.slots=2", "--set", "accel.tri_units=3", "--exec", "stencil"},
+         "rtsim: --set accel.tri_units=3: more units than accel.slots=2 (a unit serves one slot at a time)"},
+        {{"--exec", "packet:8", "--set", "accel.box_units=4"},
+         "rtsim: --set accel.box_units=4: --exec packet:8 has one box and one triangle unit, its lanes (set "
+         "accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)"},
+        {{"--exec", "packet:4", "--set", "accel.tri_units=2", "--set", "accel.box_lanes=4"},
+         "rtsim: --set accel.tri_units=2: --exec packet:4 has one box and one triangle unit, its lanes (set "
+         "accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)"},
     };
     for (const Conflict &c : conflicts) {
         Run rc = run(c.args);
@@ -605,7 +621,19 @@ static void test_cli_good()
         CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"), "");
         rc = run({"--set", "accel.tri_lanes=6"});
         CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"), "rtsim: --set accel.tri_lanes=6: not a power of two");
+        // Units on the RTL: the slot array's under mimd and the stencil.
+        rc = run({"--set", "accel.box_units=4", "--set", "accel.tri_units=2"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"), "");
+        CHECK_NUM(rc.params.get_int("accel.box_units"), (int64_t)4);
+        CHECK_NUM(rc.params.get_int("accel.tri_units"), (int64_t)2);
+        rc = run({"--exec", "packet:16", "--set", "accel.box_units=2"});
+        CHECK_EQ(rtsim::engine_conflict(rc.params, "rtl"),
+                 "rtsim: --set accel.box_units=2: --exec packet:16 has one box and one triangle unit, its lanes "
+                 "(set accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)");
     }
+    // The units' range: 1..64 (accel.slots' own), then at most accel.slots.
+    EXPECT_ERR("rtsim: --set accel.box_units=0: out of range (1..64)", "--set", "accel.box_units=0");
+    EXPECT_ERR("rtsim: --set accel.tri_units=65: out of range (1..64)", "--set", "accel.tri_units=65");
 
     // --trace, --trace-window.
     r = RUN_OK("--trace", g_tmp + "/wave.fst", "--trace-window", "10:20");
