@@ -472,13 +472,16 @@ void area_engine(const RtlBuildParams &p, bool packet, std::string &top,
     }
 }
 
-// yosys's stat of one flat module: its cell count and the flip-flops among
-// them (cell types $_..DFF.._); false when the text has no cell count.
+// yosys's stat: the cell count of the design and the flip-flops among them
+// (cell types $_..DFF.._), from its last "design hierarchy" section (the
+// modules' cells times their instances) or, for a design of one module,
+// from that module's; false when the text has no cell count.
 bool parse_stat(const std::string &text, uint64_t &cells, uint64_t &flops)
 {
     bool found = false;
     cells = flops = 0;
-    std::istringstream in(text);
+    const size_t h = text.rfind("=== design hierarchy ===");
+    std::istringstream in(h == std::string::npos ? text : text.substr(h));
     for (std::string line; std::getline(in, line);) {
         std::vector<std::string> w = words(line);
         if (w.size() == 4 && w[0] == "Number" && w[1] == "of" && w[2] == "cells:") {
@@ -552,7 +555,7 @@ bool rtl_area(const RtlBuildParams &p, bool packet, const RtlCacheOptions &o, Rt
     std::string sources;
     for (size_t i = 1; i < files.size(); i++)
         sources += " " + files[i];
-    const std::string script_tail = "; chparam" + chparam + " " + area.engine + "; synth -flatten -top " +
+    const std::string script_tail = "; chparam" + chparam + " " + area.engine + "; synth -top " +
                                     area.engine + "; tee -q -o ";
     Fnv h;
     h.add(kAreaVersion);

@@ -56,7 +56,8 @@ bool rtl_entry_state(const RtlBuildParams &p, const RtlCacheOptions &o, std::str
 // generic cells: rt_trav_core with NumSlots, StackDepth, BoxUnits, TriUnits
 // and SlotStats (mimd, stencil), or rt_packet_core with NumPackets
 // (PacketSlots), BoxLanes, TriLanes and StackDepth (packet:W), each set
-// with chparam, synthesised flat (synth -flatten). Computed once per
+// with chparam, synthesised as a hierarchy (synth: each module once, counted
+// per instance, as tests/area.sh does). Computed once per
 // parameters, RTL and yosys version into the cache beside the RTL builds
 // (area-<engine>-<parameters>-<hash>, its .lock and .log), under the same
 // lock discipline. docs/platform.md, "Area per configuration".
