@@ -81,7 +81,8 @@ const OptSpec kOpts[] = {
     {"traversal", O_TRAVERSAL, "SCHEME", "accel.traversal", nullptr,
      "full-stack|short-stack[:K]|restart-trail|parent-backtrack, K = 1..8; sets accel.traversal, accel.short_stack_k"},
     {"exec", O_EXEC, "mimd|packet:W|stencil", "accel.exec", nullptr,
-     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec"},
+     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec (mimd and the stencil "
+     "share accel.box_units/tri_units; packet:W's units are its lanes, accel.box_lanes/tri_lanes)"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
     {"trace", O_TRACE, "FILE.fst", nullptr, "none", "write an FST waveform trace"},
@@ -546,11 +547,14 @@ std::string cli_help(const Params &params_in)
     std::string o;
     o += "Usage: rtsim [OPTION]...\n";
     o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] "
-         "[--vary KEY=V1,V2,...] [-j N] --out DIR [OPTION]...\n";
+         "[--vary KEY=V1,V2,...] [--area] [-j N] --out DIR [OPTION]...   (--area: each configuration's yosys "
+         "area, minutes the first time)\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
          "--out DIR [--slurm] [OPTION]...\n";
     o += "       rtsim sweep --collect DIR\n";
     o += "       rtsim rtl-build [--dry-run] [OPTION]...   (the Verilated accelerator for OPTIONs, built "
+         "once into the RTL cache)\n";
+    o += "       rtsim rtl-build --area [OPTION]...   (the yosys area of the engine OPTIONs run on, computed "
          "once into the RTL cache)\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
     o += "Each VALUE may be given as --opt VALUE or --opt=VALUE.\n\n";
