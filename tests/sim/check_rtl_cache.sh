@@ -13,8 +13,8 @@
 # before they run and fails a point whose RTL does not build with that
 # error; the area of a configuration (yosys, on a stand-in source tree of
 # shift registers) is computed once and then read from the cache, and a
-# synthesis that fails is one line in a compare that goes on. One build of
-# about three minutes.
+# synthesis that fails is one line in a compare that goes on. One build:
+# the suite took 12 minutes on two cores shared with other work.
 set -u
 cd "$(dirname "$0")/../.."
 bin=build/rtsim
