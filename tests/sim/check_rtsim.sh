@@ -382,8 +382,8 @@ ok '[ "$bar_rc" = 0 ] && grep -q "7 runs, the same image" $tmp/bar.out &&
     [ "$(rcol $tmp/bar/compare.csv full-stack_mimd_bvh2 "nodes/ray ratio")" = 1.000 ] &&
     grep -q "ratio to full-stack_mimd_bvh2" $tmp/bar.out' \
    "rtsim compare --preset barringer2013: want 7 runs, one image and cycle ratios from their stats: $(cat $tmp/bar.out $tmp/bar.err | head -5)"
-ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 10 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
-   "compare.html: want 10 bar charts and the table"
+ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 11 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
+   "compare.html: want 11 bar charts (one per column) and the table"
 page_ok "$tmp/bar/compare.html" compare.html
 expect 2 "no comparison \"nope\" in sim/configs/presets.json (it has barringer2013)" compare --preset nope \
   --scene "$scene" --out "$tmp/cmp4"
