@@ -271,8 +271,6 @@ uint32_t enum_index(const rtsim::Params &params, const std::string &name,
 
 double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
-// The frame's execution-scheme totals over both ray kinds and the stencil's
-// pass kinds, for the stats and the terminal summary.
 // The units the launches' tests were spread over: the slot array's under
 // mimd and the stencil (the engine's UNITS register), one box and one
 // triangle unit, as wide as the lanes, under packet:W. BOX_BUSY and TRI_BUSY
@@ -293,6 +291,8 @@ ExecUnits exec_units(rtsim::AccelEngine &accel, const rtsim::Params &params)
     return u;
 }
 
+// The frame's execution-scheme totals over both ray kinds and the stencil's
+// pass kinds, for the stats and the terminal summary.
 struct ExecTotals {
     uint64_t box_issues = 0, box_useful = 0, tri_issues = 0, tri_useful = 0;
     uint64_t node_fetches = 0, tri_fetches = 0, packets = 0, passes = 0, enabled = 0;
