@@ -83,7 +83,8 @@ const OptSpec kOpts[] = {
     {"traversal", O_TRAVERSAL, "SCHEME", "accel.traversal", nullptr,
      "traversal scheme, a value of accel.traversal (below); short-stack:K also sets accel.short_stack_k = K"},
     {"exec", O_EXEC, "mimd|packet:W|stencil", "accel.exec", nullptr,
-     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec"},
+     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec (mimd and the stencil "
+     "share accel.box_units/tri_units; packet:W's units are its lanes, accel.box_lanes/tri_lanes)"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
     {"trace", O_TRACE, "FILE.fst", nullptr, "none", "write an FST waveform trace"},
@@ -509,6 +510,18 @@ std::string exec_conflict(const Params &params)
         if (w > 1 && w % l != 0)
             return set + ": does not divide the packet width of --exec " + exec;
     }
+    // Units are the slot array's (mimd, stencil); a packet's lanes are its units.
+    const int64_t slots = params.get_int("accel.slots");
+    for (const char *key : {"accel.box_units", "accel.tri_units"}) {
+        const int64_t u = params.get_int(key);
+        const std::string set = "rtsim: --set " + std::string(key) + "=" + std::to_string(u);
+        if (u > slots)
+            return set + ": more units than accel.slots=" + std::to_string(slots) +
+                   " (a unit serves one slot at a time)";
+        if (w > 1 && u != 1)
+            return set + ": --exec " + exec + " has one box and one triangle unit, its lanes (set "
+                   "accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)";
+    }
     if (w > 1 && param_code(params, traversal_codes()) == RT_TRAV_PARENT_BACKTRACK)
         return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
                "no masks for the climb; use full-stack, short-stack or restart-trail)";
@@ -541,11 +554,14 @@ std::string cli_help(const Params &params_in)
     std::string o;
     o += "Usage: rtsim [OPTION]...\n";
     o += "       rtsim compare --scene S [--traversal A,B,...] [--exec X,Y,...] [--bvh 2,4] "
-         "[--vary KEY=V1,V2,...] [-j N] --out DIR [OPTION]...\n";
+         "[--vary KEY=V1,V2,...] [--area] [-j N] --out DIR [OPTION]...   (--area: each configuration's yosys "
+         "area, minutes the first time)\n";
     o += "       rtsim sweep --scene S [--scene S2 ...] --grid KEY=V1,V2,... [--grid ...] [-j N] "
          "--out DIR [--slurm] [OPTION]...\n";
     o += "       rtsim sweep --collect DIR\n";
     o += "       rtsim rtl-build [--dry-run] [OPTION]...   (the Verilated accelerator for OPTIONs, built "
+         "once into the RTL cache)\n";
+    o += "       rtsim rtl-build --area [OPTION]...   (the yosys area of the engine OPTIONs run on, computed "
          "once into the RTL cache)\n";
     o += "Cycle-approximate simulator of a ray-traversal accelerator.\n";
     o += "Each VALUE may be given as --opt VALUE or --opt=VALUE.\n\n";

@@ -290,9 +290,14 @@ expect 2 "cannot use --traversal parent-backtrack" --scene "$scene" --engine gol
   --traversal parent-backtrack
 expect 2 "the RTL's lanes are its packet engine's; --exec stencil issues one ray per unit" --scene "$scene" \
   --exec stencil --set accel.box_lanes=4
+# units: at most one per slot, and the slot array's (a packet's units are its lanes)
+expect 2 "accel.box_units=8: more units than accel.slots=4" --scene "$scene" --set accel.slots=4 \
+  --set accel.box_units=8
+expect 2 "accel.tri_units=2: --exec packet:8 has one box and one triangle unit, its lanes" --scene "$scene" \
+  --exec packet:8 --set accel.tri_units=2
 # an accelerator that needs a build, without the sources to build it from
 RTSIM_SOURCE_DIR=$tmp/nosrc RTSIM_CACHE_DIR=$tmp/rtlcache expect 1 \
-  "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 SlotStats=0 needs a build, but" \
+  "the RTL with NumSlots=16 StackDepth=8 PacketSlots=2 BoxLanes=8 TriLanes=1 BoxUnits=1 TriUnits=1 SlotStats=0 needs a build, but" \
   --scene "$scene" --exec packet:8 --set accel.box_lanes=8 --out "$tmp/nosrc_out"
 expect 2 "does not divide the packet width" --scene "$scene" --engine golden --exec packet:4 \
   --set accel.tri_lanes=8
@@ -386,8 +391,8 @@ ok '[ "$bar_rc" = 0 ] && grep -q "7 runs, the same image" $tmp/bar.out &&
     [ "$(rcol $tmp/bar/compare.csv full-stack_mimd_bvh2 "nodes/ray ratio")" = 1.000 ] &&
     grep -q "ratio to full-stack_mimd_bvh2" $tmp/bar.out' \
    "rtsim compare --preset barringer2013: want 7 runs, one image and cycle ratios from their stats: $(cat $tmp/bar.out $tmp/bar.err | head -5)"
-ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 10 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
-   "compare.html: want 10 bar charts and the table"
+ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 11 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
+   "compare.html: want 11 bar charts (one per column) and the table"
 page_ok "$tmp/bar/compare.html" compare.html
 expect 2 "no comparison \"nope\" in sim/configs/presets.json (it has barringer2013)" compare --preset nope \
   --scene "$scene" --out "$tmp/cmp4"
