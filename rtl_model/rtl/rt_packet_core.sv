@@ -133,7 +133,8 @@ module rt_packet_core #(
   logic [31:0]  p_res_t [P];
   logic [31:0]  p_res_u [P];
   logic [31:0]  p_res_v [P];
-  rt_pkg::trav_ctr_t p_res_ctr [P];
+  // each packet slot's rt_pkg::trav_ctr_t (yosys 0.23 drops an array of structs' drivers)
+  logic [32*rt_pkg::TravCounters-1:0] p_res_ctr [P];
   logic [415:0] p_pkt_ctr [P];
 
   // ---- forming packets: the group being received goes to form_q ----

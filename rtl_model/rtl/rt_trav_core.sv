@@ -133,7 +133,8 @@ module rt_trav_core #(
   logic [31:0]   s_res_t [R];
   logic [31:0]   s_res_u [R];
   logic [31:0]   s_res_v [R];
-  rt_pkg::trav_ctr_t s_res_ctr [R];
+  // each slot's rt_pkg::trav_ctr_t (yosys 0.23 drops an array of structs' drivers)
+  logic [32*rt_pkg::TravCounters-1:0] s_res_ctr [R];
 
   // box and triangle results of each unit, routed by the tag that travels
   // beside them
