@@ -259,8 +259,7 @@ module rt_trav_slot #(
 
   // the restart trail's read ports (rt_trav_trail, below)
   logic       tr_found;
-  logic [5:0] tr_level;
-  logic [1:0] tr_rd_pos, tr_found_pos;
+  logic [1:0] tr_rd_pos;
 
   // first hit position at or after the start, and the last hit position
   logic [2:0] dec_start, dec_q, dec_lastp, scan_p;
@@ -310,46 +309,20 @@ module rt_trav_slot #(
   logic pushes;
   assign pushes = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
 
-  // ---- the restart trail (short stack, restart trail): its write of
+  // ---- the restart trail (short stack, restart trail): its operation of
   // this cycle, as the state machine below takes its edge ----
-  logic       tr_clear, tr_wr, tr_keep, tr_last;
-  logic [5:0] tr_wr_level;
-  logic [1:0] tr_pos;
-  always_comb begin
-    // a new ray's trail and stack are cleared as it leaves SInit (the
-    // slot's only edge there: it sleeps until its tmax product arrives)
-    tr_clear    = state_q == SInit;
-    tr_wr       = 1'b0;
-    tr_keep     = 1'b0;
-    tr_wr_level = level_q[5:0];
-    tr_pos      = dec_q[1:0];
-    tr_last     = dec_lastp == dec_q;
-    unique case (state_q)
-      // the child taken at this level; a new path below it unless it is
-      // the one the trail held
-      SDecide: begin
-        tr_wr   = dec_found && trail_scheme;
-        tr_keep = dec_q == dec_start;
-      end
-      SPop: if (scheme_q != rt_pkg::TravFullStack) begin
-        if (used_q != '0) begin
-          // a short-stack entry puts its level's position back
-          tr_wr       = 1'b1;
-          tr_wr_level = stk_top.level;
-          tr_pos      = stk_top.pos;
-          tr_last     = stk_top.last;
-        end else if (tr_found) begin
-          // restart: the position at the level found moves on by one
-          tr_wr       = 1'b1;
-          tr_wr_level = tr_level;
-          tr_pos      = tr_found_pos + 2'd1;
-          tr_last     = 1'b0;
-        end
-      end
-      default: ;
-    endcase
-  end
-
+  logic tr_decide, tr_restore, tr_restart;
+  logic [5:0] tr_level_in;
+  logic [1:0] tr_pos_in;
+  logic       tr_last_in;
+  // a node's child taken: the level, position and last flag of the decision
+  assign tr_decide  = state_q == SDecide && dec_found && trail_scheme;
+  // in a pop without the full stack: an entry's level put back, or a restart
+  assign tr_restore = state_q == SPop && scheme_q != rt_pkg::TravFullStack && used_q != '0;
+  assign tr_restart = state_q == SPop && scheme_q != rt_pkg::TravFullStack && used_q == '0 && tr_found;
+  assign tr_level_in = tr_restore ? stk_top.level : level_q[5:0];
+  assign tr_pos_in   = tr_restore ? stk_top.pos : dec_q[1:0];
+  assign tr_last_in  = tr_restore ? stk_top.last : dec_lastp == dec_q;
 
   // ---- the stack (full stack, short stack): its operation of this cycle ----
   logic stk_clear, stk_push, stk_pop, stk_spill, stk_fill;
@@ -405,19 +378,19 @@ module rt_trav_slot #(
   rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
     .clk_i         (clk_i),
     .hold_i        (hold_i),
-    .clear_i       (tr_clear),
-    .wr_i          (tr_wr),
-    .wr_level_i    (tr_wr_level),
-    .wr_pos_i      (tr_pos),
-    .wr_last_i     (tr_last),
-    .wr_keep_i     (tr_keep),
+    .clear_i       (state_q == SInit),
+    .decide_i      (tr_decide),
+    .restore_i     (tr_restore),
+    .restart_i     (tr_restart),
+    .level_i       (tr_level_in),
+    .pos_i         (tr_pos_in),
+    .last_i        (tr_last_in),
+    .keep_i        (dec_q == dec_start),
     .rd_level_i    (level_q[5:0]),
     .rd_pos_o      (tr_rd_pos),
     .search_i      (state_q == SPop),
     .pop_level_i   (pop_level_q),
-    .found_o       (tr_found),
-    .found_level_o (tr_level),
-    .found_pos_o   (tr_found_pos)
+    .found_o       (tr_found)
   );
 
 

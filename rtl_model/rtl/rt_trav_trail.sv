@@ -4,15 +4,22 @@
 // child that needed a visit. Used by the ray slot (rt_trav_slot) and the
 // packet slot (rt_trav_packet) under the short stack and the restart trail.
 //
-// One write a cycle (wr_i, taken at the clock edge unless hold_i): level wr_level_i takes position wr_pos_i and
-// last flag wr_last_i; with wr_keep_i clear, the levels below it (deeper)
-// are cleared as well, which is how a new path through the tree starts
-// there. clear_i empties the trail for a new ray.
-//
+// One operation a cycle, taken at the clock edge unless hold_i (the step
+// scheduler holds the slot):
+//   clear_i    empty the trail (a new ray or packet)
+//   decide_i   a node's child at position pos_i was taken at level level_i;
+//              last_i: it was the last one that needed a visit; unless
+//              keep_i (it is the child the trail already held there) the
+//              deeper levels are cleared: a new path starts below it
+//   restore_i  a short-stack entry popped puts its level's position back
+//              (level_i, pos_i, last_i), the deeper levels cleared
+//   restart_i  the position at the level the search found moves on
+//              by one, the deeper levels cleared; traversal restarts at
+//              the root
 // Read ports: the position at rd_level_i (where a node's scan starts), and
 // the restart search: the deepest level at or above pop_level_i (a signed
-// level; negative: none) whose child was not the last, with its position.
-// The search runs only while search_i (its comb logic is skipped otherwise).
+// level; negative: none) whose child was not the last. The search runs
+// only while search_i (its comb logic is skipped otherwise).
 module rt_trav_trail #(
   parameter int unsigned MaxDepth = 64,      // RT_BVH_MAX_DEPTH
   localparam int unsigned LW = $clog2(MaxDepth)
@@ -20,19 +27,21 @@ module rt_trav_trail #(
   input  logic              clk_i,
   input  logic              hold_i,
   input  logic              clear_i,
-  input  logic              wr_i,
-  input  logic [LW-1:0]     wr_level_i,
-  input  logic [1:0]        wr_pos_i,
-  input  logic              wr_last_i,
-  input  logic              wr_keep_i,      // keep the deeper levels
+  input  logic              decide_i,
+  input  logic              restore_i,
+  input  logic              restart_i,
+  input  logic [LW-1:0]     level_i,
+  input  logic [1:0]        pos_i,
+  input  logic              last_i,
+  input  logic              keep_i,
   input  logic [LW-1:0]     rd_level_i,
   output logic [1:0]        rd_pos_o,
   input  logic              search_i,
   input  logic signed [7:0] pop_level_i,
-  output logic              found_o,
-  output logic [LW-1:0]     found_level_o,
-  output logic [1:0]        found_pos_o
+  output logic              found_o
 );
+  logic [LW-1:0] found_level;   // the restart search's level
+
   // position (2 bits: pos1_q, pos0_q) and last flag per level, one bit per
   // level in each vector, so that a whole trail is cleared in one step and
   // no vector is wider than 64 bits
@@ -43,6 +52,17 @@ module rt_trav_trail #(
     keep_upto = ~({MaxDepth{1'b1}} << (32'(l) + 1));
   endfunction
 
+  // the level written, its new position and last flag, the deeper levels kept
+  logic          wr;
+  logic [LW-1:0] wr_level;
+  logic [1:0]    wr_pos;
+  logic          wr_last, wr_keep;
+  assign wr       = decide_i || restore_i || restart_i;
+  assign wr_level = restart_i ? found_level : level_i;
+  assign wr_pos   = restart_i ? {pos1_q[found_level], pos0_q[found_level]} + 2'd1 : pos_i;
+  assign wr_last  = !restart_i && last_i;
+  assign wr_keep  = decide_i && keep_i;
+
   always_ff @(posedge clk_i) begin
     if (hold_i) begin
       // the slot keeps its state
@@ -50,15 +70,15 @@ module rt_trav_trail #(
       pos1_q <= '0;
       pos0_q <= '0;
       last_q <= '0;
-    end else if (wr_i) begin
-      if (!wr_keep_i) begin
-        pos1_q <= pos1_q & keep_upto(wr_level_i);
-        pos0_q <= pos0_q & keep_upto(wr_level_i);
-        last_q <= last_q & keep_upto(wr_level_i);
+    end else if (wr) begin
+      if (!wr_keep) begin
+        pos1_q <= pos1_q & keep_upto(wr_level);
+        pos0_q <= pos0_q & keep_upto(wr_level);
+        last_q <= last_q & keep_upto(wr_level);
       end
-      pos1_q[wr_level_i] <= wr_pos_i[1];
-      pos0_q[wr_level_i] <= wr_pos_i[0];
-      last_q[wr_level_i] <= wr_last_i;
+      pos1_q[wr_level] <= wr_pos[1];
+      pos0_q[wr_level] <= wr_pos[0];
+      last_q[wr_level] <= wr_last;
     end
   end
 
@@ -69,16 +89,15 @@ module rt_trav_trail #(
   /* verilator tracing_off */
   always_comb begin
     found_o       = 1'b0;
-    found_level_o = '0;
+    found_level = '0;
     if (search_i) begin
       for (int l = 0; l < MaxDepth; l++) begin
         if (8'(l) <= pop_level_i && pop_level_i >= 0 && !last_q[l]) begin
           found_o       = 1'b1;
-          found_level_o = LW'(l);
+          found_level = LW'(l);
         end
       end
     end
   end
   /* verilator tracing_on */
-  assign found_pos_o = {pos1_q[found_level_o], pos0_q[found_level_o]};
 endmodule
