@@ -1,7 +1,9 @@
 // rt_trav_core: the traversal core. NumSlots ray slots (rt_trav_slot), each
-// traversing its own ray, share one box unit, one triangle unit and one
-// memory port through round-robin arbiters: any slot that is ready may issue
-// (the independent-slot, MIMD execution scheme).
+// traversing its own ray, share BoxUnits box units, TriUnits triangle units
+// and one memory port through round-robin arbiters; the step scheduler
+// (rt_step_sched) says which slots may issue: any slot that is ready (the
+// independent-slot, MIMD execution scheme) or, under the stencil, the slots
+// at the step kind the array runs. docs/traversal.md draws the blocks.
 //
 // Each slot has its own gated clock (ClockGate): it runs only in the cycles
 // in which it can change, i.e. when it is not stalled (rt_trav_slot's

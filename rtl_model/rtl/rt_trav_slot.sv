@@ -2,9 +2,12 @@
 // traversal state (node, stack or trail, closest hit, counters) and steps it
 // through the scheme chosen by cfg_scheme_i. The steps and the counters are
 // those of rt_traverse() in rtl_model/cmodel/rt_trav.c; docs/traversal.md
-// describes the schemes. The slot shares the box unit, the triangle unit and
-// the memory port with the other slots: it raises a request and waits for
-// the core's grant. It has at most one memory request outstanding.
+// describes the schemes. The slot is a sequencer over the ray's stack
+// (rt_trav_stack) and restart trail (rt_trav_trail): each cycle it decides
+// the operation they take as its state machine takes its edge. It shares
+// the box units, the triangle units and the memory port with the other
+// slots: it raises a request and waits for the core's grant. It has at most
+// one memory request outstanding.
 //
 // The core may gate the slot's clock: stall_o says that the slot's state
 // cannot change in this cycle unless one of its events arrives (a ray, its
