@@ -48,20 +48,25 @@ num() {
 # CamelCase -> UPPER_SNAKE
 snake() { echo "$1" | sed 's/\([a-z0-9]\)\([A-Z]\)/\1_\2/g' | tr a-z A-Z; }
 
-# "Member value" lines of SV typedef enum NAME
-sv_enum() {
-  awk -v want="$1" '
+# "Member value" lines of the typedef enum NAME in FILE, members matching
+# the regex MEMBER, comments starting with COMMENT (the one parser of both
+# languages' enums)
+enum_members() {   # enum_members NAME FILE MEMBER COMMENT
+  awk -v want="$1" -v member="^[[:space:]]*$3[[:space:]]*=" -v comment="$4" '
     /typedef enum/ { inside = 1; n = 0; next }
     inside && /^[[:space:]]*}/ {
       name = $0; sub(/^[[:space:]]*}[[:space:]]*/, "", name); sub(/;.*/, "", name)
       if (name == want) for (i = 0; i < n; i++) print m[i]
       inside = 0; next
     }
-    inside && /^[[:space:]]*[A-Z][A-Za-z0-9]*[[:space:]]*=/ {
-      line = $0; sub(/\/\/.*/, "", line); gsub(/[,[:space:]]/, "", line)
+    inside && $0 ~ member {
+      line = $0; c = index(line, comment); if (c) line = substr(line, 1, c - 1)
+      gsub(/[,[:space:]]/, "", line)
       split(line, kv, "="); m[n++] = kv[1] " " kv[2]
-    }' "$sv" | while read -r k v; do echo "$k $(num "$v")"; done
+    }' "$2" | while read -r k v; do echo "$k $(num "$v")"; done
 }
+# "Member value" lines of SV typedef enum NAME
+sv_enum() { enum_members "$1" "$sv" '[A-Z][A-Za-z0-9]*' '//'; }
 # bits of SV typedef enum NAME (from "typedef enum logic [h:l]")
 sv_enum_bits() {
   awk -v want="$1" '
@@ -104,19 +109,7 @@ sv_param() {
     while read -r v; do num "$v"; done
 }
 # "NAME value" lines of C typedef enum { ... } NAME; in FILE
-c_enum() {
-  awk -v want="$1" '
-    /typedef enum/ { inside = 1; n = 0; next }
-    inside && /^[[:space:]]*}/ {
-      name = $0; sub(/^[[:space:]]*}[[:space:]]*/, "", name); sub(/;.*/, "", name)
-      if (name == want) for (i = 0; i < n; i++) print m[i]
-      inside = 0; next
-    }
-    inside && /^[[:space:]]*RT_[A-Z0-9_]*[[:space:]]*=/ {
-      line = $0; sub(/\/\*.*/, "", line); gsub(/[,[:space:]]/, "", line)
-      split(line, kv, "="); m[n++] = kv[1] " " kv[2]
-    }' "$2" | while read -r k v; do echo "$k $(num "$v")"; done
-}
+c_enum() { enum_members "$1" "$2" 'RT_[A-Z0-9_]*' '/*'; }
 # "NAME value" lines of the numeric #defines of FILE matching the regex RE
 c_defines() {
   sed -n 's/^#define \(RT_[A-Z0-9_]*\) \{1,\}\(0x[0-9a-fA-F]*u\{0,1\}\|[0-9]\{1,\}u\{0,1\}\)\( .*\)\{0,1\}$/\1 \2/p' "$2" |
