@@ -374,7 +374,7 @@ $(BUILD)/tb_accel: tests/rtl/tb_accel.cpp $(TIMED_TB_DEPS)
 	$(call vl_timed_tb,rt_accel,rt_accel)
 
 # Verilator -Wall lint of every unit as a top (waivers: lint_waivers.vlt).
-RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_rr_arb rt_step_sched rt_trav_stack rt_trav_trail rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
+RTL_UNITS := $(foreach u,$(FP_UNITS),rt_fp_$(u)) rt_delay rt_valid_pipe rt_clk_gate rt_pipe_gate rt_rr_arb rt_step_sched rt_trav_stack rt_trav_trail rt_trav_climb rt_box_unit rt_tri_unit rt_ray_setup rt_trav_core rt_trav_packet rt_packet_core rt_accel
 lint:
 	@for top in $(RTL_UNITS); do \
 	  $(VERILATOR) --lint-only -Wall +define+RT_ASSERTIONS rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f \

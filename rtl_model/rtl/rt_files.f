@@ -19,6 +19,7 @@ rtl_model/rtl/rt_clk_gate.sv
 rtl_model/rtl/rt_pipe_gate.sv
 rtl_model/rtl/rt_trav_trail.sv
 rtl_model/rtl/rt_trav_stack.sv
+rtl_model/rtl/rt_trav_climb.sv
 rtl_model/rtl/rt_trav_slot.sv
 rtl_model/rtl/rt_trav_core.sv
 rtl_model/rtl/rt_trav_packet.sv

@@ -318,16 +318,22 @@ package rt_pkg;
     trav_status_e err;        // of the count and reference checks
     logic         order_ok;   // the sign order names each child once
   } node_dec_t;
+  // its width (yosys 0.23 takes no $bits of a type; trav_status_e is 4 bits)
+  localparam int unsigned NodeDecBits = 3 + 128 + 32 + 8 + 4 + 1;
 
   // signs: the sign bits {z, y, x} of the ray's inverse direction. The
   // lowest failing child decides the status, as in the C model: StatusNode for
   // a count outside 1 .. arity, StatusNodeIndex for an interior child at or
   // past node_count, StatusTriIndex for a leaf range past tri_count.
   // BVH2: slot 0 first when the sign on the split axis is clear (no order
-  // for axis 3); BVH4: the order byte of the ray's octant.
-  function automatic node_dec_t node_decode(input logic [1023:0] d, input logic arity4,
-                                            input logic [2:0] signs, input logic [31:0] node_count,
-                                            input logic [31:0] tri_count);
+  // for axis 3); BVH4: the order byte of the ray's octant. The result is
+  // node_dec_t's bits (a plain vector: yosys 0.23 infers a latch for a
+  // struct-valued function called under a condition in a combinational
+  // block).
+  function automatic logic [NodeDecBits-1:0] node_decode(input logic [1023:0] d, input logic arity4,
+                                                         input logic [2:0] signs,
+                                                         input logic [31:0] node_count,
+                                                         input logic [31:0] tri_count);
     /* verilator lint_off UNUSEDSIGNAL */
     logic [31:0] meta;   // count and axis; the other bits are reserved
     /* verilator lint_on UNUSEDSIGNAL */

@@ -1,6 +1,7 @@
 // rt_trav_core: the traversal core. NumSlots ray slots (rt_trav_slot), each
 // traversing its own ray, share BoxUnits box units, TriUnits triangle units
-// and one memory port through round-robin arbiters; the step scheduler
+// and one memory port through round-robin arbiters, and one node decoder
+// at the memory response (for the slot whose node arrives); the step scheduler
 // (rt_step_sched) says which slots may issue: any slot that is ready (the
 // independent-slot, MIMD execution scheme) or, under the stencil, the slots
 // at the step kind the array runs. docs/traversal.md draws the blocks.
@@ -109,6 +110,7 @@ module rt_trav_core #(
   output logic            error_o             // sticky: a result had an error status
 );
   localparam int unsigned R = NumSlots;
+  localparam int unsigned SpW = $clog2(StackDepth);   // a slot's on-chip stack index
 
   // ---- per-slot signals ----
   logic [R-1:0]  s_idle, s_start, s_mem_req, s_mem_gnt, s_mem_we, s_mem_rsp;
@@ -332,6 +334,45 @@ module rt_trav_core #(
         s_tri_unit[tri_tag_d[u][TagW+31:32]] = TUW'(u);
       end
     end
+  end
+
+  // ---- node decoder: the node a slot waits for, as its ray reads it ----
+  // One decoder at the memory response (rt_pkg::node_decode): the counts,
+  // the references checked against the BVH, the ray's sign order (from the
+  // slot's inverse direction) and, for parent backtracking, the check that
+  // the order names each child once. The slot keeps what it needs.
+  rt_pkg::node_dec_t rsp_node;
+  logic              rsp_parent_ok;   // the parent reference is within the BVH
+  logic [2:0]        rsp_signs;       // the sign bits {z, y, x} of the slot's inverse direction
+  assign rsp_signs = {s_inv[mem_rsp_tag_i][95], s_inv[mem_rsp_tag_i][63], s_inv[mem_rsp_tag_i][31]};
+  /* verilator tracing_off */
+  always_comb begin
+    rsp_node      = '0;
+    rsp_parent_ok = 1'b0;
+    if (mem_rsp_valid_i && s_node_wait[mem_rsp_tag_i]) begin
+      rsp_node = rt_pkg::node_decode(mem_rsp_data_i, cfg_arity4_i, rsp_signs, cfg_node_count_i,
+                                     cfg_tri_count_i);
+      if (rsp_node.err == rt_pkg::StatusOk && cfg_scheme_i == rt_pkg::TravParentBacktrack &&
+          !rsp_node.order_ok)
+        rsp_node.err = rt_pkg::StatusNode;
+      rsp_parent_ok = rsp_node.parent < cfg_node_count_i;
+    end
+  end
+  /* verilator tracing_on */
+
+  // The launch configuration's check, which a ray fails at its start: an
+  // empty BVH, a full stack's on-chip share of 0 or more than the slot
+  // holds, a short stack of 0 or more than 8 entries.
+  rt_pkg::trav_status_e cfg_status;
+  always_comb begin
+    if (cfg_node_count_i == '0)
+      cfg_status = rt_pkg::StatusNodeIndex;
+    else if ((cfg_scheme_i == rt_pkg::TravFullStack &&
+              (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
+             (cfg_scheme_i == rt_pkg::TravShortStack && (cfg_short_k_i == '0 || cfg_short_k_i > 4'd8)))
+      cfg_status = rt_pkg::StatusStack;
+    else
+      cfg_status = rt_pkg::StatusOk;
   end
 
   // ---- box phase ----
@@ -575,12 +616,10 @@ module rt_trav_core #(
     ) u_slot (
       .clk_i                (slot_clk),
       .rst_ni               (rst_ni),
-      .cfg_node_count_i     (cfg_node_count_i),
-      .cfg_tri_count_i      (cfg_tri_count_i),
-      .cfg_arity4_i         (cfg_arity4_i),
       .cfg_scheme_i         (cfg_scheme_i),
+      .cfg_status_i         (cfg_status),
       .cfg_short_k_i        (cfg_short_k_i),
-      .cfg_stack_onchip_i   (cfg_stack_onchip_i),
+      .cfg_stack_onchip_i   ((SpW+1)'(cfg_stack_onchip_i)),
       .cfg_stack_capacity_i (cfg_stack_capacity_i),
       .cfg_any_hit_i        (cfg_any_hit_i),
       .cfg_max_visits_i     (cfg_max_visits_i),
@@ -615,7 +654,9 @@ module rt_trav_core #(
       .mem_wdata_o          (s_mem_wdata[s]),
       .mem_rsp_i            (s_mem_rsp[s]),
       .mem_err_i            (mem_rsp_err_i),
-      .mem_data_i           (mem_rsp_data_i),
+      .mem_data_i           (mem_rsp_data_i[319:0]),
+      .node_i               (rsp_node),
+      .node_parent_ok_i     (rsp_parent_ok),
       .box_req_o            (s_box_req[s]),
       .box_cnt_o            (s_box_cnt[s]),
       .node_wait_o          (s_node_wait[s]),

@@ -1683,7 +1683,7 @@ static void test_domain()
 int main(int argc, char **argv)
 {
     // A read that blocks or a reader that loops ends the suite as a failure.
-    ::alarm(120);
+    ::alarm(600);   // ample under the sanitizers on a loaded 2-core host
     std::string root = argc > 1 ? std::string(argv[1]) + "/" : "";
     char tmpl[] = "/tmp/test_scene.XXXXXX";
     if (!::mkdtemp(tmpl)) {
