@@ -16,6 +16,19 @@
 // cfg_stack_onchip_i, 16 bytes apart, 8 + W/8 bytes moved each), short
 // stack (k entries with level, position and last bit) and restart trail.
 // Parent backtrack is refused (status StatusNode on every ray).
+//
+// Structure: a sequencer. Its state (state_q) and every register's next
+// value (the _d signals, with enables _en) are combinational: the events
+// of this cycle (ev_*, one per transition or branch of the state machine)
+// are formed from the state and the inputs, and each register group takes
+// its next value from them. The registers are clocked blocks by group:
+// the state and status; packet formation and the rays' set-up values; the
+// traversal (masks, scheme, visit budget, node index and level, the child
+// entered, the push positions); the held node and the box results; the
+// leaf and the tmax products; each ray's closest hit, tmax and counters
+// (one block per ray); the packet's counters; the result port. The stack
+// (rt_trav_stack) and restart trail (rt_trav_trail) take one operation a
+// cycle, chosen from the same events.
 module rt_trav_packet #(
   parameter int unsigned MaxW       = 16,    // rays per packet, power of two
   parameter int unsigned BoxLanes   = 1,     // rays per box unit issue, divides MaxW
@@ -150,17 +163,22 @@ module rt_trav_packet #(
     for (int i = 0; i < W; i++) popc = popc + 6'(x[i]);
   endfunction
 
-  // ---- state ----
-  state_e       state_q;
-  rt_pkg::trav_status_e status_q;
+  // ---- registers (each written by one clocked block below from its _d) ----
+  state_e       state_q, state_d;
+  rt_pkg::trav_status_e status_q, status_d;
   logic         closed_q;
   logic [LaneW:0] n_q, inits_q;      // rays in the packet, tmax products received
   logic [W-1:0] all_q;               // the packet's rays
   logic [W-1:0] done_q;              // rays with their any hit
   logic [W-1:0] m_q;                 // active rays of the node being fetched
   logic [W-1:0] lm_q;                // active rays of the leaf
+  // the launch's configuration as the packet's traversal started
   rt_pkg::trav_scheme_e scheme_q;
-  logic         arity4_q;
+  logic         arity4_q, any_hit_q;
+  logic [SpW:0] onchip_q;            // full stack: entries on chip
+  logic [15:0]  capacity_q;          // full stack: entries in all
+  logic [3:0]   short_k_q;           // short stack: entries kept
+  logic [7:0]   entry_b_q;           // full-stack entry bytes
   logic [31:0]  visits_left_q;
 
   // the rays
@@ -170,29 +188,23 @@ module rt_trav_packet #(
   logic [5:0]   kk_q     [W];
   logic [95:0]  shear_q  [W];
   logic [31:0]  tmin_q   [W];
-  logic [31:0]  tmax_q   [W];        // the tmax the units use (closest hit)
   logic [31:0]  tmax0_q  [W];
   logic [31:0]  tmax_s_q [W];        // tmax * (1 + 2^-21)
-  // the closest hit so far (also the leaf's running best)
+  // each ray's 32-bit registers side by side, ray r at 32 r: the tmax the
+  // units use (the closest hit); the closest hit so far (also the leaf's
+  // running best): distance, primitive, barycentrics
+  logic [32*W-1:0] tmax_q, bt_q, bprim_q, bu_q, bv_q;
   logic [W-1:0] hit_q;
-  logic [31:0]  bt_q [W];
-  logic [31:0]  bprim_q [W];
-  logic [31:0]  bu_q [W];
-  logic [31:0]  bv_q [W];
   logic [W-1:0] found_q;             // rays whose best moved in this leaf
   // per-ray counters: nodes, leaves, box tests, triangle tests, restarts
-  logic [31:0]  c_nodes_q [W];
-  logic [31:0]  c_leaves_q [W];
-  logic [31:0]  c_box_q [W];
-  logic [31:0]  c_tri_q [W];
-  logic [31:0]  c_rst_q [W];
+  logic [32*W-1:0] c_nodes_q, c_leaves_q, c_box_q, c_tri_q, c_rst_q;
   // the packet's counters
   logic [31:0]  p_nf_q, p_lv_q, p_tf_q, p_bi_q, p_bu_q, p_ti_q, p_tu_q, p_rst_q;
   logic [31:0]  p_push_q, p_pop_q, p_spill_q, p_fill_q, p_maxd_q;
 
   // the held node
   logic [767:0] node_box_q;
-  logic [31:0]  node_ref_q [4];
+  logic [127:0] node_ref_q;          // child slot k's reference at 32 k
   logic [2:0]   cnt_q;
   logic [7:0]   ord_q;               // slot taken at position j at 2j
   logic [W-1:0] cm_q [4];            // rays that hit child slot k
@@ -254,9 +266,34 @@ module rt_trav_packet #(
     end
   endfunction
 
+  // the box issue's next group of the node's rays (b_next) and its first
+  // (b_first); the triangle issue's, of the leaf's rays (t_next, t_first);
+  // zero outside the states that take them
+  logic [BGW:0] b_next;
+  logic [TGW:0] t_next;
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [BGW:0] b_first;   // its found bit is known: the node and the leaf hold an active ray
+  logic [TGW:0] t_first;
+  /* verilator lint_on UNUSEDSIGNAL */
+  always_comb begin
+    b_next  = '0;
+    b_first = '0;
+    t_next  = '0;
+    t_first = '0;
+    if (state_q == PNodeWait || state_q == PBox) begin
+      b_next  = bnext(m_q, (BGW+1)'(bg_q) + 1'b1);
+      b_first = bnext(m_q, '0);
+    end
+    if (state_q == PLeaf || state_q == PTriIssue) begin
+      t_next  = tnext(lm_q, (TGW+1)'(tg_q) + 1'b1);
+      t_first = tnext(lm_q, '0);
+    end
+  end
+
   // The rays of a deferred entry that still need it (rt_exec.c live_mask):
   // not done, and the entry distance within the ray's widened tmax; for the
-  // on-chip top entry (PPop) and for an entry being filled (PFillWait).
+  // on-chip top entry (PPop) and for an entry being filled (PFillWait, with
+  // its response).
   logic [W-1:0] pop_em, fill_em;
   /* verilator tracing_off */
   always_comb begin
@@ -266,7 +303,7 @@ module rt_trav_packet #(
     fill_em = '0;
     tn = '0;
     m = '0;
-    if (state_q == PPop || state_q == PFillWait) begin
+    if (state_q == PPop || (state_q == PFillWait && mem_rsp_i)) begin
       tn = (state_q == PPop) ? stk_top.tnear : mem_data_i[63:32];
       m  = ((state_q == PPop) ? stk_top_mask : mem_data_i[64 +: W]) & ~done_q;
       for (int r = 0; r < W; r++) begin
@@ -287,6 +324,7 @@ module rt_trav_packet #(
   logic [2:0] dec_start, dec_q, dec_lastp;
   logic       dec_found;
   logic [3:0] hp;
+  logic [1:0] dec_s;             // the child slot at the decision's position
   /* verilator tracing_off */
   always_comb begin
     dec_start = (scheme_q == rt_pkg::TravFullStack) ? 3'd0 : {1'b0, tr_rd_pos};
@@ -308,66 +346,290 @@ module rt_trav_packet #(
     end
   end
   /* verilator tracing_on */
+  assign dec_s = ord_q[2*dec_q[1:0] +: 2];
 
-  logic trail_scheme, pushes;
+  logic full, trail_scheme, pushes;
+  assign full         = scheme_q == rt_pkg::TravFullStack;
   assign trail_scheme = (scheme_q == rt_pkg::TravShortStack) || (scheme_q == rt_pkg::TravRestartTrail);
   assign pushes       = (scheme_q == rt_pkg::TravFullStack) || (scheme_q == rt_pkg::TravShortStack);
 
-  // ---- the restart trail (short stack, restart trail): its operation of
-  // this cycle, as the state machine below takes its edge ----
+  logic [31:0] short_k, eb, seb;
+  assign short_k = {28'b0, short_k_q};
+  assign eb      = {24'b0, entry_b_q};
+  assign seb     = eb + 32'd1;             // short-stack entry: level, position, last
+
+  // ---- the node decoder: the fetched node (rt_pkg::node_decode) in the
+  // sign order of the leader, ray 0, which must name each child once; its
+  // output is zero but for a response in PNodeWait ----
+  /* verilator lint_off UNUSEDSIGNAL */
+  rt_pkg::node_dec_t nd;   // at module level: yosys 0.23 reads no members of a block's variable
+  /* verilator lint_on UNUSEDSIGNAL */
+  rt_pkg::trav_status_e nd_err;
+  always_comb begin
+    nd = '0;
+    if (state_q == PNodeWait && mem_rsp_i) begin
+      nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[0][95], inv_q[0][63], inv_q[0][31]},
+                               cfg_node_count_i, cfg_tri_count_i);
+    end
+  end
+  assign nd_err = (nd.err == rt_pkg::StatusOk && !nd.order_ok) ? rt_pkg::StatusNode : nd.err;
+
+  // ---- the sequencer's events: the steps taken at this edge, one per
+  // transition or branch of the state machine, from which the register
+  // groups, the stack and the trail take their next values ----
+  logic cfg_bad_stack;           // PCheck: the launch's stack configuration is refused
+  logic nreq_ok;                 // PNodeReq: within the depth and the visit budget
+  logic push_at;                 // PPush: a position left below the child taken
+  logic push_full, push_spill;   // PPush: the full stack is at its capacity, its on-chip share
+  logic [1:0] push_s;            // PPush: the child slot at the position pushed
+  logic ev_open, ev_check, ev_visit, ev_nfetch, ev_node, ev_box_iss;
+  logic ev_nochild, ev_take, ev_push_skip, ev_push, ev_spill, ev_leaf_child, ev_inner_child;
+  logic ev_pop, ev_pop_take, ev_restart, ev_fill, ev_fill_take;
+  logic ev_leaf, ev_tfetch, ev_tri_iss, ev_leaf_end, ev_ack;
+  assign cfg_bad_stack = (cfg_scheme_i == rt_pkg::TravFullStack &&
+                          (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
+                         (cfg_scheme_i == rt_pkg::TravShortStack &&
+                          (cfg_short_k_i == '0 || cfg_short_k_i > 4'd8));
+  assign nreq_ok    = !(trail_scheme && level_q >= 7'(MaxDepth)) && (visits_left_q != '0);
+  assign push_full  = 32'(depth_q) >= 32'(capacity_q) || 32'(depth_q) >= MaxStack;
+  assign push_spill = used_q == onchip_q;
+  assign push_s     = ord_q[2*push_p_q[1:0] +: 2];
+  assign push_at    = state_q == PPush && !(push_p_q <= q_q);
+
+  // the steps the registers decide
+  assign ev_check       = state_q == PCheck;                               // the traversal starts
+  assign ev_box_iss     = state_q == PBox && box_gnt_i;                    // a box issue
+  assign ev_nochild     = state_q == PDecide && !dec_found;                // no child to enter
+  assign ev_take        = state_q == PDecide && dec_found;                 // a child taken
+  assign ev_push_skip   = push_at && !hp[push_p_q[1:0]];                   // a position no ray hit
+  assign ev_push        = push_at && hp[push_p_q[1:0]] && (!full || (!push_full && !push_spill));
+  assign ev_leaf_child  = state_q == PChild && cref_q[31];                 // a leaf entered
+  assign ev_inner_child = state_q == PChild && !cref_q[31];                // an interior node entered
+  assign ev_pop         = state_q == PPop && used_q != '0 && (!full || depth_q != '0); // an on-chip entry popped
+  assign ev_pop_take    = ev_pop && pop_em != '0;                          // ... that a ray still needs
+  assign ev_restart     = state_q == PPop && !full && used_q == '0 && tr_found; // no entry left: a restart
+  assign ev_leaf        = state_q == PLeaf && visits_left_q != '0;         // a leaf visited
+  assign ev_tri_iss     = state_q == PTriIssue && tri_gnt_i;               // a triangle issue
+  assign ev_leaf_end    = state_q == PLeafEnd;                             // the leaf's hits taken
+  // the handshakes: the engine's claim, the memory port, the result port
+  assign ev_open        = state_q == PIdle && open_i;                      // a packet claims the slot
+  assign ev_visit       = state_q == PNodeReq && nreq_ok && mem_gnt_i;     // a node fetch issued
+  assign ev_nfetch      = state_q == PNodeWait && mem_rsp_i && !mem_err_i; // a node arrived
+  assign ev_node        = ev_nfetch && nd_err == rt_pkg::StatusOk;         // ... and is held
+  assign ev_spill       = state_q == PSpillWait && mem_rsp_i && !mem_err_i; // an entry spilled
+  assign ev_fill        = state_q == PFillWait && mem_rsp_i && !mem_err_i; // a spilled entry filled
+  assign ev_fill_take   = ev_fill && fill_em != '0;                        // ... that a ray still needs
+  assign ev_tfetch      = state_q == PTriWait && mem_rsp_i && !mem_err_i;  // a triangle arrived
+  assign ev_ack         = state_q == PDone && res_ack_i;                   // a ray's result taken
+
+  // the tmax multiplier (below): a product of a leaf's new hit and its lane
+  logic             mul_start, mul_valid;
+  logic [LaneW-1:0] mul_lane, mul_lane_d;
+  logic [31:0]      mul_res;
+
+  // ---- next state and status ----
+  always_comb begin
+    state_d  = state_q;
+    status_d = status_q;
+    unique case (state_q)
+      // a packet claims the slot; its rays and their tmax products arrive
+      PIdle: if (open_i) begin
+        state_d = PLoad;
+      end
+      PLoad: if (closed_q && inits_q == n_q) state_d = (n_q == '0) ? PIdle : PCheck;
+      // the traversal starts, unless the launch is refused
+      PCheck: begin
+        status_d = rt_pkg::StatusOk;
+        state_d  = PNodeReq;
+        if (cfg_node_count_i == '0) begin
+          status_d = rt_pkg::StatusNodeIndex;
+          state_d  = PDone;
+        end else if (cfg_bad_stack) begin
+          status_d = rt_pkg::StatusStack;
+          state_d  = PDone;
+        end else if (cfg_scheme_i == rt_pkg::TravParentBacktrack) begin
+          status_d = rt_pkg::StatusNode;
+          state_d  = PDone;
+        end
+      end
+      // a node fetched and held, its boxes issued group by group
+      PNodeReq: begin
+        if (trail_scheme && level_q >= 7'(MaxDepth)) begin
+          status_d = rt_pkg::StatusDepth;
+          state_d  = PDone;
+        end else if (visits_left_q == '0) begin
+          status_d = rt_pkg::StatusVisits;
+          state_d  = PDone;
+        end else if (mem_gnt_i) begin
+          state_d  = PNodeWait;
+        end
+      end
+      PNodeWait: if (mem_rsp_i) begin
+        if (mem_err_i) begin
+          status_d = rt_pkg::StatusMem;
+          state_d  = PDone;
+        end else begin
+          if (nd_err != rt_pkg::StatusOk) begin
+            status_d = nd_err;
+            state_d  = PDone;
+          end else begin
+            state_d = PBox;
+          end
+        end
+      end
+      PBox: if (box_gnt_i) begin
+        if (!b_next[BGW] && 3'(bk_q) + 3'd1 == cnt_q) state_d = PBoxWait;
+      end
+      PBoxWait: if (b_rcv_q == b_iss_q && !box_rsp_i) state_d = PDecide;
+      // the child to enter; the others that a ray hit pushed, last first
+      PDecide: begin
+        if (!dec_found) begin
+          state_d    = PPop;
+        end else begin
+          state_d = pushes ? PPush : PChild;
+        end
+      end
+      PPush: begin
+        if (push_p_q <= q_q) begin
+          state_d = PChild;
+        end else if (!hp[push_p_q[1:0]]) begin
+        end else if (full && push_full) begin
+          status_d = rt_pkg::StatusStack;
+          state_d  = PDone;
+        end else if (full && push_spill) begin
+          state_d = PSpillReq;
+        end else begin
+        end
+      end
+      PSpillReq: if (mem_gnt_i) state_d = PSpillWait;
+      PSpillWait: if (mem_rsp_i) begin
+        if (mem_err_i) begin
+          status_d = rt_pkg::StatusMem;
+          state_d  = PDone;
+        end else begin
+          state_d  = PPush;
+        end
+      end
+      PChild: begin
+        if (cref_q[31]) begin
+          state_d       = PLeaf;
+        end else begin
+          state_d        = PNodeReq;
+        end
+      end
+      // a deferred entry popped (entered if a ray still needs it), filled
+      // from memory, or a restart from the root
+      PPop: begin
+        if (full && depth_q == '0) begin
+          state_d = PDone;
+        end else if (full && used_q == '0) begin
+          state_d = PFillReq;
+        end else if (used_q != '0) begin
+          if (pop_em != '0) begin
+            state_d     = PChild;
+          end
+        end else if (!tr_found) begin
+          state_d = PDone;
+        end else begin
+          state_d    = PNodeReq;
+        end
+      end
+      PFillReq: if (mem_gnt_i) state_d = PFillWait;
+      PFillWait: if (mem_rsp_i) begin
+        if (mem_err_i) begin
+          status_d = rt_pkg::StatusMem;
+          state_d  = PDone;
+        end else begin
+          if (fill_em != '0) begin
+            state_d      = PChild;
+          end else begin
+            state_d = PPop;
+          end
+        end
+      end
+      // a leaf: each triangle fetched and issued group by group; then its
+      // hits taken and their tmax products formed
+      PLeaf: begin
+        if (visits_left_q == '0) begin
+          status_d = rt_pkg::StatusVisits;
+          state_d  = PDone;
+        end else begin
+          state_d = PTriReq;
+        end
+      end
+      PTriReq: if (mem_gnt_i) state_d = PTriWait;
+      PTriWait: if (mem_rsp_i) begin
+        if (mem_err_i) begin
+          status_d = rt_pkg::StatusMem;
+          state_d  = PDrain;
+        end else begin
+          state_d   = PTriIssue;
+        end
+      end
+      PTriIssue: if (tri_gnt_i) begin
+        if (!t_next[TGW]) state_d = (lf_i_q + 5'd1 == lf_cnt_q) ? PTriDrain : PTriReq;
+      end
+      PTriDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_d = PLeafEnd;
+      PLeafEnd: begin
+        state_d     = PTmax;
+      end
+      PTmax: if (mul_pend_q == '0 && mul_out_q == '0 && !mul_valid) begin
+        state_d = ((done_q & all_q) == all_q) ? PDone : PPop;
+      end
+      PDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_d = PDone;
+      // the results, one ray per ack
+      PDone: if (res_ack_i) begin
+        if (rr_q + 1'b1 == n_q) state_d = PIdle;
+      end
+      default: state_d = PIdle;
+    endcase
+  end
+
+  always_ff @(posedge clk_i) begin
+    if (!rst_ni) begin
+      state_q  <= PIdle;
+      status_q <= rt_pkg::StatusOk;
+    end else begin
+      state_q  <= state_d;
+      status_q <= status_d;
+    end
+  end
+
+  // ---- the restart trail (short stack, restart trail) and the stack (full
+  // stack, short stack): their operations of this cycle, from the events ----
   logic tr_decide, tr_restore, tr_restart;
   logic [5:0] tr_level_in;
   logic [1:0] tr_pos_in;
   logic       tr_last_in;
-  // a node's child taken: the level, position and last flag of the decision
-  assign tr_decide  = state_q == PDecide && dec_found && trail_scheme;
-  // in a pop without the full stack: an entry's level put back, or a restart
-  assign tr_restore = state_q == PPop && scheme_q != rt_pkg::TravFullStack && used_q != '0;
-  assign tr_restart = state_q == PPop && scheme_q != rt_pkg::TravFullStack && used_q == '0 && tr_found;
-  assign tr_level_in = tr_restore ? stk_top.level : level_q[5:0];
-  assign tr_pos_in   = tr_restore ? stk_top.pos : dec_q[1:0];
-  assign tr_last_in  = tr_restore ? stk_top.last : dec_lastp == dec_q;
+  // a node's child taken; in a pop without the full stack, an entry's level
+  // put back, or with no entry left a restart
+  assign tr_decide  = ev_take && trail_scheme;
+  assign tr_restore = ev_pop && !full;
+  assign tr_restart = ev_restart;
+  assign {tr_level_in, tr_pos_in, tr_last_in} = tr_restore ? {stk_top.level, stk_top.pos, stk_top.last}
+                                                           : {level_q[5:0], dec_q[1:0], dec_lastp == dec_q};
 
-  // ---- the stack (full stack, short stack): its operation of this cycle ----
-  logic stk_push, stk_pop, stk_spill, stk_fill;
-  logic push_full, push_spill;   // PPush: the full stack is at its capacity, its on-chip share
-  logic [1:0] push_s;            // PPush: the child slot at the position pushed
   rt_pkg::stack_entry_t stk_entry;
-  assign push_full  = 32'(depth_q) >= 32'(cfg_stack_capacity_i) || 32'(depth_q) >= MaxStack;
-  assign push_spill = used_q == (SpW+1)'(cfg_stack_onchip_i);
-  assign push_s     = ord_q[2*push_p_q[1:0] +: 2];
   always_comb begin
-    stk_push  = 1'b0;
-    stk_pop   = 1'b0;
-    stk_spill = 1'b0;
-    stk_fill  = 1'b0;
-    unique case (state_q)
-      PPush:      stk_push  = !(push_p_q <= q_q) && hp[push_p_q[1:0]] &&
-                              (scheme_q != rt_pkg::TravFullStack || (!push_full && !push_spill));
-      PSpillWait: stk_spill = 1'b1;
-      PPop:       stk_pop   = used_q != '0 && (scheme_q != rt_pkg::TravFullStack || depth_q != '0);
-      PFillWait:  stk_fill  = 1'b1;
-      default: ;
-    endcase
     stk_entry.last  = push_p_q == lastp_q;
     stk_entry.pos   = push_p_q[1:0];
     stk_entry.level = level_q[5:0];
     stk_entry.tnear = ct_q[push_s];
-    stk_entry.cref  = node_ref_q[push_s];
+    stk_entry.cref  = node_ref_q[32*push_s +: 32];
   end
   rt_trav_stack #(.Depth (StackDepth), .EntryW (W + rt_pkg::StackEntryBits)) u_stack (
     .clk_i        (clk_i),
     .hold_i       (1'b0),
     .mem_rsp_i    (mem_rsp_i),
     .mem_err_i    (mem_err_i),
-    .clear_i      (state_q == PCheck),
-    .push_i       (stk_push),
+    .clear_i      (ev_check),
+    .push_i       (ev_push),
     .push_entry_i ({cm_q[push_s], stk_entry}),
-    .wrap_i       (scheme_q != rt_pkg::TravFullStack),
+    .wrap_i       (!full),
     .wrap_k_i     (cfg_short_k_i),
-    .pop_i        (stk_pop),
-    .spill_i      (stk_spill),
-    .fill_i       (stk_fill),
+    .pop_i        (ev_pop),
+    .spill_i      (state_q == PSpillWait),
+    .fill_i       (state_q == PFillWait),
     .top_o        ({stk_top_mask, stk_top}),
     .bot_o        ({stk_bot_mask, stk_bot}),
     .used_o       (used_q),
@@ -378,7 +640,7 @@ module rt_trav_packet #(
   rt_trav_trail #(.MaxDepth (MaxDepth)) u_trail (
     .clk_i         (clk_i),
     .hold_i        (1'b0),
-    .clear_i       (state_q == PCheck),
+    .clear_i       (ev_check),
     .decide_i      (tr_decide),
     .restore_i     (tr_restore),
     .restart_i     (tr_restart),
@@ -392,10 +654,402 @@ module rt_trav_packet #(
     .pop_level_i   (pop_level_q),
     .found_o       (tr_found)
   );
-  logic [31:0] short_k, eb, seb;
-  assign short_k = {28'b0, cfg_short_k_i};
-  assign eb      = {24'b0, cfg_entry_bytes_i};
-  assign seb     = eb + 32'd1;             // short-stack entry: level, position, last
+
+  // ---- forming the packet: the slot's claim, the ray count and the tmax
+  // products received; the rays' registers take the set-up unit's ray at
+  // ld_lane_i ----
+  logic           closed_d, closed_en, n_en, inits_en;
+  logic [LaneW:0] inits_d;
+  assign closed_en = ev_open || close_i;
+  assign closed_d  = ev_open ? close_i : 1'b1;
+  assign n_en      = ev_open || close_i;
+  assign inits_en  = ev_open || init_i;
+  assign inits_d   = ev_open ? '0 : inits_q + 1'b1;
+  always_ff @(posedge clk_i) begin
+    if (closed_en) closed_q <= closed_d;
+    if (n_en)      n_q      <= close_n_i;
+    if (inits_en)  inits_q  <= inits_d;
+    // tmax * (1 + 2^-21): the set-up unit's, then the products of new hits
+    if (init_i)    tmax_s_q[init_lane_i] <= init_tmax_s_i;
+    if (mul_valid) tmax_s_q[mul_lane_d]  <= mul_res;
+    if (ld_i) begin
+      id_q[ld_lane_i]    <= ld_id_i;
+      org_q[ld_lane_i]   <= ld_org_i;
+      inv_q[ld_lane_i]   <= ld_inv_i;
+      tmin_q[ld_lane_i]  <= ld_tmin_i;
+      tmax0_q[ld_lane_i] <= ld_tmax_i;
+      kk_q[ld_lane_i]    <= ld_k_i;
+      shear_q[ld_lane_i] <= ld_shear_i;
+    end
+  end
+
+  // ---- the packet's traversal: its rays and scheme, the visit budget, the
+  // node being fetched (index, level, active rays), the leaf's rays, the
+  // child being entered, the push positions and the any-hit and closest-hit
+  // masks ----
+  logic [W-1:0]  all_d, m_d, cmask_d, done_d, hit_d, found_d;
+  logic [31:0]   visits_left_d, idx_d, cref_d;
+  logic [6:0]    level_d;
+  logic signed [7:0] pop_level_d;
+  logic [2:0]    push_p_d;
+  logic          m_en, visits_en, idx_en, level_en, pop_level_en, push_p_en, cref_en, done_en, hit_en;
+  logic [W-1:0]  tri_win;        // rays whose best so far a triangle result beats
+  // the next values by state (PCheck: the packet's start), the enables by
+  // the events
+  always_comb begin
+    all_d = W'((33'd1 << n_q) - 33'd1);
+    unique case (state_q)
+      PCheck:  m_d = all_d;
+      PChild:  m_d = cmask_q;                // the node entered
+      default: m_d = all_q & ~done_q;        // a restart
+    endcase
+    idx_d   = (state_q == PChild) ? {1'b0, cref_q[30:0]} : '0;
+    unique case (state_q)
+      PChild:  level_d = level_q + 7'd1;
+      PPop:    level_d = (used_q != '0) ? 7'(stk_top.level) : '0;   // an entry's level, or a restart
+      default: level_d = '0;
+    endcase
+    unique case (state_q)
+      PDecide: pop_level_d = 8'(level_q) - 8'sd1;  // no child: the pops start above
+      PChild:  pop_level_d = 8'(level_q);
+      default: pop_level_d = 8'(stk_top.level);
+    endcase
+    push_p_d = ev_take ? cnt_q - 3'd1 : push_p_q - 3'd1;
+    done_d   = ev_check ? '0 : done_q | found_q;
+    hit_d    = ev_check ? '0 : hit_q | found_q;
+    found_d  = ev_leaf ? '0 : found_q | tri_win;
+  end
+  // the child entered: the decision's, a popped entry's or a filled one's
+  assign cref_d  = ev_take ? node_ref_q[32*dec_s +: 32] : ev_pop_take ? stk_top.cref : mem_data_i[31:0];
+  assign cmask_d = ev_take ? cm_q[dec_s] : ev_pop_take ? pop_em : fill_em;
+  assign visits_left_d = ev_check ? cfg_max_visits_i : visits_left_q - 32'd1;
+  assign m_en         = ev_check || ev_inner_child || ev_restart;
+  assign visits_en    = ev_check || ev_visit || ev_leaf;
+  assign idx_en       = ev_check || ev_inner_child || ev_restart;
+  assign level_en     = ev_check || ev_inner_child || (ev_pop_take && !full) || ev_restart;
+  assign pop_level_en = ev_nochild || ev_leaf_child || (ev_pop && !full);
+  assign push_p_en    = ev_take || ev_push_skip || ev_push;
+  assign cref_en      = ev_take || ev_pop_take || ev_fill_take;
+  assign done_en      = ev_check || (ev_leaf_end && any_hit_q);
+  assign hit_en       = ev_check || ev_leaf_end;
+  always_ff @(posedge clk_i) begin
+    if (ev_check) begin
+      all_q    <= all_d;
+      scheme_q   <= cfg_scheme_i;
+      arity4_q   <= cfg_arity4_i;
+      any_hit_q  <= cfg_any_hit_i;
+      onchip_q   <= (SpW+1)'(cfg_stack_onchip_i);
+      capacity_q <= cfg_stack_capacity_i;
+      short_k_q  <= cfg_short_k_i;
+      entry_b_q  <= cfg_entry_bytes_i;
+    end
+    if (m_en)         m_q           <= m_d;
+    if (ev_leaf_child) lm_q         <= cmask_q;
+    if (visits_en)    visits_left_q <= visits_left_d;
+    if (idx_en)       idx_q         <= idx_d;
+    if (level_en)     level_q       <= level_d;
+    if (pop_level_en) pop_level_q   <= pop_level_d;
+    if (ev_take) begin
+      q_q     <= dec_q;
+      lastp_q <= dec_lastp;
+    end
+    if (push_p_en)    push_p_q      <= push_p_d;
+    if (cref_en) begin
+      cref_q  <= cref_d;
+      cmask_q <= cmask_d;
+    end
+    if (done_en)      done_q        <= done_d;
+    if (hit_en)       hit_q         <= hit_d;
+    found_q <= found_d;
+  end
+
+  // ---- the held node and the box results: each lane's hit joins its
+  // child's mask (in ray order), its entry distance the child's smallest ----
+  logic [W-1:0] cm_d, cm_rsp;     // the child's mask: next, with this response
+  logic [31:0]  ct_d, ct_rsp;
+  logic [3:0]   cm_en;
+  logic [1:0]   bk_d;
+  logic [BGW-1:0] bg_d;
+  logic [7:0]   b_iss_d, b_rcv_d;
+  logic         bk_en, b_iss_en, b_rcv_en;
+  logic [BoxLanes-1:0] box_hits;   // the response's lanes that hit
+  assign box_hits = box_rsp_lane_i & box_rsp_hit_i;
+  /* verilator tracing_off */
+  always_comb begin
+    logic [31:0] t;
+    cm_rsp = '0;
+    ct_rsp = PosInf;
+    t      = '0;
+    if (box_rsp_i) begin
+      cm_rsp = cm_q[box_rsp_k_i] | (W'(box_hits) << (32'(box_rsp_g_i) * BoxLanes));
+      t      = ct_q[box_rsp_k_i];
+      for (int l = 0; l < BoxLanes; l++) begin
+        if (box_rsp_lane_i[l] && box_rsp_hit_i[l] && rt_pkg::fp_lt(box_rsp_tnear_i[32*l +: 32], t)) begin
+          t = box_rsp_tnear_i[32*l +: 32];
+        end
+      end
+      ct_rsp = t;
+    end
+  end
+  /* verilator tracing_on */
+  // a node held clears every child; a response merges into its child
+  assign cm_d = ev_node ? '0 : cm_rsp;
+  assign ct_d = ev_node ? PosInf : ct_rsp;
+  always_comb begin
+    for (int k = 0; k < 4; k++) cm_en[k] = ev_node || (box_rsp_i && box_rsp_k_i == 2'(k));
+  end
+  assign bk_en    = ev_node || (ev_box_iss && !b_next[BGW]);
+  assign bk_d     = (state_q == PNodeWait) ? 2'd0 : bk_q + 2'd1;
+  assign bg_d     = (state_q != PNodeWait && b_next[BGW]) ? b_next[BGW-1:0] : b_first[BGW-1:0];
+  assign b_iss_en = ev_node || ev_box_iss;
+  assign b_iss_d  = (state_q == PNodeWait) ? 8'd0 : b_iss_q + 8'd1;
+  assign b_rcv_en = ev_node || box_rsp_i;
+  assign b_rcv_d  = ev_node ? 8'd0 : b_rcv_q + 8'd1;
+  always_ff @(posedge clk_i) begin
+    if (!rst_ni) begin
+      b_rcv_q <= '0;
+    end else begin
+      if (ev_node) begin
+        node_box_q <= mem_data_i[767:0];
+        node_ref_q <= nd.refs;
+        cnt_q      <= nd.cnt;
+        ord_q      <= nd.sord;
+      end
+      if (bk_en)    bk_q    <= bk_d;
+      if (b_iss_en) bg_q    <= bg_d;
+      if (b_iss_en) b_iss_q <= b_iss_d;
+      if (b_rcv_en) b_rcv_q <= b_rcv_d;
+    end
+  end
+  for (genvar k = 0; k < 4; k++) begin : g_child
+    always_ff @(posedge clk_i) begin
+      if (cm_en[k]) begin
+        cm_q[k] <= cm_d;
+        ct_q[k] <= ct_d;
+      end
+    end
+  end
+
+  // ---- the leaf: its triangles, the triangle held, the issues and the
+  // results; then the tmax products of its new hits ----
+  logic [4:0]     lf_i_d;
+  logic [TGW-1:0] tg_d;
+  logic [7:0]     t_iss_d, t_rcv_d;
+  logic [W-1:0]   mul_pend_d;
+  logic [LaneW:0] mul_out_d;
+  logic           lf_i_en, t_iss_en, t_rcv_en, mul_out_en;
+  assign lf_i_en    = ev_leaf || (ev_tri_iss && !t_next[TGW]);
+  assign lf_i_d     = ev_leaf ? 5'd0 : lf_i_q + 5'd1;
+  assign tg_d       = (!ev_leaf && t_next[TGW]) ? t_next[TGW-1:0] : t_first[TGW-1:0];
+  assign t_iss_en   = ev_leaf || ev_tri_iss;
+  assign t_iss_d    = ev_leaf ? 8'd0 : t_iss_q + 8'd1;
+  assign t_rcv_en   = ev_leaf || tri_rsp_i;
+  assign t_rcv_d    = ev_leaf ? 8'd0 : t_rcv_q + 8'd1;
+  assign mul_pend_d = ev_leaf_end ? found_q : mul_pend_q & ~(W'(mul_start) << mul_lane);
+  assign mul_out_en = ev_leaf_end || mul_valid;
+  always_comb begin
+    mul_out_d = mul_out_q - 1'b1;
+    if (ev_leaf_end) mul_out_d = (LaneW+1)'(popc(found_q));
+  end
+  always_ff @(posedge clk_i) begin
+    if (!rst_ni) begin
+      t_rcv_q    <= '0;
+      mul_pend_q <= '0;
+    end else begin
+      if (ev_leaf) begin
+        lf_first_q <= {5'b0, cref_q[30:4]};
+        lf_cnt_q   <= {1'b0, cref_q[3:0]} + 5'd1;
+      end
+      if (lf_i_en)  lf_i_q  <= lf_i_d;
+      if (t_iss_en) tg_q    <= tg_d;
+      if (t_iss_en) t_iss_q <= t_iss_d;
+      if (t_rcv_en) t_rcv_q <= t_rcv_d;
+      if (ev_tfetch) begin
+        tri_vert_q <= mem_data_i[287:0];
+        tri_prim_q <= mem_data_i[319:288];
+      end
+      mul_pend_q <= mul_pend_d;
+      if (mul_out_en) mul_out_q <= mul_out_d;
+    end
+  end
+
+  // a triangle result beats a ray's best so far: a closer hit, or as close
+  // with a lower primitive
+  /* verilator tracing_off */
+  always_comb begin
+    logic [LaneW-1:0] r;
+    logic [31:0] tt;
+    tri_win = '0;
+    r  = '0;
+    tt = '0;
+    if (tri_rsp_i) begin
+      for (int l = 0; l < TriLanes; l++) begin
+        r  = LaneW'(32'(tri_rsp_g_i) * TriLanes + l);
+        tt = tri_rsp_t_i[32*l +: 32];
+        if (tri_rsp_lane_i[l] && tri_rsp_hit_i[l] &&
+            (rt_pkg::fp_lt(tt, bt_q[32*r +: 32]) ||
+             (rt_pkg::fp_eq(tt, bt_q[32*r +: 32]) && tri_rsp_prim_i < bprim_q[32*r +: 32]))) begin
+          tri_win[r] = 1'b1;
+        end
+      end
+    end
+  end
+  /* verilator tracing_on */
+
+  // ---- each ray's registers: the tmax the units use, the closest hit so
+  // far and the ray's counters, each group written whole with its enable ----
+  logic [32*W-1:0] tmax_d, bt_d, bprim_d, bu_d, bv_d, c_nodes_d, c_box_d, c_leaves_d, c_tri_d, c_rst_d;
+  logic            tmax_en, bt_en, best_en, c_node_en, c_leaf_en, c_tri_en, c_rst_en;
+  assign tmax_en   = ld_i || ev_leaf_end;
+  assign bt_en     = ld_i || tri_win != '0;
+  assign best_en   = ev_check || tri_win != '0;
+  assign c_node_en = ev_check || ev_node;
+  assign c_leaf_en = ev_check || ev_leaf;
+  assign c_tri_en  = ev_check || ev_tfetch;
+  assign c_rst_en  = ev_check || ev_restart;
+  always_comb begin
+    // a ray loaded; the leaf's closest hits become their rays' tmax
+    tmax_d = tmax_q;
+    if (ld_i) tmax_d[32*ld_lane_i +: 32] = ld_tmax_i;
+    if (ev_leaf_end) begin
+      for (int r = 0; r < W; r++) begin
+        if (found_q[r]) tmax_d[32*r +: 32] = bt_q[32*r +: 32];
+      end
+    end
+  end
+  always_comb begin
+    // a ray loaded (its tmax the distance to beat); a triangle result
+    // beating a ray's best, with its primitive and barycentrics; the
+    // packet's start clears the primitives and barycentrics
+    bt_d    = bt_q;
+    bprim_d = bprim_q;
+    bu_d    = bu_q;
+    bv_d    = bv_q;
+    if (ld_i) bt_d[32*ld_lane_i +: 32] = ld_tmax_i;
+    if (tri_rsp_i) begin
+      for (int r = 0; r < W; r++) begin
+        if (tri_win[r]) begin
+          bt_d[32*r +: 32]    = tri_rsp_t_i[32*(r % TriLanes) +: 32];
+          bprim_d[32*r +: 32] = tri_rsp_prim_i;
+          bu_d[32*r +: 32]    = tri_rsp_u_i[32*(r % TriLanes) +: 32];
+          bv_d[32*r +: 32]    = tri_rsp_v_i[32*(r % TriLanes) +: 32];
+        end
+      end
+    end
+    if (ev_check) begin
+      bprim_d = {W{32'hffff_ffff}};
+      bu_d    = '0;
+      bv_d    = '0;
+    end
+  end
+  always_comb begin
+    // the counters: zero at the packet's start; with their event, one more
+    // for each ray concerned (the box tests: the node's children)
+    c_nodes_d  = '0;
+    c_leaves_d = '0;
+    c_tri_d    = '0;
+    c_rst_d    = '0;
+    if (state_q == PNodeWait) begin
+      for (int r = 0; r < W; r++) c_nodes_d[32*r +: 32] = c_nodes_q[32*r +: 32] + 32'(m_q[r]);
+    end
+    if (ev_leaf) begin
+      for (int r = 0; r < W; r++) c_leaves_d[32*r +: 32] = c_leaves_q[32*r +: 32] + 32'(lm_q[r]);
+    end
+    if (state_q == PTriWait) begin
+      for (int r = 0; r < W; r++) c_tri_d[32*r +: 32] = c_tri_q[32*r +: 32] + 32'(lm_q[r]);
+    end
+    if (ev_restart) begin
+      for (int r = 0; r < W; r++) c_rst_d[32*r +: 32] = c_rst_q[32*r +: 32] + 32'(all_q[r] && !done_q[r]);
+    end
+  end
+  always_comb begin
+    // the box tests: the node's children, with the node's response
+    c_box_d = '0;
+    if (state_q == PNodeWait && mem_rsp_i) begin
+      for (int r = 0; r < W; r++) c_box_d[32*r +: 32] = c_box_q[32*r +: 32] + (m_q[r] ? 32'(nd.cnt) : 32'd0);
+    end
+  end
+  always_ff @(posedge clk_i) begin
+    if (tmax_en) tmax_q <= tmax_d;
+    if (bt_en)   bt_q   <= bt_d;
+    if (best_en) begin
+      bprim_q <= bprim_d;
+      bu_q    <= bu_d;
+      bv_q    <= bv_d;
+    end
+    if (c_node_en) begin
+      c_nodes_q <= c_nodes_d;
+      c_box_q   <= c_box_d;
+    end
+    if (c_leaf_en) c_leaves_q <= c_leaves_d;
+    if (c_tri_en)  c_tri_q    <= c_tri_d;
+    if (c_rst_en)  c_rst_q    <= c_rst_d;
+  end
+
+  // ---- the packet's counters: zero at its start, each moved by its event ----
+  logic [31:0] p_nf_d, p_lv_d, p_tf_d, p_bi_d, p_bu_d, p_ti_d, p_tu_d, p_rst_d;
+  logic [31:0] p_push_d, p_pop_d, p_spill_d, p_fill_d, p_maxd_d;
+  logic        p_nf_en, p_lv_en, p_tf_en, p_box_en, p_tri_en, p_rst_en;
+  logic        p_push_en, p_pop_en, p_spill_en, p_fill_en, p_maxd_en;
+  always_comb begin
+    p_nf_en    = ev_check || ev_nfetch;
+    p_lv_en    = ev_check || ev_leaf;
+    p_tf_en    = ev_check || ev_tfetch;
+    p_box_en   = ev_check || ev_box_iss;
+    p_tri_en   = ev_check || ev_tri_iss;
+    p_rst_en   = ev_check || ev_restart;
+    p_push_en  = ev_check || ev_push;
+    p_pop_en   = ev_check || ev_pop || ev_fill;
+    p_spill_en = ev_check || ev_spill;
+    p_fill_en  = ev_check || ev_fill;
+    // the most entries: the full stack's count after a push, the short
+    // stack's while below k
+    p_maxd_en  = ev_check ||
+                 (ev_push && full && 32'(depth_q) + 32'd1 > p_maxd_q) ||
+                 (ev_push && !full && 32'(used_q) < short_k && 32'(used_q) + 32'd1 > p_maxd_q);
+  end
+  always_comb begin
+    {p_nf_d, p_lv_d, p_tf_d, p_bi_d, p_bu_d, p_ti_d, p_tu_d, p_rst_d} = '0;
+    {p_push_d, p_pop_d, p_spill_d, p_fill_d, p_maxd_d} = '0;
+    if (state_q == PNodeWait) p_nf_d = p_nf_q + 32'd1;
+    if (ev_leaf)              p_lv_d = p_lv_q + 32'd1;
+    if (state_q == PTriWait)  p_tf_d = p_tf_q + 32'd1;
+    if (ev_box_iss) begin
+      p_bi_d = p_bi_q + 32'd1;
+      p_bu_d = p_bu_q + 32'(popc(W'(bgroup(m_q, bg_q))));
+    end
+    if (ev_tri_iss) begin
+      p_ti_d = p_ti_q + 32'd1;
+      p_tu_d = p_tu_q + 32'(popc(W'(tgroup(lm_q, tg_q))));
+    end
+    if (ev_restart) p_rst_d = p_rst_q + 32'd1;
+    if (ev_push) begin
+      p_push_d = p_push_q + (full ? eb : seb);
+      p_maxd_d = full ? 32'(depth_q) + 32'd1 : 32'(used_q) + 32'd1;
+    end
+    if (ev_pop || state_q == PFillWait) p_pop_d = p_pop_q + ((ev_pop && !full) ? seb : eb);
+    if (state_q == PSpillWait) p_spill_d = p_spill_q + eb;
+    if (state_q == PFillWait)  p_fill_d  = p_fill_q + eb;
+  end
+  always_ff @(posedge clk_i) begin
+    if (p_nf_en)    p_nf_q    <= p_nf_d;
+    if (p_lv_en)    p_lv_q    <= p_lv_d;
+    if (p_tf_en)    p_tf_q    <= p_tf_d;
+    if (p_box_en) begin
+      p_bi_q <= p_bi_d;
+      p_bu_q <= p_bu_d;
+    end
+    if (p_tri_en) begin
+      p_ti_q <= p_ti_d;
+      p_tu_q <= p_tu_d;
+    end
+    if (p_rst_en)   p_rst_q   <= p_rst_d;
+    if (p_push_en)  p_push_q  <= p_push_d;
+    if (p_pop_en)   p_pop_q   <= p_pop_d;
+    if (p_spill_en) p_spill_q <= p_spill_d;
+    if (p_fill_en)  p_fill_q  <= p_fill_d;
+    if (p_maxd_en)  p_maxd_q  <= p_maxd_d;
+  end
 
   // ---- requests ----
   always_comb begin
@@ -406,7 +1060,7 @@ module rt_trav_packet #(
     mem_wdata_o = '0;
     unique case (state_q)
       PNodeReq: begin
-        mem_req_o   = !(trail_scheme && level_q >= 7'(MaxDepth)) && (visits_left_q != '0);
+        mem_req_o   = nreq_ok;
         mem_index_o = idx_q;
       end
       PTriReq: begin
@@ -449,7 +1103,7 @@ module rt_trav_packet #(
       box_org_o[96*l +: 96]  = org_q[r];
       box_inv_o[96*l +: 96]  = inv_q[r];
       box_tmin_o[32*l +: 32] = tmin_q[r];
-      box_tmax_o[32*l +: 32] = tmax_q[r];
+      box_tmax_o[32*l +: 32] = tmax_q[32*r +: 32];
     end
     for (int l = 0; l < TriLanes; l++) begin
       logic [LaneW-1:0] r;
@@ -458,7 +1112,7 @@ module rt_trav_packet #(
       tri_k_o[6*l +: 6]       = kk_q[r];
       tri_shear_o[96*l +: 96] = shear_q[r];
       tri_tmin_o[32*l +: 32]  = tmin_q[r];
-      tri_tmax_o[32*l +: 32]  = tmax_q[r];
+      tri_tmax_o[32*l +: 32]  = tmax_q[32*r +: 32];
     end
   end
   /* verilator tracing_on */
@@ -470,7 +1124,14 @@ module rt_trav_packet #(
 
   assign idle_o = (state_q == PIdle);
 
-  // ---- results ----
+  // ---- results: one ray a cycle from rr_q, moved on by each ack ----
+  logic [LaneW:0] rr_d;
+  logic           rr_en;
+  assign rr_en = ev_check || ev_ack;
+  assign rr_d  = ev_check ? '0 : rr_q + 1'b1;
+  always_ff @(posedge clk_i) begin
+    if (rr_en) rr_q <= rr_d;
+  end
   logic [LaneW-1:0] rl;
   assign rl = rr_q[LaneW-1:0];
   assign res_valid_o  = (state_q == PDone);
@@ -478,18 +1139,16 @@ module rt_trav_packet #(
   assign res_id_o     = id_q[rl];
   assign res_status_o = status_q;
   assign res_hit_o    = (status_q == rt_pkg::StatusOk) && hit_q[rl];
-  assign res_prim_o   = (status_q == rt_pkg::StatusOk) ? bprim_q[rl] : 32'hffff_ffff;
-  assign res_t_o      = (status_q == rt_pkg::StatusOk) ? bt_q[rl] : tmax0_q[rl];
-  assign res_u_o      = (status_q == rt_pkg::StatusOk) ? bu_q[rl] : '0;
-  assign res_v_o      = (status_q == rt_pkg::StatusOk) ? bv_q[rl] : '0;
-  assign res_ctr_o    = {160'b0, c_rst_q[rl], c_tri_q[rl], c_box_q[rl], c_leaves_q[rl], c_nodes_q[rl]};
+  assign res_prim_o   = (status_q == rt_pkg::StatusOk) ? bprim_q[32*rl +: 32] : 32'hffff_ffff;
+  assign res_t_o      = (status_q == rt_pkg::StatusOk) ? bt_q[32*rl +: 32] : tmax0_q[rl];
+  assign res_u_o      = (status_q == rt_pkg::StatusOk) ? bu_q[32*rl +: 32] : '0;
+  assign res_v_o      = (status_q == rt_pkg::StatusOk) ? bv_q[32*rl +: 32] : '0;
+  assign res_ctr_o    = {160'b0, c_rst_q[32*rl +: 32], c_tri_q[32*rl +: 32], c_box_q[32*rl +: 32],
+                         c_leaves_q[32*rl +: 32], c_nodes_q[32*rl +: 32]};
   assign pkt_ctr_o    = {p_maxd_q, p_fill_q, p_spill_q, p_pop_q, p_push_q, p_rst_q, p_tu_q, p_ti_q,
                          p_bu_q, p_bi_q, p_tf_q, p_lv_q, p_nf_q};
 
   // ---- tmax * (1 + 2^-21) of a leaf's new hits, one ray per cycle ----
-  logic             mul_start, mul_valid;
-  logic [LaneW-1:0] mul_lane, mul_lane_d;
-  logic [31:0]      mul_res;
   /* verilator tracing_off */
   always_comb begin
     mul_lane = '0;
@@ -502,431 +1161,12 @@ module rt_trav_packet #(
   /* verilator tracing_on */
   assign mul_start = (state_q == PTmax) && (mul_pend_q != '0);
   rt_fp_mul #(.SyncReset (1'b1)) u_tmax_mul (
-    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (mul_start), .a_i (bt_q[mul_lane]),
+    .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (mul_start), .a_i (bt_q[32*mul_lane +: 32]),
     .b_i (rt_pkg::BoxRobustScale), .valid_o (mul_valid), .result_o (mul_res)
   );
   rt_delay #(.Width (LaneW), .Depth (rt_pkg::FpMulLatency)) u_mul_lane (
     .clk_i (clk_i), .valid_i (mul_start), .d_i (mul_lane), .q_o (mul_lane_d)
   );
-
-  // ---- the state machine ----
-  /* verilator tracing_off */
-  /* verilator lint_off UNUSEDSIGNAL */
-  rt_pkg::node_dec_t nd;   // PNodeWait's node (not in its block: yosys 0.23 reads no members there)
-  /* verilator lint_on UNUSEDSIGNAL */
-  always_ff @(posedge clk_i) begin
-    if (!rst_ni) begin
-      state_q <= PIdle;
-      status_q <= rt_pkg::StatusOk;
-      b_rcv_q <= '0;
-      t_rcv_q <= '0;
-      mul_pend_q <= '0;
-    end else begin
-      // loading the packet
-      if (ld_i) begin
-        id_q[ld_lane_i]    <= ld_id_i;
-        org_q[ld_lane_i]   <= ld_org_i;
-        inv_q[ld_lane_i]   <= ld_inv_i;
-        tmin_q[ld_lane_i]  <= ld_tmin_i;
-        tmax_q[ld_lane_i]  <= ld_tmax_i;
-        tmax0_q[ld_lane_i] <= ld_tmax_i;
-        bt_q[ld_lane_i]    <= ld_tmax_i;
-        kk_q[ld_lane_i]    <= ld_k_i;
-        shear_q[ld_lane_i] <= ld_shear_i;
-      end
-      if (init_i) begin
-        tmax_s_q[init_lane_i] <= init_tmax_s_i;
-        inits_q <= inits_q + 1'b1;
-      end
-      if (close_i) begin
-        closed_q <= 1'b1;
-        n_q      <= close_n_i;
-      end
-
-      // box results: each lane's hit joins its child's mask, in ray order
-      if (box_rsp_i) begin
-        logic [31:0] t;
-        t = ct_q[box_rsp_k_i];
-        for (int l = 0; l < BoxLanes; l++) begin
-          if (box_rsp_lane_i[l] && box_rsp_hit_i[l]) begin
-            cm_q[box_rsp_k_i][32'(box_rsp_g_i) * BoxLanes + l] <= 1'b1;
-            if (rt_pkg::fp_lt(box_rsp_tnear_i[32*l +: 32], t)) t = box_rsp_tnear_i[32*l +: 32];
-          end
-        end
-        ct_q[box_rsp_k_i] <= t;
-        b_rcv_q <= b_rcv_q + 8'd1;
-      end
-      // triangle results: each lane's hit against its ray's best so far
-      if (tri_rsp_i) begin
-        for (int l = 0; l < TriLanes; l++) begin
-          logic [LaneW-1:0] r;
-          logic [31:0] tt;
-          r  = LaneW'(32'(tri_rsp_g_i) * TriLanes + l);
-          tt = tri_rsp_t_i[32*l +: 32];
-          if (tri_rsp_lane_i[l] && tri_rsp_hit_i[l] &&
-              (rt_pkg::fp_lt(tt, bt_q[r]) || (rt_pkg::fp_eq(tt, bt_q[r]) && tri_rsp_prim_i < bprim_q[r]))) begin
-            bt_q[r]    <= tt;
-            bprim_q[r] <= tri_rsp_prim_i;
-            bu_q[r]    <= tri_rsp_u_i[32*l +: 32];
-            bv_q[r]    <= tri_rsp_v_i[32*l +: 32];
-            found_q[r] <= 1'b1;
-          end
-        end
-        t_rcv_q <= t_rcv_q + 8'd1;
-      end
-      if (mul_valid) begin
-        tmax_s_q[mul_lane_d] <= mul_res;
-        mul_out_q <= mul_out_q - 1'b1;
-      end
-      if (mul_start) mul_pend_q[mul_lane] <= 1'b0;
-
-      unique case (state_q)
-        PIdle: if (open_i) begin
-          inits_q  <= '0;
-          closed_q <= close_i;
-          n_q      <= close_n_i;
-          state_q  <= PLoad;
-        end
-
-        PLoad: if (closed_q && inits_q == n_q) begin
-          state_q <= (n_q == '0) ? PIdle : PCheck;
-        end
-
-        PCheck: begin
-          all_q    <= W'((33'd1 << n_q) - 33'd1);
-          m_q      <= W'((33'd1 << n_q) - 33'd1);
-          done_q   <= '0;
-          hit_q    <= '0;
-          scheme_q <= cfg_scheme_i;
-          arity4_q <= cfg_arity4_i;
-          visits_left_q <= cfg_max_visits_i;
-          idx_q    <= '0;
-          level_q  <= '0;
-          status_q <= rt_pkg::StatusOk;
-          rr_q     <= '0;
-          for (int r = 0; r < W; r++) begin
-            bprim_q[r] <= 32'hffff_ffff;
-            bu_q[r]    <= '0;
-            bv_q[r]    <= '0;
-            {c_nodes_q[r], c_leaves_q[r], c_box_q[r], c_tri_q[r], c_rst_q[r]} <= '0;
-          end
-          {p_nf_q, p_lv_q, p_tf_q, p_bi_q, p_bu_q, p_ti_q, p_tu_q, p_rst_q} <= '0;
-          {p_push_q, p_pop_q, p_spill_q, p_fill_q, p_maxd_q} <= '0;
-          if (cfg_node_count_i == '0) begin
-            status_q <= rt_pkg::StatusNodeIndex;
-            state_q  <= PDone;
-          end else if ((cfg_scheme_i == rt_pkg::TravFullStack &&
-                        (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
-                       (cfg_scheme_i == rt_pkg::TravShortStack &&
-                        (cfg_short_k_i == '0 || cfg_short_k_i > 4'd8))) begin
-            status_q <= rt_pkg::StatusStack;
-            state_q  <= PDone;
-          end else if (cfg_scheme_i == rt_pkg::TravParentBacktrack) begin
-            status_q <= rt_pkg::StatusNode;
-            state_q  <= PDone;
-          end else begin
-            state_q <= PNodeReq;
-          end
-        end
-
-        PNodeReq: begin
-          if (trail_scheme && level_q >= 7'(MaxDepth)) begin
-            status_q <= rt_pkg::StatusDepth;
-            state_q  <= PDone;
-          end else if (visits_left_q == '0) begin
-            status_q <= rt_pkg::StatusVisits;
-            state_q  <= PDone;
-          end else if (mem_gnt_i) begin
-            visits_left_q <= visits_left_q - 32'd1;
-            state_q <= PNodeWait;
-          end
-        end
-
-        PNodeWait: if (mem_rsp_i) begin
-          // decode and check the node (rt_pkg::node_decode) with the sign
-          // order of the leader, ray 0, which must name each child once
-          rt_pkg::trav_status_e derr;
-          /* verilator lint_off BLKSEQ */
-          nd = rt_pkg::node_decode(mem_data_i, arity4_q, {inv_q[0][95], inv_q[0][63], inv_q[0][31]},
-                                   cfg_node_count_i, cfg_tri_count_i);
-          /* verilator lint_on BLKSEQ */
-          derr = nd.err;
-          if (derr == rt_pkg::StatusOk && !nd.order_ok) derr = rt_pkg::StatusNode;
-          if (mem_err_i) begin
-            status_q <= rt_pkg::StatusMem;
-            state_q  <= PDone;
-          end else begin
-            p_nf_q <= p_nf_q + 32'd1;
-            if (derr != rt_pkg::StatusOk) begin
-              status_q <= derr;
-              state_q  <= PDone;
-            end else begin
-              /* verilator lint_off UNUSEDSIGNAL */
-          logic [BGW:0] g0;   // the found bit of g0 is known
-          /* verilator lint_on UNUSEDSIGNAL */
-              g0 = bnext(m_q, '0);
-              for (int k = 0; k < 4; k++) begin
-                node_ref_q[k] <= nd.refs[32*k +: 32];
-                cm_q[k] <= '0;
-                ct_q[k] <= PosInf;
-              end
-              node_box_q <= mem_data_i[767:0];
-              cnt_q   <= nd.cnt;
-              ord_q   <= nd.sord;
-              for (int r = 0; r < W; r++) begin
-                if (m_q[r]) begin
-                  c_nodes_q[r] <= c_nodes_q[r] + 32'd1;
-                  c_box_q[r]   <= c_box_q[r] + 32'(nd.cnt);
-                end
-              end
-              bk_q    <= '0;
-              bg_q    <= g0[BGW-1:0];
-              b_iss_q <= '0;
-              b_rcv_q <= '0;
-              state_q <= PBox;
-            end
-          end
-        end
-
-        PBox: if (box_gnt_i) begin
-          /* verilator lint_off UNUSEDSIGNAL */
-          logic [BGW:0] gn, g0;   // the found bit of g0 is known
-          /* verilator lint_on UNUSEDSIGNAL */
-          gn = bnext(m_q, (BGW+1)'(bg_q) + 1'b1);
-          g0 = bnext(m_q, '0);
-          p_bi_q  <= p_bi_q + 32'd1;
-          p_bu_q  <= p_bu_q + 32'(popc(W'(bgroup(m_q, bg_q)) ));
-          b_iss_q <= b_iss_q + 8'd1;
-          if (gn[BGW]) begin
-            bg_q <= gn[BGW-1:0];
-          end else begin
-            bg_q <= g0[BGW-1:0];
-            bk_q <= bk_q + 2'd1;
-            if (3'(bk_q) + 3'd1 == cnt_q) state_q <= PBoxWait;
-          end
-        end
-
-        PBoxWait: if (b_rcv_q == b_iss_q && !box_rsp_i) state_q <= PDecide;
-
-        PDecide: begin
-          if (!dec_found) begin
-            pop_level_q <= 8'(level_q) - 8'sd1;
-            state_q     <= PPop;
-          end else begin
-            q_q      <= dec_q;
-            lastp_q  <= dec_lastp;
-            push_p_q <= cnt_q - 3'd1;
-            cref_q   <= node_ref_q[ord_q[2*dec_q[1:0] +: 2]];
-            cmask_q  <= cm_q[ord_q[2*dec_q[1:0] +: 2]];
-            state_q  <= pushes ? PPush : PChild;
-          end
-        end
-
-        PPush: begin
-          if (push_p_q <= q_q) begin
-            state_q <= PChild;
-          end else if (!hp[push_p_q[1:0]]) begin
-            push_p_q <= push_p_q - 3'd1;
-          end else if (scheme_q == rt_pkg::TravFullStack) begin
-            if (push_full) begin
-              status_q <= rt_pkg::StatusStack;
-              state_q  <= PDone;
-            end else if (push_spill) begin
-              state_q <= PSpillReq;
-            end else begin
-              p_push_q <= p_push_q + eb;
-              if (32'(depth_q) + 32'd1 > p_maxd_q) p_maxd_q <= 32'(depth_q) + 32'd1;
-              push_p_q <= push_p_q - 3'd1;
-            end
-          end else begin
-            if (32'(used_q) < short_k) begin
-              if (32'(used_q) + 32'd1 > p_maxd_q) p_maxd_q <= 32'(used_q) + 32'd1;
-            end
-            p_push_q <= p_push_q + seb;
-            push_p_q <= push_p_q - 3'd1;
-          end
-        end
-
-        PSpillReq: if (mem_gnt_i) state_q <= PSpillWait;
-
-        PSpillWait: if (mem_rsp_i) begin
-          if (mem_err_i) begin
-            status_q <= rt_pkg::StatusMem;
-            state_q  <= PDone;
-          end else begin
-            p_spill_q <= p_spill_q + eb;
-            state_q   <= PPush;
-          end
-        end
-
-        PChild: begin
-          if (cref_q[31]) begin
-            pop_level_q <= 8'(level_q);
-            lm_q        <= cmask_q;
-            state_q     <= PLeaf;
-          end else begin
-            idx_q   <= {1'b0, cref_q[30:0]};
-            level_q <= level_q + 7'd1;
-            m_q     <= cmask_q;
-            state_q <= PNodeReq;
-          end
-        end
-
-        PPop: begin
-          if (scheme_q == rt_pkg::TravFullStack) begin
-            if (depth_q == '0) begin
-              state_q <= PDone;
-            end else if (used_q == '0) begin
-              state_q <= PFillReq;
-            end else begin
-              logic [W-1:0] em;
-              em = pop_em;
-              p_pop_q  <= p_pop_q + eb;
-              if (em != '0) begin
-                cref_q  <= stk_top.cref;
-                cmask_q <= em;
-                state_q <= PChild;
-              end
-            end
-          end else if (used_q != '0) begin
-            logic [5:0] el;
-            logic [W-1:0] em;
-            el = stk_top.level;
-            em = pop_em;
-            p_pop_q <= p_pop_q + seb;
-            pop_level_q <= 8'(el);
-            if (em != '0) begin
-              cref_q  <= stk_top.cref;
-              cmask_q <= em;
-              level_q <= 7'(el);
-              state_q <= PChild;
-            end
-          end else if (!tr_found) begin
-            state_q <= PDone;
-          end else begin
-            p_rst_q <= p_rst_q + 32'd1;
-            for (int r = 0; r < W; r++) begin
-              if (all_q[r] && !done_q[r]) c_rst_q[r] <= c_rst_q[r] + 32'd1;
-            end
-            m_q     <= all_q & ~done_q;
-            idx_q   <= '0;
-            level_q <= '0;
-            state_q <= PNodeReq;
-          end
-        end
-
-        PFillReq: if (mem_gnt_i) state_q <= PFillWait;
-
-        PFillWait: if (mem_rsp_i) begin
-          if (mem_err_i) begin
-            status_q <= rt_pkg::StatusMem;
-            state_q  <= PDone;
-          end else begin
-            logic [W-1:0] em;
-            em = fill_em;
-            p_fill_q  <= p_fill_q + eb;
-            p_pop_q   <= p_pop_q + eb;
-            if (em != '0) begin
-              cref_q  <= mem_data_i[31:0];
-              cmask_q <= em;
-              state_q <= PChild;
-            end else begin
-              state_q <= PPop;
-            end
-          end
-        end
-
-        PLeaf: begin
-          if (visits_left_q == '0) begin
-            status_q <= rt_pkg::StatusVisits;
-            state_q  <= PDone;
-          end else begin
-            /* verilator lint_off UNUSEDSIGNAL */
-          logic [TGW:0] g0;   // the found bit of g0 is known
-          /* verilator lint_on UNUSEDSIGNAL */
-            g0 = tnext(lm_q, '0);
-            visits_left_q <= visits_left_q - 32'd1;
-            p_lv_q     <= p_lv_q + 32'd1;
-            for (int r = 0; r < W; r++) begin
-              if (lm_q[r]) c_leaves_q[r] <= c_leaves_q[r] + 32'd1;
-            end
-            lf_first_q <= {5'b0, cref_q[30:4]};
-            lf_cnt_q   <= {1'b0, cref_q[3:0]} + 5'd1;
-            lf_i_q     <= '0;
-            tg_q       <= g0[TGW-1:0];
-            t_iss_q    <= '0;
-            t_rcv_q    <= '0;
-            found_q    <= '0;
-            state_q    <= PTriReq;
-          end
-        end
-
-        PTriReq: if (mem_gnt_i) state_q <= PTriWait;
-
-        PTriWait: if (mem_rsp_i) begin
-          if (mem_err_i) begin
-            status_q <= rt_pkg::StatusMem;
-            state_q  <= PDrain;
-          end else begin
-            p_tf_q     <= p_tf_q + 32'd1;
-            tri_vert_q <= mem_data_i[287:0];
-            tri_prim_q <= mem_data_i[319:288];
-            for (int r = 0; r < W; r++) begin
-              if (lm_q[r]) c_tri_q[r] <= c_tri_q[r] + 32'd1;
-            end
-            state_q <= PTriIssue;
-          end
-        end
-
-        PTriIssue: if (tri_gnt_i) begin
-          /* verilator lint_off UNUSEDSIGNAL */
-          logic [TGW:0] gn, g0;   // the found bit of g0 is known
-          /* verilator lint_on UNUSEDSIGNAL */
-          gn = tnext(lm_q, (TGW+1)'(tg_q) + 1'b1);
-          g0 = tnext(lm_q, '0);
-          p_ti_q  <= p_ti_q + 32'd1;
-          p_tu_q  <= p_tu_q + 32'(popc(W'(tgroup(lm_q, tg_q))));
-          t_iss_q <= t_iss_q + 8'd1;
-          if (gn[TGW]) begin
-            tg_q <= gn[TGW-1:0];
-          end else begin
-            tg_q   <= g0[TGW-1:0];
-            lf_i_q <= lf_i_q + 5'd1;
-            state_q <= (lf_i_q + 5'd1 == lf_cnt_q) ? PTriDrain : PTriReq;
-          end
-        end
-
-        PTriDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_q <= PLeafEnd;
-
-        PLeafEnd: begin
-          for (int r = 0; r < W; r++) begin
-            if (found_q[r]) begin
-              tmax_q[r] <= bt_q[r];
-              hit_q[r]  <= 1'b1;
-            end
-          end
-          if (cfg_any_hit_i) done_q <= done_q | found_q;
-          mul_pend_q <= found_q;
-          mul_out_q  <= (LaneW+1)'(popc(found_q));
-          state_q    <= PTmax;
-        end
-
-        PTmax: if (mul_pend_q == '0 && mul_out_q == '0 && !mul_valid) begin
-          state_q <= ((done_q & all_q) == all_q) ? PDone : PPop;
-        end
-
-        PDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_q <= PDone;
-
-        PDone: if (res_ack_i) begin
-          rr_q <= rr_q + 1'b1;
-          if (rr_q + 1'b1 == n_q) state_q <= PIdle;
-        end
-
-        default: state_q <= PIdle;
-      endcase
-    end
-  end
-  /* verilator tracing_on */
 
 `ifdef RT_ASSERTIONS
   // ---- assertions (built with Verilator --assert) ----
