@@ -17,16 +17,21 @@
 // stack (k entries with level, position and last bit) and restart trail.
 // Parent backtrack is refused (status StatusNode on every ray).
 //
-// Structure: a sequencer. Its state (state_q) and every register's next
-// value (the _d signals, with enables _en) are combinational: the events
-// of this cycle (ev_*, one per transition or branch of the state machine)
-// are formed from the state and the inputs, and each register group takes
-// its next value from them. The registers are clocked blocks by group:
-// the state and status; packet formation and the rays' set-up values; the
+// Structure: a sequencer. Its next state and status (state_d, status_d)
+// are combinational from the slot's own registers, with the event the
+// state waits for (wait_d; WNone: its go_d); the state's clocked block takes
+// the edge when that event fires, and decides a response's outcome (a
+// memory error, a bad node, a filled entry no ray needs) and the launch's
+// refusal itself, so no combinational logic reads the engine's handshakes.
+// The events of this cycle (ev_*, one per transition or branch of the
+// state machine) enable the register groups, each a clocked block: the
+// state and status; packet formation and the rays' set-up values; the
 // traversal (masks, scheme, visit budget, node index and level, the child
 // entered, the push positions); the held node and the box results; the
-// leaf and the tmax products; each ray's closest hit, tmax and counters
-// (one block per ray); the packet's counters; the result port. The stack
+// leaf and the tmax products; each ray's closest hit and tmax, and its
+// counters (each ray's part written at its event); the packet's counters;
+// the result port. Data that comes with an event (a filled entry, a box or
+// triangle result) is loaded by its clocked block. The stack
 // (rt_trav_stack) and restart trail (rt_trav_trail) take one operation a
 // cycle, chosen from the same events.
 module rt_trav_packet #(
@@ -291,29 +296,20 @@ module rt_trav_packet #(
   end
 
   // The rays of a deferred entry that still need it (rt_exec.c live_mask):
-  // not done, and the entry distance within the ray's widened tmax; for the
-  // on-chip top entry (PPop) and for an entry being filled (PFillWait, with
-  // its response).
-  logic [W-1:0] pop_em, fill_em;
-  /* verilator tracing_off */
-  always_comb begin
-    logic [31:0] tn;
-    logic [W-1:0] m;
-    pop_em = '0;
-    fill_em = '0;
-    tn = '0;
-    m = '0;
-    if (state_q == PPop || (state_q == PFillWait && mem_rsp_i)) begin
-      tn = (state_q == PPop) ? stk_top.tnear : mem_data_i[63:32];
-      m  = ((state_q == PPop) ? stk_top_mask : mem_data_i[64 +: W]) & ~done_q;
-      for (int r = 0; r < W; r++) begin
-        if (m[r] && !f_le(tn, tmax_s_q[r])) m[r] = 1'b0;
-      end
-      pop_em  = m;
-      fill_em = m;
+  // not done, and the entry distance tn within the ray's widened tmax; for
+  // the on-chip top entry (pop_em, PPop) and, at the edge, for an entry
+  // filled from memory (its response's distance and mask).
+  function automatic logic [W-1:0] live(input logic [31:0] tn, input logic [W-1:0] m);
+    live = m & ~done_q;
+    for (int r = 0; r < W; r++) begin
+      if (live[r] && !f_le(tn, tmax_s_q[r])) live[r] = 1'b0;
     end
+  endfunction
+  logic [W-1:0] pop_em;
+  always_comb begin
+    pop_em = '0;
+    if (state_q == PPop) pop_em = live(stk_top.tnear, stk_top_mask);
   end
-  /* verilator tracing_on */
 
   // the restart trail's read ports (rt_trav_trail, below)
   logic       tr_found;
@@ -384,7 +380,7 @@ module rt_trav_packet #(
   logic [1:0] push_s;            // PPush: the child slot at the position pushed
   logic ev_open, ev_check, ev_visit, ev_nfetch, ev_node, ev_box_iss;
   logic ev_nochild, ev_take, ev_push_skip, ev_push, ev_spill, ev_leaf_child, ev_inner_child;
-  logic ev_pop, ev_pop_take, ev_restart, ev_fill, ev_fill_take;
+  logic ev_pop, ev_pop_take, ev_restart, ev_fill;
   logic ev_leaf, ev_tfetch, ev_tri_iss, ev_leaf_end, ev_ack;
   assign cfg_bad_stack = (cfg_scheme_i == rt_pkg::TravFullStack &&
                           (cfg_stack_onchip_i == '0 || 32'(cfg_stack_onchip_i) > StackDepth)) ||
@@ -418,7 +414,6 @@ module rt_trav_packet #(
   assign ev_node        = ev_nfetch && nd_err == rt_pkg::StatusOk;         // ... and is held
   assign ev_spill       = state_q == PSpillWait && mem_rsp_i && !mem_err_i; // an entry spilled
   assign ev_fill        = state_q == PFillWait && mem_rsp_i && !mem_err_i; // a spilled entry filled
-  assign ev_fill_take   = ev_fill && fill_em != '0;                        // ... that a ray still needs
   assign ev_tfetch      = state_q == PTriWait && mem_rsp_i && !mem_err_i;  // a triangle arrived
   assign ev_ack         = state_q == PDone && res_ack_i;                   // a ray's result taken
 
@@ -428,29 +423,38 @@ module rt_trav_packet #(
   logic [31:0]      mul_res;
 
   // ---- next state and status ----
+  // From the slot's own registers only: the event the state waits for
+  // (wait_d; WNone: the state's go_d) and the next state and status as the
+  // event arrives. The clocked block takes the edge when it fires; a
+  // response's outcome (a memory error, a bad node, a filled entry no ray
+  // needs) and the launch's refusal (PCheck) it decides itself.
+  typedef enum logic [3:0] {
+    WNone, WOpen, WGnt, WRsp, WBoxGnt, WTriGnt, WNoBox, WNoTri, WAck
+  } wait_e;
+  wait_e wait_d;
+  logic  go_d;
+  function automatic logic fires(input wait_e w, input logic go, input logic [8:1] events);
+    fires = go && (w == WNone || events[w]);
+  endfunction
   always_comb begin
     state_d  = state_q;
     status_d = status_q;
+    wait_d   = WNone;
+    go_d     = 1'b1;
     unique case (state_q)
       // a packet claims the slot; its rays and their tmax products arrive
-      PIdle: if (open_i) begin
+      PIdle: begin
+        wait_d  = WOpen;
         state_d = PLoad;
       end
-      PLoad: if (closed_q && inits_q == n_q) state_d = (n_q == '0) ? PIdle : PCheck;
-      // the traversal starts, unless the launch is refused
+      PLoad: begin
+        go_d    = closed_q && inits_q == n_q;
+        state_d = (n_q == '0) ? PIdle : PCheck;
+      end
+      // the traversal starts (the launch's refusal: at the edge)
       PCheck: begin
         status_d = rt_pkg::StatusOk;
         state_d  = PNodeReq;
-        if (cfg_node_count_i == '0) begin
-          status_d = rt_pkg::StatusNodeIndex;
-          state_d  = PDone;
-        end else if (cfg_bad_stack) begin
-          status_d = rt_pkg::StatusStack;
-          state_d  = PDone;
-        end else if (cfg_scheme_i == rt_pkg::TravParentBacktrack) begin
-          status_d = rt_pkg::StatusNode;
-          state_d  = PDone;
-        end
       end
       // a node fetched and held, its boxes issued group by group
       PNodeReq: begin
@@ -460,35 +464,26 @@ module rt_trav_packet #(
         end else if (visits_left_q == '0) begin
           status_d = rt_pkg::StatusVisits;
           state_d  = PDone;
-        end else if (mem_gnt_i) begin
+        end else begin
+          wait_d   = WGnt;
           state_d  = PNodeWait;
         end
       end
-      PNodeWait: if (mem_rsp_i) begin
-        if (mem_err_i) begin
-          status_d = rt_pkg::StatusMem;
-          state_d  = PDone;
-        end else begin
-          if (nd_err != rt_pkg::StatusOk) begin
-            status_d = nd_err;
-            state_d  = PDone;
-          end else begin
-            state_d = PBox;
-          end
-        end
+      PNodeWait: begin
+        wait_d  = WRsp;
+        state_d = PBox;
       end
-      PBox: if (box_gnt_i) begin
+      PBox: begin
+        wait_d = WBoxGnt;
         if (!b_next[BGW] && 3'(bk_q) + 3'd1 == cnt_q) state_d = PBoxWait;
       end
-      PBoxWait: if (b_rcv_q == b_iss_q && !box_rsp_i) state_d = PDecide;
-      // the child to enter; the others that a ray hit pushed, last first
-      PDecide: begin
-        if (!dec_found) begin
-          state_d    = PPop;
-        end else begin
-          state_d = pushes ? PPush : PChild;
-        end
+      PBoxWait: begin
+        wait_d  = WNoBox;
+        go_d    = b_rcv_q == b_iss_q;
+        state_d = PDecide;
       end
+      // the child to enter; the others that a ray hit pushed, last first
+      PDecide: state_d = !dec_found ? PPop : pushes ? PPush : PChild;
       PPush: begin
         if (push_p_q <= q_q) begin
           state_d = PChild;
@@ -498,25 +493,17 @@ module rt_trav_packet #(
           state_d  = PDone;
         end else if (full && push_spill) begin
           state_d = PSpillReq;
-        end else begin
         end
       end
-      PSpillReq: if (mem_gnt_i) state_d = PSpillWait;
-      PSpillWait: if (mem_rsp_i) begin
-        if (mem_err_i) begin
-          status_d = rt_pkg::StatusMem;
-          state_d  = PDone;
-        end else begin
-          state_d  = PPush;
-        end
+      PSpillReq: begin
+        wait_d  = WGnt;
+        state_d = PSpillWait;
       end
-      PChild: begin
-        if (cref_q[31]) begin
-          state_d       = PLeaf;
-        end else begin
-          state_d        = PNodeReq;
-        end
+      PSpillWait: begin
+        wait_d  = WRsp;
+        state_d = PPush;
       end
+      PChild: state_d = cref_q[31] ? PLeaf : PNodeReq;
       // a deferred entry popped (entered if a ray still needs it), filled
       // from memory, or a restart from the root
       PPop: begin
@@ -525,27 +512,20 @@ module rt_trav_packet #(
         end else if (full && used_q == '0) begin
           state_d = PFillReq;
         end else if (used_q != '0) begin
-          if (pop_em != '0) begin
-            state_d     = PChild;
-          end
+          if (pop_em != '0) state_d = PChild;
         end else if (!tr_found) begin
           state_d = PDone;
         end else begin
-          state_d    = PNodeReq;
+          state_d = PNodeReq;
         end
       end
-      PFillReq: if (mem_gnt_i) state_d = PFillWait;
-      PFillWait: if (mem_rsp_i) begin
-        if (mem_err_i) begin
-          status_d = rt_pkg::StatusMem;
-          state_d  = PDone;
-        end else begin
-          if (fill_em != '0) begin
-            state_d      = PChild;
-          end else begin
-            state_d = PPop;
-          end
-        end
+      PFillReq: begin
+        wait_d  = WGnt;
+        state_d = PFillWait;
+      end
+      PFillWait: begin
+        wait_d  = WRsp;
+        state_d = PChild;
       end
       // a leaf: each triangle fetched and issued group by group; then its
       // hits taken and their tmax products formed
@@ -557,28 +537,36 @@ module rt_trav_packet #(
           state_d = PTriReq;
         end
       end
-      PTriReq: if (mem_gnt_i) state_d = PTriWait;
-      PTriWait: if (mem_rsp_i) begin
-        if (mem_err_i) begin
-          status_d = rt_pkg::StatusMem;
-          state_d  = PDrain;
-        end else begin
-          state_d   = PTriIssue;
-        end
+      PTriReq: begin
+        wait_d  = WGnt;
+        state_d = PTriWait;
       end
-      PTriIssue: if (tri_gnt_i) begin
+      PTriWait: begin
+        wait_d  = WRsp;
+        state_d = PTriIssue;
+      end
+      PTriIssue: begin
+        wait_d = WTriGnt;
         if (!t_next[TGW]) state_d = (lf_i_q + 5'd1 == lf_cnt_q) ? PTriDrain : PTriReq;
       end
-      PTriDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_d = PLeafEnd;
-      PLeafEnd: begin
-        state_d     = PTmax;
+      PTriDrain: begin
+        wait_d  = WNoTri;
+        go_d    = t_rcv_q == t_iss_q;
+        state_d = PLeafEnd;
       end
-      PTmax: if (mul_pend_q == '0 && mul_out_q == '0 && !mul_valid) begin
+      PLeafEnd: state_d = PTmax;
+      PTmax: begin
+        go_d    = mul_pend_q == '0 && mul_out_q == '0 && !mul_valid;
         state_d = ((done_q & all_q) == all_q) ? PDone : PPop;
       end
-      PDrain: if (t_rcv_q == t_iss_q && !tri_rsp_i) state_d = PDone;
+      PDrain: begin
+        wait_d  = WNoTri;
+        go_d    = t_rcv_q == t_iss_q;
+        state_d = PDone;
+      end
       // the results, one ray per ack
-      PDone: if (res_ack_i) begin
+      PDone: begin
+        wait_d = WAck;
         if (rr_q + 1'b1 == n_q) state_d = PIdle;
       end
       default: state_d = PIdle;
@@ -589,9 +577,29 @@ module rt_trav_packet #(
     if (!rst_ni) begin
       state_q  <= PIdle;
       status_q <= rt_pkg::StatusOk;
-    end else begin
-      state_q  <= state_d;
-      status_q <= status_d;
+    end else if (fires(wait_d, go_d, {res_ack_i, !tri_rsp_i, !box_rsp_i, tri_gnt_i, box_gnt_i,
+                                      mem_rsp_i, mem_gnt_i, open_i})) begin
+      if (wait_d == WRsp && mem_err_i) begin
+        state_q  <= (state_q == PTriWait) ? PDrain : PDone;
+        status_q <= rt_pkg::StatusMem;
+      end else if (state_q == PNodeWait && nd_err != rt_pkg::StatusOk) begin
+        state_q  <= PDone;
+        status_q <= nd_err;
+      end else if (state_q == PFillWait) begin
+        state_q  <= (live(mem_data_i[63:32], mem_data_i[64 +: W]) == '0) ? PPop : state_d;
+      end else if (state_q == PCheck && cfg_node_count_i == '0) begin
+        state_q  <= PDone;
+        status_q <= rt_pkg::StatusNodeIndex;
+      end else if (state_q == PCheck && cfg_bad_stack) begin
+        state_q  <= PDone;
+        status_q <= rt_pkg::StatusStack;
+      end else if (state_q == PCheck && cfg_scheme_i == rt_pkg::TravParentBacktrack) begin
+        state_q  <= PDone;
+        status_q <= rt_pkg::StatusNode;
+      end else begin
+        state_q  <= state_d;
+        status_q <= status_d;
+      end
     end
   end
 
@@ -658,17 +666,12 @@ module rt_trav_packet #(
   // ---- forming the packet: the slot's claim, the ray count and the tmax
   // products received; the rays' registers take the set-up unit's ray at
   // ld_lane_i ----
-  logic           closed_d, closed_en, n_en, inits_en;
-  logic [LaneW:0] inits_d;
-  assign closed_en = ev_open || close_i;
-  assign closed_d  = ev_open ? close_i : 1'b1;
-  assign n_en      = ev_open || close_i;
-  assign inits_en  = ev_open || init_i;
-  assign inits_d   = ev_open ? '0 : inits_q + 1'b1;
   always_ff @(posedge clk_i) begin
-    if (closed_en) closed_q <= closed_d;
-    if (n_en)      n_q      <= close_n_i;
-    if (inits_en)  inits_q  <= inits_d;
+    if (ev_open)      closed_q <= close_i;
+    else if (close_i) closed_q <= 1'b1;
+    if (ev_open || close_i) n_q <= close_n_i;
+    if (ev_open)     inits_q <= '0;
+    else if (init_i) inits_q <= inits_q + 1'b1;
     // tmax * (1 + 2^-21): the set-up unit's, then the products of new hits
     if (init_i)    tmax_s_q[init_lane_i] <= init_tmax_s_i;
     if (mul_valid) tmax_s_q[mul_lane_d]  <= mul_res;
@@ -719,9 +722,10 @@ module rt_trav_packet #(
     hit_d    = ev_check ? '0 : hit_q | found_q;
     found_d  = ev_leaf ? '0 : found_q | tri_win;
   end
-  // the child entered: the decision's, a popped entry's or a filled one's
-  assign cref_d  = ev_take ? node_ref_q[32*dec_s +: 32] : ev_pop_take ? stk_top.cref : mem_data_i[31:0];
-  assign cmask_d = ev_take ? cm_q[dec_s] : ev_pop_take ? pop_em : fill_em;
+  // the child entered: the decision's, a popped entry's or (at the edge) a
+  // filled one's; a filled entry no ray needs is loaded too, never entered
+  assign cref_d  = ev_take ? node_ref_q[32*dec_s +: 32] : stk_top.cref;
+  assign cmask_d = ev_take ? cm_q[dec_s] : pop_em;
   assign visits_left_d = ev_check ? cfg_max_visits_i : visits_left_q - 32'd1;
   assign m_en         = ev_check || ev_inner_child || ev_restart;
   assign visits_en    = ev_check || ev_visit || ev_leaf;
@@ -729,7 +733,7 @@ module rt_trav_packet #(
   assign level_en     = ev_check || ev_inner_child || (ev_pop_take && !full) || ev_restart;
   assign pop_level_en = ev_nochild || ev_leaf_child || (ev_pop && !full);
   assign push_p_en    = ev_take || ev_push_skip || ev_push;
-  assign cref_en      = ev_take || ev_pop_take || ev_fill_take;
+  assign cref_en      = ev_take || ev_pop_take || ev_fill;
   assign done_en      = ev_check || (ev_leaf_end && any_hit_q);
   assign hit_en       = ev_check || ev_leaf_end;
   always_ff @(posedge clk_i) begin
@@ -754,7 +758,10 @@ module rt_trav_packet #(
       lastp_q <= dec_lastp;
     end
     if (push_p_en)    push_p_q      <= push_p_d;
-    if (cref_en) begin
+    if (cref_en && state_q == PFillWait) begin
+      cref_q  <= mem_data_i[31:0];
+      cmask_q <= live(mem_data_i[63:32], mem_data_i[64 +: W]);
+    end else if (cref_en) begin
       cref_q  <= cref_d;
       cmask_q <= cmask_d;
     end
@@ -765,46 +772,25 @@ module rt_trav_packet #(
 
   // ---- the held node and the box results: each lane's hit joins its
   // child's mask (in ray order), its entry distance the child's smallest ----
-  logic [W-1:0] cm_d, cm_rsp;     // the child's mask: next, with this response
-  logic [31:0]  ct_d, ct_rsp;
-  logic [3:0]   cm_en;
   logic [1:0]   bk_d;
   logic [BGW-1:0] bg_d;
-  logic [7:0]   b_iss_d, b_rcv_d;
-  logic         bk_en, b_iss_en, b_rcv_en;
+  logic [7:0]   b_iss_d;
+  logic         bk_en, b_iss_en;
   logic [BoxLanes-1:0] box_hits;   // the response's lanes that hit
   assign box_hits = box_rsp_lane_i & box_rsp_hit_i;
-  /* verilator tracing_off */
-  always_comb begin
-    logic [31:0] t;
-    cm_rsp = '0;
-    ct_rsp = PosInf;
-    t      = '0;
-    if (box_rsp_i) begin
-      cm_rsp = cm_q[box_rsp_k_i] | (W'(box_hits) << (32'(box_rsp_g_i) * BoxLanes));
-      t      = ct_q[box_rsp_k_i];
-      for (int l = 0; l < BoxLanes; l++) begin
-        if (box_rsp_lane_i[l] && box_rsp_hit_i[l] && rt_pkg::fp_lt(box_rsp_tnear_i[32*l +: 32], t)) begin
-          t = box_rsp_tnear_i[32*l +: 32];
-        end
-      end
-      ct_rsp = t;
+  // the smallest of t and the distances of the lanes that hit
+  function automatic logic [31:0] tmin_hit(input logic [31:0] t, input logic [BoxLanes-1:0] hits,
+                                           input logic [32*BoxLanes-1:0] tn);
+    tmin_hit = t;
+    for (int l = 0; l < BoxLanes; l++) begin
+      if (hits[l] && rt_pkg::fp_lt(tn[32*l +: 32], tmin_hit)) tmin_hit = tn[32*l +: 32];
     end
-  end
-  /* verilator tracing_on */
-  // a node held clears every child; a response merges into its child
-  assign cm_d = ev_node ? '0 : cm_rsp;
-  assign ct_d = ev_node ? PosInf : ct_rsp;
-  always_comb begin
-    for (int k = 0; k < 4; k++) cm_en[k] = ev_node || (box_rsp_i && box_rsp_k_i == 2'(k));
-  end
+  endfunction
   assign bk_en    = ev_node || (ev_box_iss && !b_next[BGW]);
   assign bk_d     = (state_q == PNodeWait) ? 2'd0 : bk_q + 2'd1;
   assign bg_d     = (state_q != PNodeWait && b_next[BGW]) ? b_next[BGW-1:0] : b_first[BGW-1:0];
   assign b_iss_en = ev_node || ev_box_iss;
   assign b_iss_d  = (state_q == PNodeWait) ? 8'd0 : b_iss_q + 8'd1;
-  assign b_rcv_en = ev_node || box_rsp_i;
-  assign b_rcv_d  = ev_node ? 8'd0 : b_rcv_q + 8'd1;
   always_ff @(posedge clk_i) begin
     if (!rst_ni) begin
       b_rcv_q <= '0;
@@ -818,14 +804,20 @@ module rt_trav_packet #(
       if (bk_en)    bk_q    <= bk_d;
       if (b_iss_en) bg_q    <= bg_d;
       if (b_iss_en) b_iss_q <= b_iss_d;
-      if (b_rcv_en) b_rcv_q <= b_rcv_d;
+      if (ev_node)        b_rcv_q <= '0;
+      else if (box_rsp_i) b_rcv_q <= b_rcv_q + 8'd1;
     end
   end
+  // a node held clears every child; a response merges into its child: each
+  // lane's hit joins the child's mask, its distance the child's smallest
   for (genvar k = 0; k < 4; k++) begin : g_child
     always_ff @(posedge clk_i) begin
-      if (cm_en[k]) begin
-        cm_q[k] <= cm_d;
-        ct_q[k] <= ct_d;
+      if (ev_node) begin
+        cm_q[k] <= '0;
+        ct_q[k] <= PosInf;
+      end else if (box_rsp_i && box_rsp_k_i == 2'(k)) begin
+        cm_q[k] <= cm_q[k] | (W'(box_hits) << (32'(box_rsp_g_i) * BoxLanes));
+        ct_q[k] <= tmin_hit(ct_q[k], box_hits, box_rsp_tnear_i);
       end
     end
   end
@@ -834,17 +826,15 @@ module rt_trav_packet #(
   // results; then the tmax products of its new hits ----
   logic [4:0]     lf_i_d;
   logic [TGW-1:0] tg_d;
-  logic [7:0]     t_iss_d, t_rcv_d;
+  logic [7:0]     t_iss_d;
   logic [W-1:0]   mul_pend_d;
   logic [LaneW:0] mul_out_d;
-  logic           lf_i_en, t_iss_en, t_rcv_en, mul_out_en;
+  logic           lf_i_en, t_iss_en, mul_out_en;
   assign lf_i_en    = ev_leaf || (ev_tri_iss && !t_next[TGW]);
   assign lf_i_d     = ev_leaf ? 5'd0 : lf_i_q + 5'd1;
   assign tg_d       = (!ev_leaf && t_next[TGW]) ? t_next[TGW-1:0] : t_first[TGW-1:0];
   assign t_iss_en   = ev_leaf || ev_tri_iss;
   assign t_iss_d    = ev_leaf ? 8'd0 : t_iss_q + 8'd1;
-  assign t_rcv_en   = ev_leaf || tri_rsp_i;
-  assign t_rcv_d    = ev_leaf ? 8'd0 : t_rcv_q + 8'd1;
   assign mul_pend_d = ev_leaf_end ? found_q : mul_pend_q & ~(W'(mul_start) << mul_lane);
   assign mul_out_en = ev_leaf_end || mul_valid;
   always_comb begin
@@ -863,7 +853,8 @@ module rt_trav_packet #(
       if (lf_i_en)  lf_i_q  <= lf_i_d;
       if (t_iss_en) tg_q    <= tg_d;
       if (t_iss_en) t_iss_q <= t_iss_d;
-      if (t_rcv_en) t_rcv_q <= t_rcv_d;
+      if (ev_leaf)        t_rcv_q <= '0;
+      else if (tri_rsp_i) t_rcv_q <= t_rcv_q + 8'd1;
       if (ev_tfetch) begin
         tri_vert_q <= mem_data_i[287:0];
         tri_prim_q <= mem_data_i[319:288];
@@ -897,158 +888,99 @@ module rt_trav_packet #(
   /* verilator tracing_on */
 
   // ---- each ray's registers: the tmax the units use, the closest hit so
-  // far and the ray's counters, each group written whole with its enable ----
-  logic [32*W-1:0] tmax_d, bt_d, bprim_d, bu_d, bv_d, c_nodes_d, c_box_d, c_leaves_d, c_tri_d, c_rst_d;
-  logic            tmax_en, bt_en, best_en, c_node_en, c_leaf_en, c_tri_en, c_rst_en;
-  assign tmax_en   = ld_i || ev_leaf_end;
-  assign bt_en     = ld_i || tri_win != '0;
-  assign best_en   = ev_check || tri_win != '0;
-  assign c_node_en = ev_check || ev_node;
-  assign c_leaf_en = ev_check || ev_leaf;
-  assign c_tri_en  = ev_check || ev_tfetch;
-  assign c_rst_en  = ev_check || ev_restart;
-  always_comb begin
-    // a ray loaded; the leaf's closest hits become their rays' tmax
-    tmax_d = tmax_q;
-    if (ld_i) tmax_d[32*ld_lane_i +: 32] = ld_tmax_i;
+  // far and the ray's counters, each ray's part written at its event ----
+  always_ff @(posedge clk_i) begin
+    // a ray loaded (its tmax the distance to beat); the leaf's closest hits
+    // become their rays' tmax
+    if (ld_i) tmax_q[32*ld_lane_i +: 32] <= ld_tmax_i;
     if (ev_leaf_end) begin
       for (int r = 0; r < W; r++) begin
-        if (found_q[r]) tmax_d[32*r +: 32] = bt_q[32*r +: 32];
+        if (found_q[r]) tmax_q[32*r +: 32] <= bt_q[32*r +: 32];
       end
     end
-  end
-  always_comb begin
-    // a ray loaded (its tmax the distance to beat); a triangle result
-    // beating a ray's best, with its primitive and barycentrics; the
-    // packet's start clears the primitives and barycentrics
-    bt_d    = bt_q;
-    bprim_d = bprim_q;
-    bu_d    = bu_q;
-    bv_d    = bv_q;
-    if (ld_i) bt_d[32*ld_lane_i +: 32] = ld_tmax_i;
+    // a triangle result beating a ray's best, with its primitive and
+    // barycentrics; the packet's start clears the primitives and
+    // barycentrics
+    if (ld_i) bt_q[32*ld_lane_i +: 32] <= ld_tmax_i;
     if (tri_rsp_i) begin
       for (int r = 0; r < W; r++) begin
-        if (tri_win[r]) begin
-          bt_d[32*r +: 32]    = tri_rsp_t_i[32*(r % TriLanes) +: 32];
-          bprim_d[32*r +: 32] = tri_rsp_prim_i;
-          bu_d[32*r +: 32]    = tri_rsp_u_i[32*(r % TriLanes) +: 32];
-          bv_d[32*r +: 32]    = tri_rsp_v_i[32*(r % TriLanes) +: 32];
-        end
+        if (tri_win[r]) bt_q[32*r +: 32] <= tri_rsp_t_i[32*(r % TriLanes) +: 32];
       end
     end
     if (ev_check) begin
-      bprim_d = {W{32'hffff_ffff}};
-      bu_d    = '0;
-      bv_d    = '0;
-    end
-  end
-  always_comb begin
-    // the counters: zero at the packet's start; with their event, one more
-    // for each ray concerned (the box tests: the node's children)
-    c_nodes_d  = '0;
-    c_leaves_d = '0;
-    c_tri_d    = '0;
-    c_rst_d    = '0;
-    if (state_q == PNodeWait) begin
-      for (int r = 0; r < W; r++) c_nodes_d[32*r +: 32] = c_nodes_q[32*r +: 32] + 32'(m_q[r]);
-    end
-    if (ev_leaf) begin
-      for (int r = 0; r < W; r++) c_leaves_d[32*r +: 32] = c_leaves_q[32*r +: 32] + 32'(lm_q[r]);
-    end
-    if (state_q == PTriWait) begin
-      for (int r = 0; r < W; r++) c_tri_d[32*r +: 32] = c_tri_q[32*r +: 32] + 32'(lm_q[r]);
-    end
-    if (ev_restart) begin
-      for (int r = 0; r < W; r++) c_rst_d[32*r +: 32] = c_rst_q[32*r +: 32] + 32'(all_q[r] && !done_q[r]);
-    end
-  end
-  always_comb begin
-    // the box tests: the node's children, with the node's response
-    c_box_d = '0;
-    if (state_q == PNodeWait && mem_rsp_i) begin
-      for (int r = 0; r < W; r++) c_box_d[32*r +: 32] = c_box_q[32*r +: 32] + (m_q[r] ? 32'(nd.cnt) : 32'd0);
+      bprim_q <= {W{32'hffff_ffff}};
+      bu_q    <= '0;
+      bv_q    <= '0;
+    end else if (tri_rsp_i) begin
+      for (int r = 0; r < W; r++) begin
+        if (tri_win[r]) begin
+          bprim_q[32*r +: 32] <= tri_rsp_prim_i;
+          bu_q[32*r +: 32]    <= tri_rsp_u_i[32*(r % TriLanes) +: 32];
+          bv_q[32*r +: 32]    <= tri_rsp_v_i[32*(r % TriLanes) +: 32];
+        end
+      end
     end
   end
   always_ff @(posedge clk_i) begin
-    if (tmax_en) tmax_q <= tmax_d;
-    if (bt_en)   bt_q   <= bt_d;
-    if (best_en) begin
-      bprim_q <= bprim_d;
-      bu_q    <= bu_d;
-      bv_q    <= bv_d;
+    // the counters: zero at the packet's start; with their event, one more
+    // for each ray concerned (the box tests: the node's children)
+    if (ev_check) begin
+      c_nodes_q  <= '0;
+      c_box_q    <= '0;
+      c_leaves_q <= '0;
+      c_tri_q    <= '0;
+      c_rst_q    <= '0;
+    end else begin
+      if (ev_node) begin
+        for (int r = 0; r < W; r++) begin
+          if (m_q[r]) begin
+            c_nodes_q[32*r +: 32] <= c_nodes_q[32*r +: 32] + 32'd1;
+            c_box_q[32*r +: 32]   <= c_box_q[32*r +: 32] + 32'(nd.cnt);
+          end
+        end
+      end
+      if (ev_leaf || ev_tfetch) begin
+        for (int r = 0; r < W; r++) begin
+          if (ev_leaf && lm_q[r])   c_leaves_q[32*r +: 32] <= c_leaves_q[32*r +: 32] + 32'd1;
+          if (ev_tfetch && lm_q[r]) c_tri_q[32*r +: 32]    <= c_tri_q[32*r +: 32] + 32'd1;
+        end
+      end
+      if (ev_restart) begin
+        for (int r = 0; r < W; r++) begin
+          if (all_q[r] && !done_q[r]) c_rst_q[32*r +: 32] <= c_rst_q[32*r +: 32] + 32'd1;
+        end
+      end
     end
-    if (c_node_en) begin
-      c_nodes_q <= c_nodes_d;
-      c_box_q   <= c_box_d;
-    end
-    if (c_leaf_en) c_leaves_q <= c_leaves_d;
-    if (c_tri_en)  c_tri_q    <= c_tri_d;
-    if (c_rst_en)  c_rst_q    <= c_rst_d;
   end
 
   // ---- the packet's counters: zero at its start, each moved by its event ----
-  logic [31:0] p_nf_d, p_lv_d, p_tf_d, p_bi_d, p_bu_d, p_ti_d, p_tu_d, p_rst_d;
-  logic [31:0] p_push_d, p_pop_d, p_spill_d, p_fill_d, p_maxd_d;
-  logic        p_nf_en, p_lv_en, p_tf_en, p_box_en, p_tri_en, p_rst_en;
-  logic        p_push_en, p_pop_en, p_spill_en, p_fill_en, p_maxd_en;
-  always_comb begin
-    p_nf_en    = ev_check || ev_nfetch;
-    p_lv_en    = ev_check || ev_leaf;
-    p_tf_en    = ev_check || ev_tfetch;
-    p_box_en   = ev_check || ev_box_iss;
-    p_tri_en   = ev_check || ev_tri_iss;
-    p_rst_en   = ev_check || ev_restart;
-    p_push_en  = ev_check || ev_push;
-    p_pop_en   = ev_check || ev_pop || ev_fill;
-    p_spill_en = ev_check || ev_spill;
-    p_fill_en  = ev_check || ev_fill;
-    // the most entries: the full stack's count after a push, the short
-    // stack's while below k
-    p_maxd_en  = ev_check ||
-                 (ev_push && full && 32'(depth_q) + 32'd1 > p_maxd_q) ||
-                 (ev_push && !full && 32'(used_q) < short_k && 32'(used_q) + 32'd1 > p_maxd_q);
-  end
-  always_comb begin
-    {p_nf_d, p_lv_d, p_tf_d, p_bi_d, p_bu_d, p_ti_d, p_tu_d, p_rst_d} = '0;
-    {p_push_d, p_pop_d, p_spill_d, p_fill_d, p_maxd_d} = '0;
-    if (state_q == PNodeWait) p_nf_d = p_nf_q + 32'd1;
-    if (ev_leaf)              p_lv_d = p_lv_q + 32'd1;
-    if (state_q == PTriWait)  p_tf_d = p_tf_q + 32'd1;
-    if (ev_box_iss) begin
-      p_bi_d = p_bi_q + 32'd1;
-      p_bu_d = p_bu_q + 32'(popc(W'(bgroup(m_q, bg_q))));
-    end
-    if (ev_tri_iss) begin
-      p_ti_d = p_ti_q + 32'd1;
-      p_tu_d = p_tu_q + 32'(popc(W'(tgroup(lm_q, tg_q))));
-    end
-    if (ev_restart) p_rst_d = p_rst_q + 32'd1;
-    if (ev_push) begin
-      p_push_d = p_push_q + (full ? eb : seb);
-      p_maxd_d = full ? 32'(depth_q) + 32'd1 : 32'(used_q) + 32'd1;
-    end
-    if (ev_pop || state_q == PFillWait) p_pop_d = p_pop_q + ((ev_pop && !full) ? seb : eb);
-    if (state_q == PSpillWait) p_spill_d = p_spill_q + eb;
-    if (state_q == PFillWait)  p_fill_d  = p_fill_q + eb;
-  end
   always_ff @(posedge clk_i) begin
-    if (p_nf_en)    p_nf_q    <= p_nf_d;
-    if (p_lv_en)    p_lv_q    <= p_lv_d;
-    if (p_tf_en)    p_tf_q    <= p_tf_d;
-    if (p_box_en) begin
-      p_bi_q <= p_bi_d;
-      p_bu_q <= p_bu_d;
+    if (ev_check) begin
+      {p_nf_q, p_lv_q, p_tf_q, p_bi_q, p_bu_q, p_ti_q, p_tu_q, p_rst_q} <= '0;
+      {p_push_q, p_pop_q, p_spill_q, p_fill_q, p_maxd_q} <= '0;
+    end else begin
+      if (ev_nfetch) p_nf_q <= p_nf_q + 32'd1;
+      if (ev_leaf)   p_lv_q <= p_lv_q + 32'd1;
+      if (ev_tfetch) p_tf_q <= p_tf_q + 32'd1;
+      if (ev_box_iss) begin
+        p_bi_q <= p_bi_q + 32'd1;
+        p_bu_q <= p_bu_q + 32'(popc(W'(bgroup(m_q, bg_q))));
+      end
+      if (ev_tri_iss) begin
+        p_ti_q <= p_ti_q + 32'd1;
+        p_tu_q <= p_tu_q + 32'(popc(W'(tgroup(lm_q, tg_q))));
+      end
+      if (ev_restart) p_rst_q <= p_rst_q + 32'd1;
+      if (ev_push)    p_push_q <= p_push_q + (full ? eb : seb);
+      // the most entries: the full stack's count after a push, the short
+      // stack's while below k
+      if (ev_push && full && 32'(depth_q) + 32'd1 > p_maxd_q) p_maxd_q <= 32'(depth_q) + 32'd1;
+      if (ev_push && !full && 32'(used_q) < short_k && 32'(used_q) + 32'd1 > p_maxd_q)
+        p_maxd_q <= 32'(used_q) + 32'd1;
+      if (ev_pop || ev_fill) p_pop_q <= p_pop_q + ((ev_pop && !full) ? seb : eb);
+      if (ev_spill) p_spill_q <= p_spill_q + eb;
+      if (ev_fill)  p_fill_q  <= p_fill_q + eb;
     end
-    if (p_tri_en) begin
-      p_ti_q <= p_ti_d;
-      p_tu_q <= p_tu_d;
-    end
-    if (p_rst_en)   p_rst_q   <= p_rst_d;
-    if (p_push_en)  p_push_q  <= p_push_d;
-    if (p_pop_en)   p_pop_q   <= p_pop_d;
-    if (p_spill_en) p_spill_q <= p_spill_d;
-    if (p_fill_en)  p_fill_q  <= p_fill_d;
-    if (p_maxd_en)  p_maxd_q  <= p_maxd_d;
   end
 
   // ---- requests ----
