@@ -26,7 +26,7 @@ CC     := gcc
 CXX    := g++
 # Bit-exact arithmetic: no contraction into FMA, never -ffast-math.
 CFLAGS := -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off \
-          -Irtl_model/cmodel -Itests/common -Ifirmware/bvh
+          -Irtl_model/cmodel -I$(BUILD)/gen -Itests/common -Ifirmware/bvh
 LDLIBS := -lm
 CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror -Isim/mem -Itests/sim
 
@@ -43,7 +43,7 @@ ACCEL_OPT ?= -O2
 ACCEL_LIB_OPT ?= $(ACCEL_OPT) -fcf-protection=none
 VFLAGS    := --cc --exe --build -Wall --assert +define+RT_ASSERTIONS -O3 --x-assign fast --x-initial fast -MAKEFLAGS OPT_FAST=$(ACCEL_OPT) \
              rtl_model/rtl/lint_waivers.vlt -f rtl_model/rtl/rt_files.f
-VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/tests/rtl \
+VCFLAGS   := -I$(ROOT)/tests/common -I$(ROOT)/rtl_model/cmodel -I$(ROOT)/$(BUILD)/gen -I$(ROOT)/tests/rtl \
              -I$(ROOT)/firmware/bvh -I$(ROOT)/firmware/hal \
              -O2 -Wall -Wextra -Werror -ffp-contract=off
 
@@ -102,7 +102,15 @@ deps:
 	echo "deps: installing$$missing"; \
 	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $$missing
 
-build: $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS) $(BENCHES) $(SIM_TESTS) $(BUILD)/rtsim $(BUILD)/spd_gen
+# The codes software shares with the accelerator, written from the RTL's
+# package (rtl_model/rt_pkg_codes.awk says what each item becomes); every C
+# and C++ build includes it from $(BUILD)/gen.
+CODES_H := $(BUILD)/gen/rt_pkg_codes.h
+$(CODES_H): rtl_model/rtl/rt_pkg.sv rtl_model/rt_pkg_codes.awk
+	@mkdir -p $(@D)
+	awk -f rtl_model/rt_pkg_codes.awk $< > $@.tmp && mv $@.tmp $@ || { rm -f $@.tmp; exit 1; }
+
+build: $(CODES_H) $(CMODEL_LIB) $(C_TESTS) $(UNIT_TBS) $(BENCHES) $(SIM_TESTS) $(BUILD)/rtsim $(BUILD)/spd_gen
 
 # The Verilated accelerator top as a library, shared by the platform test and
 # rtsim, and Verilator's runtime. -fno-split keeps each slot's state machine
@@ -154,9 +162,9 @@ OIIO_LIBS   := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
 SIM_CXXFLAGS := -std=c++17 -O2 -Wall -Wextra -Werror $(VL_DEFS) \
                 -Isim/platform -Isim/mem -Isim/cli -Isim/scene -Isim/image -Isim/io -Isim/report \
                 -Ifirmware/hal -Ifirmware/bvh -Ifirmware/render -Itests/sim -Itests/common \
-                -Irtl_model/cmodel -I$(ACCEL_DIR) -isystem $(VL_INC) -isystem $(VL_INC)/vltstd \
+                -Irtl_model/cmodel -I$(BUILD)/gen -I$(ACCEL_DIR) -isystem $(VL_INC) -isystem $(VL_INC)/vltstd \
                 $(OIIO_CFLAGS)
-SIM_HDRS := $(wildcard sim/*/*.h firmware/*/*.h rtl_model/cmodel/*.h)
+SIM_HDRS := $(wildcard sim/*/*.h firmware/*/*.h rtl_model/cmodel/*.h) $(CODES_H)
 $(BUILD)/simobj/%.o: %.cpp $(SIM_HDRS) $(ACCEL_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(SIM_CXXFLAGS) -c $< -o $@
@@ -173,7 +181,7 @@ SIM_LIBS := $(ACCEL_LIB) -lsystemc -lpthread -lz
 
 # Host builds of the firmware for the platform (the HAL is the platform's).
 FW_SRC := firmware/hal/rt_launch.c firmware/render/rt_render.c $(PT_MATH_SRC)
-$(BUILD)/fwobj/%.o: %.c $(wildcard firmware/*/*.h tests/sim/*.h rtl_model/cmodel/*.h)
+$(BUILD)/fwobj/%.o: %.c $(wildcard firmware/*/*.h tests/sim/*.h rtl_model/cmodel/*.h) $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Ifirmware/hal -Ifirmware/render -Itests/sim -c $< -o $@
 $(BUILD)/libfw.a: $(patsubst %.c,$(BUILD)/fwobj/%.o,$(FW_SRC))
@@ -200,12 +208,12 @@ IO_DEPS := $(IO_SRC) $(wildcard sim/io/*.h)
 # (rtsim sweep draws its plots with report.html's gnuplot runner)
 CLI_SRC := $(wildcard sim/cli/*.cpp) sim/report/rt_report.cpp
 # (the name-to-code tables, rt_codes.cpp, read the C model's, the HAL's and the firmware's codes)
-CLI_INC := -Isim/cli -Isim/io -Isim/report -Irtl_model/cmodel -Ifirmware/hal -Ifirmware/render
+CLI_INC := -Isim/cli -Isim/io -Isim/report -Irtl_model/cmodel -I$(BUILD)/gen -Ifirmware/hal -Ifirmware/render
 $(BUILD)/test_cli: tests/sim/test_cli.cpp $(CLI_SRC) $(wildcard sim/cli/*.h) sim/report/rt_report.h $(IO_DEPS) \
-                   $(wildcard rtl_model/cmodel/*.h firmware/hal/*.h firmware/render/*.h)
+                   $(wildcard rtl_model/cmodel/*.h firmware/hal/*.h firmware/render/*.h) $(CMODEL_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror $(CLI_INC) $(CLI_SRC) $(IO_SRC) tests/sim/test_cli.cpp \
-	  -lcjson -o $@
+	  $(CMODEL_LIB) -lcjson -o $@
 
 # The scene loader (cJSON, assimp).
 $(BUILD)/test_scene: tests/sim/test_scene.cpp tests/sim/sim_check.h $(wildcard sim/scene/*.cpp sim/scene/*.h) \
@@ -220,7 +228,7 @@ $(BUILD)/test_dump: tests/sim/test_dump.cpp tests/sim/sim_check.h sim/report/rt_
                     $(wildcard sim/scene/*.cpp sim/scene/*.h) $(IO_DEPS) $(CMODEL_LIB)
 	@mkdir -p $(@D)
 	$(CXX) -std=c++17 -O2 -Wall -Wextra -Werror -Isim/scene -Isim/io -Isim/report -Itests/sim -Irtl_model/cmodel \
-	  -Ifirmware/bvh $(wildcard sim/scene/*.cpp) $(IO_SRC) tests/sim/test_dump.cpp $(CMODEL_LIB) -lcjson -lassimp \
+	  -I$(BUILD)/gen -Ifirmware/bvh $(wildcard sim/scene/*.cpp) $(IO_SRC) tests/sim/test_dump.cpp $(CMODEL_LIB) -lcjson -lassimp \
 	  -lm -o $@
 
 # Haines' Standard Procedural Databases as scenes (scenes/spd/), and its test,
@@ -253,15 +261,15 @@ $(BUILD)/test_mem_model: tests/sim/test_mem_model.cpp tests/sim/sim_check.h sim/
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) tests/sim/test_mem_model.cpp sim/mem/rt_mem_model.cpp -o $@
 
-$(BUILD)/obj/%.o: rtl_model/cmodel/%.c rtl_model/cmodel/*.h
+$(BUILD)/obj/%.o: rtl_model/cmodel/%.c rtl_model/cmodel/*.h $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/obj/%.o: tests/common/%.c tests/common/*.h rtl_model/cmodel/*.h firmware/bvh/*.h
+$(BUILD)/obj/%.o: tests/common/%.c tests/common/*.h rtl_model/cmodel/*.h firmware/bvh/*.h $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/obj/%.o: firmware/bvh/%.c firmware/bvh/*.h rtl_model/cmodel/*.h
+$(BUILD)/obj/%.o: firmware/bvh/%.c firmware/bvh/*.h rtl_model/cmodel/*.h $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
@@ -273,7 +281,7 @@ $(BUILD)/%: tests/cmodel/%.c $(CMODEL_LIB)
 	$(CC) $(CFLAGS) $< $(CMODEL_LIB) $(LDLIBS) -o $@
 
 # The path tracer's sampling, light and material library, host-built.
-$(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard firmware/render/rt_*.h)
+$(BUILD)/test_pt_math: tests/firmware/test_pt_math.c $(PT_MATH_SRC) $(wildcard firmware/render/rt_*.h) $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -Ifirmware/render $< $(PT_MATH_SRC) $(LDLIBS) -o $@
 
@@ -286,10 +294,10 @@ ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 ASAN_CFLAGS := $(filter-out -O2,$(CFLAGS)) $(ASAN_FLAGS) -Ifirmware/render -MMD -MP
 ASAN_CXXFLAGS := -std=c++17 $(ASAN_FLAGS) -Wall -Wextra -Werror -MMD -MP $(CLI_INC) -Isim/scene \
                  -Isim/image -Itests/sim $(OIIO_CFLAGS)
-$(ASAN)/obj/%.c.o: %.c
+$(ASAN)/obj/%.c.o: %.c | $(CODES_H)
 	@mkdir -p $(@D)
 	$(CC) $(ASAN_CFLAGS) -c $< -o $@
-$(ASAN)/obj/%.cpp.o: %.cpp
+$(ASAN)/obj/%.cpp.o: %.cpp | $(CODES_H)
 	@mkdir -p $(@D)
 	$(CXX) $(ASAN_CXXFLAGS) -c $< -o $@
 asan_obj = $(patsubst %,$(ASAN)/obj/%.o,$(1))
@@ -302,6 +310,7 @@ $(ASAN)/test_pt_math: $(call asan_obj,tests/firmware/test_pt_math.c $(PT_MATH_SR
 	$(CC) $(ASAN_FLAGS) $^ $(LDLIBS) -o $@
 $(ASAN)/test_cli: $(call asan_obj,tests/sim/test_cli.cpp $(CLI_SRC) $(IO_SRC))
 	$(CXX) $(ASAN_FLAGS) $^ -lcjson -o $@
+$(ASAN)/test_cli: $(ASAN_CMODEL)
 $(ASAN)/test_scene: $(call asan_obj,tests/sim/test_scene.cpp) $(ASAN_SCENE)
 	$(CXX) $(ASAN_FLAGS) $^ -lcjson -lassimp -o $@
 $(ASAN)/test_image: $(call asan_obj,tests/sim/test_image.cpp sim/image/rt_image.cpp $(IO_SRC))

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # The codes software shares with the accelerator are defined once, in
-# rtl_model/rtl/rt_pkg.sv; the C model, firmware/hal and sim spell them again
-# in C. This suite reads both sides and fails, naming the code, when a name or
-# a value differs or a code is missing on one side:
-#   trav_scheme_e   <-> rt_trav_scheme (RT_TRAV_*, rtl_model/cmodel/rt_trav.h)
+# rtl_model/rtl/rt_pkg.sv. The C model, firmware/hal and sim take some from
+# rt_pkg_codes.h, which rtl_model/rt_pkg_codes.awk writes from rt_pkg.sv at
+# build time, and spell the others again in C. This suite reads rt_pkg.sv
+# itself (its own parser, not the generator's) and holds against it what the C
+# side compiles with (tests/codes_probe.c, built against the real headers) or
+# spells; it fails, naming the code, when a name or a value differs or a code
+# is missing on one side:
+#   trav_scheme_e   <-> rt_trav_scheme (RT_TRAV_*) and its command-line names
 #   trav_status_e   <-> rt_trav_status (RT_TRAV_OK, RT_TRAV_ERR_*)
 #   step_kind_e     <-> rt_step_kind (RT_STEP_*, rtl_model/cmodel/rt_exec.h)
 #   exec_mode_e     <-> RT_MODE_EXEC_* (firmware/hal/rt_regs.h)
-#   mode_t          <-> RT_MODE_<FIELD>_SHIFT / _BITS, RT_MODE_MASK
-#   HitFlag*        <-> RT_HIT_FLAG_* and the hit dumps' Python reader's HIT_FLAG_*
+#   mode_t          <-> RT_MODE_GET / RT_MODE_PUT's fields, RT_MODE_MASK
+#   HitFlag*        <-> RT_HIT_FLAGS and the hit dumps' Python reader's HIT_FLAG_*
 #   slot_cycle_e    <-> RT_CYC_* and the sim's slots.* table (sim/cli/rt_codes.cpp)
-#   trav_ctr_t      <-> rt_trav_counters' fields and the sim's trav.* table
+#   trav_ctr_t      <-> rt_trav_counters' fields
 #   TravCounters, StepKinds, SlotCycleClasses <-> the C counts
 # Usage: tests/check_codes.sh [ROOT]  (ROOT: a source tree, default this one)
 set -euo pipefail
@@ -24,6 +28,22 @@ dump_py=$root/sim/report/rt_hit_dump.py
 for f in "$sv" "$trav_h" "$exec_h" "$regs_h" "$codes_cpp" "$dump_py"; do
   [ -r "$f" ] || { echo "FAIL codes: cannot read $f"; exit 1; }
 done
+
+# What the C side compiles with: the probe, built against ROOT's headers and
+# a header the generator writes from ROOT's rt_pkg.sv.
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+awk -f "$root/rtl_model/rt_pkg_codes.awk" "$sv" > "$work/rt_pkg_codes.h" ||
+  { echo "FAIL codes: rtl_model/rt_pkg_codes.awk cannot read $sv"; exit 1; }
+${CC:-gcc} -std=c11 -Wall -Wextra -Werror -I"$work" -I"$root/rtl_model/cmodel" -I"$root/firmware/hal" \
+  "$root/tests/codes_probe.c" "$root/rtl_model/cmodel/rt_trav.c" "$root/rtl_model/cmodel/rt_isect.c" \
+  "$root/rtl_model/cmodel/rt_fp.c" -lm -o "$work/probe" 2> "$work/cc.log" ||
+  { echo "FAIL codes: the C side does not build against rt_pkg.sv's codes:"; head -20 "$work/cc.log"; exit 1; }
+probe=$("$work/probe")
+# probe_list KIND: the probe's "NAME value ..." lines of KIND
+probe_list() { echo "$probe" | awk -v k="$1" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }
+probe_count() { probe_list count | awk -v n="$1" '$1 == n { print $2 }'; }
+
 
 checks=0
 fails=0
@@ -154,8 +174,27 @@ compare_enum() {
   done
 }
 
+# The generator stops at a line of the section it cannot read, naming it.
+awk '{ print } /BEGIN codes shared with software/ {
+       print "  typedef struct packed {"; print "    widget_t w;"; print "  } bad_t;" }' "$sv" > "$work/bad.sv"
+checks=$((checks + 1))
+if awk -f "$root/rtl_model/rt_pkg_codes.awk" "$work/bad.sv" > /dev/null 2> "$work/bad.log"; then
+  fail "rt_pkg_codes.awk accepted a field of unknown type widget_t"
+else
+  line=$(grep -n 'widget_t w;' "$work/bad.sv" | cut -d: -f1)
+  grep -q "bad.sv:$line: a type this generator cannot size: widget_t" "$work/bad.log" ||
+    fail "rt_pkg_codes.awk's message for an unknown type does not name bad.sv:$line: $(head -1 "$work/bad.log")"
+fi
+
 # ---- the enums
-compare_enum "traversal scheme" trav_scheme_e Trav RT_TRAV_ "$(c_enum rt_trav_scheme "$trav_h")"
+compare_enum "traversal scheme" trav_scheme_e Trav RT_TRAV_ "$(probe_list scheme | awk '{ print $1, $2 }')"
+# a scheme's command-line name is its member's name in kebab-case
+while read -r k v; do
+  [ -n "$k" ] || continue
+  same "traversal scheme $k's name (rt_trav_scheme_name, accel.traversal)" \
+    "$(snake "${k#Trav}" | tr A-Z_ a-z-)" "$(probe_list scheme | awk -v v="$v" '$2 == v { print $3 }')"
+done <<< "$(sv_enum trav_scheme_e)"
+same "trav_scheme_e's members (RT_TRAV_SCHEMES)" "$(sv_enum trav_scheme_e | wc -l)" "$(probe_count RT_TRAV_SCHEMES)"
 compare_enum "ray status" trav_status_e Status RT_TRAV_ERR_ "$(c_enum rt_trav_status "$trav_h")" \
   StatusOk=RT_TRAV_OK
 compare_enum "step kind" step_kind_e Step RT_STEP_ "$(c_enum rt_step_kind "$exec_h" | grep -v '^RT_STEP_KINDS ')"
@@ -164,14 +203,16 @@ compare_enum "execution mode" exec_mode_e Exec RT_MODE_EXEC_ \
 compare_enum "slot-cycle class" slot_cycle_e Cyc RT_CYC_ "$(c_defines 'RT_CYC_[A-Z0-9_]*' "$regs_h")"
 
 # ---- the counts
-same "StepKinds (RT_STEP_KINDS)" "$(sv_param StepKinds)" "$(c_enum rt_step_kind "$exec_h" | awk '$1 == "RT_STEP_KINDS" { print $2 }')"
+same "StepKinds (RT_STEP_KINDS)" "$(sv_param StepKinds)" "$(probe_count RT_STEP_KINDS)"
 same "step_kind_e's members" "$(sv_param StepKinds)" "$(sv_enum step_kind_e | wc -l)" StepKinds step_kind_e
-same "3 x StepKinds (RT_REG_STENCIL_COUNT)" "$(( $(sv_param StepKinds) * 3 ))" "$(c_define RT_REG_STENCIL_COUNT "$regs_h")"
-same "SlotCycleClasses (RT_REG_SLOTS_COUNT)" "$(sv_param SlotCycleClasses)" "$(c_define RT_REG_SLOTS_COUNT "$regs_h")"
+same "3 x StepKinds (RT_REG_STENCIL_COUNT)" "$(( $(sv_param StepKinds) * 3 ))" "$(probe_count RT_REG_STENCIL_COUNT)"
+same "SlotCycleClasses (RT_REG_SLOTS_COUNT)" "$(sv_param SlotCycleClasses)" "$(probe_count RT_REG_SLOTS_COUNT)"
 same "slot_cycle_e's members" "$(sv_param SlotCycleClasses)" "$(sv_enum slot_cycle_e | wc -l)" \
   SlotCycleClasses slot_cycle_e
-same "TravCounters (RT_TRAV_COUNTER_FIELDS)" "$(sv_param TravCounters)" "$(c_define RT_TRAV_COUNTER_FIELDS "$trav_h")"
-same "TravCounters (RT_REG_CTR_COUNT)" "$(sv_param TravCounters)" "$(c_define RT_REG_CTR_COUNT "$regs_h")"
+same "TravCounters (RT_TRAV_COUNTER_FIELDS)" "$(sv_param TravCounters)" "$(probe_count RT_TRAV_COUNTER_FIELDS)"
+same "TravCounters (RT_REG_CTR_COUNT)" "$(sv_param TravCounters)" "$(probe_count RT_REG_CTR_COUNT)"
+same "TravCounters (rt_trav_counters.fault_addr's index, after the counters)" "$(sv_param TravCounters)" \
+  "$(probe_count fault_addr_index)"
 same "trav_ctr_t's fields" "$(sv_param TravCounters)" "$(sv_struct trav_ctr_t | wc -l)" TravCounters trav_ctr_t
 
 # ---- the MODE register: each field's position and width
@@ -192,31 +233,32 @@ while read -r field bits; do
   case "$field" in
     reserved*)
       checks=$((checks + 1))
-      [ -z "$(c_define "RT_MODE_${F}_SHIFT" "$regs_h")" ] ||
-        fail "MODE: mode_t.$field is reserved but rt_regs.h has RT_MODE_${F}_SHIFT"
+      [ -z "$(probe_list mode | awk -v f="RT_MODE_$F" '$1 == f')" ] ||
+        fail "MODE: mode_t.$field is reserved but the HAL reads RT_MODE_GET(mode, $F)"
       continue ;;
   esac
-  same "MODE field $field [$((lsb + bits - 1)):$lsb] (RT_MODE_${F}_SHIFT)" "$lsb" \
-    "$(c_define "RT_MODE_${F}_SHIFT" "$regs_h")"
-  same "MODE field $field [$((lsb + bits - 1)):$lsb] (RT_MODE_${F}_BITS)" "$bits" \
-    "$(c_define "RT_MODE_${F}_BITS" "$regs_h")"
+  same "MODE field $field [$((lsb + bits - 1)):$lsb] (RT_MODE_PUT($F, 1)'s bit)" "$lsb" \
+    "$(probe_list mode | awk -v f="RT_MODE_$F" '$1 == f { print $2 }')"
+  same "MODE field $field [$((lsb + bits - 1)):$lsb] (RT_MODE_GET(~0, $F)'s bits)" "$bits" \
+    "$(probe_list mode | awk -v f="RT_MODE_$F" '$1 == f { print $3 }')"
   mask=$((mask | (((1 << bits) - 1) << lsb)))
 done <<< "$mode"
 same "MODE fields' mask (RT_MODE_MASK)" "$mask" "$(c_define RT_MODE_MASK "$regs_h")"
-while read -r k v; do
+while read -r k lsb_c bits_c rest; do
   [ -n "$k" ] || continue
-  f=${k#RT_MODE_}; f=${f%_SHIFT}; f=${f%_BITS}
   checks=$((checks + 1))
-  [ -n "${mode_fields[$f]:-}" ] || fail "MODE: $k = $v is no field of rt_pkg.sv's mode_t"
-done <<< "$(c_defines 'RT_MODE_[A-Z0-9_]*_(SHIFT|BITS)' "$regs_h")"
+  [ -z "$rest" ] || fail "MODE: $k: $rest"
+  [ -n "${mode_fields[${k#RT_MODE_}]:-}" ] || fail "MODE: the probe's $k is no field of rt_pkg.sv's mode_t"
+done <<< "$(probe_list mode)"
 same "mode_t.scheme's type" trav_scheme_e "$(grep -E '^[[:space:]]*[a-z_]+[[:space:]]+scheme;' "$sv" | awk '{ print $1 }')"
 same "mode_t.exec's type" exec_mode_e "$(grep -E '^[[:space:]]*[a-z_]+[[:space:]]+exec;' "$sv" | awk '{ print $1 }')"
 
 # ---- the hit record's flags
-same "HitFlagHit (RT_HIT_FLAG_HIT)" "$(sv_param HitFlagHit)" "$(c_define RT_HIT_FLAG_HIT "$regs_h")"
-same "HitFlagStatus (RT_HIT_FLAG_STATUS)" "$(sv_param HitFlagStatus)" "$(c_define RT_HIT_FLAG_STATUS "$regs_h")"
-same "trav_status_e's width (RT_HIT_FLAG_STATUS_BITS)" "$(sv_enum_bits trav_status_e)" \
-  "$(c_define RT_HIT_FLAG_STATUS_BITS "$regs_h")"
+flag() { probe_list flag | awk -v f="$1" '$1 == f { print $2 }'; }
+same "HitFlagHit (RT_HIT_FLAGS(1, 0)'s bit)" "$(sv_param HitFlagHit)" "$(flag RT_HIT_FLAG_HIT)"
+same "HitFlagStatus (RT_HIT_FLAGS(0, 1)'s bit)" "$(sv_param HitFlagStatus)" "$(flag RT_HIT_FLAG_STATUS)"
+same "trav_status_e's width (RT_HIT_FLAGS_STATUS(~0)'s bits)" "$(sv_enum_bits trav_status_e)" \
+  "$(flag RT_HIT_FLAG_STATUS_BITS)"
 py_const() { sed -n "s/^$1 = \([0-9]*\)\( .*\)\{0,1\}$/\1/p" "$dump_py"; }
 same "HitFlagHit (rt_hit_dump.py's HIT_FLAG_HIT)" "$(sv_param HitFlagHit)" "$(py_const HIT_FLAG_HIT)" rt_pkg.sv Python
 same "HitFlagStatus (rt_hit_dump.py's HIT_FLAG_STATUS)" "$(sv_param HitFlagStatus)" "$(py_const HIT_FLAG_STATUS)" \
@@ -224,32 +266,23 @@ same "HitFlagStatus (rt_hit_dump.py's HIT_FLAG_STATUS)" "$(sv_param HitFlagStatu
 same "trav_status_e's width (rt_hit_dump.py's HIT_FLAG_STATUS_BITS)" "$(sv_enum_bits trav_status_e)" \
   "$(py_const HIT_FLAG_STATUS_BITS)" rt_pkg.sv Python
 checks=$((checks + 1))
-[ -z "$(c_defines 'RT_HIT_FLAG_[A-Z0-9_]*' "$regs_h" | grep -Ev '^RT_HIT_FLAG_(HIT|STATUS|STATUS_BITS) ')" ] ||
+[ -z "$(sed -n 's/^#define \(RT_HIT_FLAG_[A-Z0-9_]*\) .*/\1/p' "$regs_h" | grep -Ev '^RT_HIT_FLAG_(HIT|STATUS|STATUS_BITS)$')" ] ||
   fail "hit flags: rt_regs.h has RT_HIT_FLAG_* constants rt_pkg.sv has no HitFlag* for"
 
 # ---- the per-ray counters: trav_ctr_t (MSB first) is rt_trav_counters (first field first)
 ctr_sv=$(sv_struct trav_ctr_t | tac)
-ctr_c=$(awk '/typedef struct/ { inside = 1; n = 0; next }
-  inside && /^[[:space:]]*}/ { name = $0; sub(/^[[:space:]]*}[[:space:]]*/, "", name); sub(/;.*/, "", name)
-    if (name == "rt_trav_counters") for (i = 0; i < n; i++) print f[i]; inside = 0; next }
-  inside && /^[[:space:]]*uint32_t[[:space:]]+[a-z_0-9]+;/ { x = $2; sub(/;.*/, "", x); f[n++] = x }' "$trav_h" |
-  head -n "$(c_define RT_TRAV_COUNTER_FIELDS "$trav_h")")
-ctr_sim=$(awk '/kTravCounterStats\[/ { inside = 1; next } inside && /^};/ { inside = 0 }
-  inside' "$codes_cpp" | grep -o '{"[a-z_0-9]*"' | tr -d '{"')
+ctr_c=$(probe_list counter | sort -n -k1)
 [ -n "$ctr_sv" ] || fail "counters: no typedef struct packed trav_ctr_t in rt_pkg.sv"
-[ -n "$ctr_sim" ] || fail "counters: no kTravCounterStats table in $codes_cpp"
+[ -n "$ctr_c" ] || fail "counters: the probe printed no rt_trav_counters field"
 i=0
 while read -r field bits; do
   [ -n "$field" ] || continue
   i=$((i + 1))
   same "trav_ctr_t.$field's width" 32 "$bits" "a counter register" trav_ctr_t
-  same "counter $i (trav_ctr_t bits $((32 * i - 1)):$((32 * i - 32)), rt_trav_counters)" "$field" \
-    "$(echo "$ctr_c" | sed -n "${i}p")"
-  same "counter $i (trav_ctr_t, sim's trav.* stats in sim/cli/rt_codes.cpp)" "$field" \
-    "$(echo "$ctr_sim" | sed -n "${i}p")"
+  same "counter $i (trav_ctr_t bits $((32 * i - 1)):$((32 * i - 32)), rt_trav_counters)" "$field $bits" \
+    "$(echo "$ctr_c" | awk -v i=$((i - 1)) '$1 == i { print $2, $3 }')"
 done <<< "$ctr_sv"
 same "rt_trav_counters' counters" "$i" "$(echo "$ctr_c" | grep -c .)" trav_ctr_t rt_trav_counters
-same "sim's trav.* stats" "$i" "$(echo "$ctr_sim" | grep -c .)" trav_ctr_t sim/cli/rt_codes.cpp
 
 # ---- the slot-cycle classes: the sim's slots.* table is in code order
 cyc_sim=$(awk '/kSlotCycleClasses\[/ { inside = 1; next } inside && /^};/ { inside = 0 }

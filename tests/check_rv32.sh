@@ -11,6 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=build/rv32
 mkdir -p "$out"
+make -s --no-print-directory build/gen/rt_pkg_codes.h   # the codes of rt_pkg.sv, written at build time
 objs=()
 for f in rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c rtl_model/cmodel/rt_trav.c \
          firmware/bvh/rt_bvh_build.c firmware/hal/rt_launch.c firmware/render/rt_render.c \
@@ -18,7 +19,7 @@ for f in rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c rtl_model/cmodel/r
   obj=$out/$(basename "$f" .c).o
   riscv64-unknown-elf-gcc --specs=picolibc.specs -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off \
     -march=rv32imf -mabi=ilp32f -ffreestanding -fno-math-errno \
-    -Irtl_model/cmodel -Ifirmware/bvh -Ifirmware/hal -Ifirmware/render \
+    -Irtl_model/cmodel -Ibuild/gen -Ifirmware/bvh -Ifirmware/hal -Ifirmware/render \
     -c "$f" -o "$obj"
   objs+=("$obj")
 done

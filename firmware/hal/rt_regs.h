@@ -9,6 +9,8 @@
 #ifndef RT_REGS_H
 #define RT_REGS_H
 
+#include "rt_pkg_codes.h"   /* rt_pkg.sv's codes, written at build time */
+
 #define RT_REG_ID               0x000u  /* RO "RTAC" */
 #define RT_REG_VERSION          0x004u  /* RO */
 #define RT_REG_CTRL             0x008u  /* WO start, clear stats, irq ack */
@@ -39,8 +41,11 @@
 #define RT_REG_MEM_REQS         0x074u
 #define RT_REG_MEM_READ_BYTES   0x078u
 #define RT_REG_MEM_WRITE_BYTES  0x07cu
-#define RT_REG_CTR_BASE         0x080u  /* RO 10 per-ray counter sums */
-#define RT_REG_CTR_COUNT        0x00au  /* (a count, not an offset) */
+#define RT_REG_CTR_BASE         0x080u  /* RO the per-ray counter sums, rt_pkg::trav_ctr_t */
+#define RT_REG_CTR_COUNT        RT_PKG_TRAV_COUNTERS  /* (a count, not an offset) */
+#if RT_PKG_TRAV_COUNTERS > 16
+#error "rt_pkg.sv: more than 16 counters (TravCounters) overrun RT_REG_EXEC_NODE_FETCHES"
+#endif
 #define RT_REG_EXEC_NODE_FETCHES 0x0c0u /* RO execution-scheme counters of the last launch */
 #define RT_REG_EXEC_LEAF_VISITS 0x0c4u
 #define RT_REG_EXEC_TRI_FETCHES 0x0c8u
@@ -104,29 +109,18 @@
  * field x_y of a struct there, or an enum value XY), tests/check_regmap.sh
  * leaves it out. */
 
-/* RT_REG_MODE, field by field (rt_pkg::mode_t) */
-#define RT_MODE_SCHEME_SHIFT        0    /* rt_trav_scheme */
-#define RT_MODE_SCHEME_BITS         2
-#define RT_MODE_SHORT_K_SHIFT       4
-#define RT_MODE_SHORT_K_BITS        4
-#define RT_MODE_ARITY4_SHIFT        8
-#define RT_MODE_ARITY4_BITS         1
-#define RT_MODE_ANY_HIT_SHIFT       9
-#define RT_MODE_ANY_HIT_BITS        1
-#define RT_MODE_EXEC_SHIFT          10   /* RT_MODE_EXEC_MIMD ... */
-#define RT_MODE_EXEC_BITS           2
-#define RT_MODE_PACKET_WCODE_SHIFT  12   /* packet width 4 << code */
-#define RT_MODE_PACKET_WCODE_BITS   2
-/* Field F (SCHEME, SHORT_K, ...) of a MODE value, and a value v in field F */
+/* RT_REG_MODE, field by field (rt_pkg::mode_t: SCHEME, SHORT_K, ARITY4,
+ * ANY_HIT, EXEC, PACKET_WCODE): field F of a MODE value, and a value v in
+ * field F */
 #define RT_MODE_GET(mode, F) \
-    ((uint32_t)(mode) >> RT_MODE_##F##_SHIFT & ((1u << RT_MODE_##F##_BITS) - 1u))
-#define RT_MODE_PUT(F, v) ((uint32_t)(v) << RT_MODE_##F##_SHIFT)
+    ((uint32_t)(mode) >> RT_PKG_MODE_T_##F##_LSB & ((1u << RT_PKG_MODE_T_##F##_BITS) - 1u))
+#define RT_MODE_PUT(F, v) ((uint32_t)(v) << RT_PKG_MODE_T_##F##_LSB)
 
 /* Hit record flags word (rt_pkg::HitFlagHit, HitFlagStatus): the hit bit and
  * the ray's rt_trav_status */
-#define RT_HIT_FLAG_HIT             0
-#define RT_HIT_FLAG_STATUS          8
-#define RT_HIT_FLAG_STATUS_BITS     4
+#define RT_HIT_FLAG_HIT             RT_PKG_HIT_FLAG_HIT
+#define RT_HIT_FLAG_STATUS          RT_PKG_HIT_FLAG_STATUS
+#define RT_HIT_FLAG_STATUS_BITS     RT_PKG_TRAV_STATUS_E_BITS
 #define RT_HIT_FLAGS(hit, status) \
     ((uint32_t)(hit) << RT_HIT_FLAG_HIT | (uint32_t)(status) << RT_HIT_FLAG_STATUS)
 #define RT_HIT_FLAGS_HIT(flags) ((uint32_t)(flags) >> RT_HIT_FLAG_HIT & 1u)

@@ -541,8 +541,31 @@ const char *rt_trav_status_name(rt_trav_status s)
 
 const char *rt_trav_scheme_name(rt_trav_scheme s)
 {
-    static const char *const names[] = {
-        "full-stack", "short-stack", "restart-trail", "parent-backtrack",
-    };
-    return (unsigned)s < 4 ? names[s] : "unknown";
+    switch (s) {
+#define RT_TRAV_SCHEME_NAME(name, code, cli_name, note) case RT_TRAV_##name: return cli_name;
+        RT_PKG_TRAV_SCHEME_E(RT_TRAV_SCHEME_NAME)
+#undef RT_TRAV_SCHEME_NAME
+    }
+    return "unknown";
 }
+
+/* The bits of traversal state a ray slot keeps on chip under each scheme
+ * (docs/traversal.md, State per ray): FULL_STACK, StackDepth = 8 entries of
+ * child reference and distance, depth and spilled count; SHORT_STACK, k
+ * entries of 73 bits (rt_pkg::stack_entry_t) and the restart trail of 64
+ * levels x 3 bits; RESTART_TRAIL, the trail; PARENT_BACKTRACK, level, next
+ * position, child climbed from. A switch without default: a new scheme does
+ * not build until it is here. */
+uint32_t rt_trav_state_bits(rt_trav_scheme s, uint32_t short_k)
+{
+    switch (s) {
+    case RT_TRAV_FULL_STACK: return 8 * 64 + 32;
+    case RT_TRAV_SHORT_STACK: return 73 * short_k + 192;
+    case RT_TRAV_RESTART_TRAIL: return 192;
+    case RT_TRAV_PARENT_BACKTRACK: return 42;
+    }
+    return 0;
+}
+
+_Static_assert(RT_PKG_TRAV_COUNTERS * 32u == RT_PKG_TRAV_CTR_T_BITS,
+               "rt_pkg.sv: TravCounters is not trav_ctr_t's count of 32-bit fields");

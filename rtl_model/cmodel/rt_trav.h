@@ -28,17 +28,19 @@
 #include <stdint.h>
 #include "rt_bvh.h"
 #include "rt_isect.h"
+#include "rt_pkg_codes.h"   /* written from rt_pkg.sv at build time */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+/* The traversal schemes: rt_pkg::trav_scheme_e (RT_TRAV_FULL_STACK, ...) */
 typedef enum {
-    RT_TRAV_FULL_STACK = 0,
-    RT_TRAV_SHORT_STACK = 1,      /* k entries, restart-trail fallback */
-    RT_TRAV_RESTART_TRAIL = 2,    /* stackless, Laine 2010 */
-    RT_TRAV_PARENT_BACKTRACK = 3  /* stackless, Hapala et al. 2011 */
+#define RT_TRAV_SCHEME_CODE(name, code, cli_name, note) RT_TRAV_##name = code,
+    RT_PKG_TRAV_SCHEME_E(RT_TRAV_SCHEME_CODE)
+#undef RT_TRAV_SCHEME_CODE
 } rt_trav_scheme;
+#define RT_TRAV_SCHEMES RT_PKG_TRAV_SCHEME_E_COUNT
 
 #define RT_TRAV_SHORT_STACK_MAX 8u
 
@@ -86,22 +88,18 @@ typedef struct {
     rt_f32 t, u, v;
 } rt_hit;
 
+/* A ray's counters: the fields of rt_pkg::trav_ctr_t (nodes, leaves,
+ * box_tests, tri_tests, restarts, max_depth, push_bytes, pop_bytes,
+ * spill_bytes, fill_bytes), least significant first, each a uint32_t. */
 typedef struct {
-    uint32_t nodes;           /* interior node fetches */
-    uint32_t leaves;          /* leaves whose triangles were tested */
-    uint32_t box_tests;
-    uint32_t tri_tests;
-    uint32_t restarts;        /* returns to the root (trail schemes) */
-    uint32_t max_depth;       /* most stack entries held at once */
-    uint32_t push_bytes;      /* stack bytes pushed (on chip) */
-    uint32_t pop_bytes;       /* stack bytes popped (on chip) */
-    uint32_t spill_bytes;     /* full stack: bytes written to device memory */
-    uint32_t fill_bytes;      /* full stack: bytes read back */
+#define RT_TRAV_COUNTER_FIELD(field, lsb, bits, note) uint32_t field;
+    RT_PKG_TRAV_CTR_T(RT_TRAV_COUNTER_FIELD)
+#undef RT_TRAV_COUNTER_FIELD
     uint32_t fault_addr;      /* not a counter: the address of an access outside
                                  device memory (status RT_TRAV_ERR_MEM) */
 } rt_trav_counters;
 
-#define RT_TRAV_COUNTER_FIELDS 10
+#define RT_TRAV_COUNTER_FIELDS ((int)(RT_PKG_TRAV_CTR_T_BITS / 32u))
 /* The counters as an array of RT_TRAV_COUNTER_FIELDS uint32_t, nodes first
  * (the order of the CSR block's RT_REG_CTR_BASE and of rt_pkg::trav_ctr_t):
  * the index of counter FIELD */
@@ -121,6 +119,9 @@ void rt_brute_force(const rt_mem *mem, const rt_trav_cfg *cfg,
 
 const char *rt_trav_status_name(rt_trav_status s);
 const char *rt_trav_scheme_name(rt_trav_scheme s);
+/* The bits of on-chip traversal state a ray slot holds under scheme s
+ * (rtsim compare's state_bits; short_k entries for SHORT_STACK) */
+uint32_t rt_trav_state_bits(rt_trav_scheme s, uint32_t short_k);
 
 #ifdef __cplusplus
 }

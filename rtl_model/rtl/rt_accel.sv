@@ -606,7 +606,7 @@ module rt_accel #(
         default: begin
           known = 1'b0;
           if (csr_addr_i >= rt_regs_pkg::RegCtrBase &&
-              csr_addr_i < rt_regs_pkg::RegCtrBase + 4 * rt_regs_pkg::RegCtrCount) begin
+              csr_addr_i < rt_regs_pkg::RegCtrBase + 12'(4 * rt_pkg::TravCounters)) begin
             csr_rdata_o = pk_mode ? p_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32]
                                   : c_stat_ctr[32 * 32'(csr_addr_i[5:2]) +: 32];
             known       = 1'b1;

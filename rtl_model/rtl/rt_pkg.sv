@@ -34,9 +34,11 @@ package rt_pkg;
                                           + 2 * FpAddLatency + FpDivLatency + FpMulLatency
                                           + FpCmpLatency;
 
-  // ---- codes shared with software ----
-  // Each enum below has a twin in C (the C model, firmware/hal, sim); the
-  // suite `codes` (tests/check_codes.sh) fails when a name or value differs.
+  // ---- BEGIN codes shared with software
+  // The C model, firmware/hal and sim take the codes below from
+  // rt_pkg_codes.h, which rtl_model/rt_pkg_codes.awk writes from this section
+  // at build time (its header says what each item becomes); the suite `codes`
+  // (tests/check_codes.sh) checks the C side against this section.
 
   // Traversal scheme, MODE[1:0] (rt_trav_scheme in rtl_model/cmodel/rt_trav.h)
   typedef enum logic [1:0] {
@@ -123,6 +125,20 @@ package rt_pkg;
     logic [31:0] nodes;
   } trav_ctr_t;
 
+  // The slot-cycle counters' classes (stats slots.*, RegSlotsBase + 4 c):
+  // every slot in every launch cycle is in exactly one
+  typedef enum logic [2:0] {
+    CycBusy   = 3'd0,   // steps, or a request granted in this cycle
+    CycMem    = 3'd1,   // waits for a memory response
+    CycGrant  = 3'd2,   // waits for a memory or triangle unit grant
+    CycUnit   = 3'd3,   // waits for box or triangle unit results
+    CycResult = 3'd4,   // a result waits for the result port
+    CycHeld   = 3'd5,   // held by the step scheduler
+    CycIdle   = 3'd6    // no ray
+  } slot_cycle_e;
+  localparam int unsigned SlotCycleClasses = 7;
+  // ---- END codes shared with software
+
   // A ray slot's stack entry (rt_trav_stack): the child to enter, its entry
   // distance and, for the short stack, where it sits in the trail
   typedef struct packed {
@@ -155,18 +171,6 @@ package rt_pkg;
     SlotIdle   = 3'd6   // no ray
   } slot_activity_e;
 
-  // The slot-cycle counters' classes (stats slots.*, RegSlotsBase + 4 c):
-  // every slot in every launch cycle is in exactly one
-  typedef enum logic [2:0] {
-    CycBusy   = 3'd0,   // steps, or a request granted in this cycle
-    CycMem    = 3'd1,   // waits for a memory response
-    CycGrant  = 3'd2,   // waits for a memory or triangle unit grant
-    CycUnit   = 3'd3,   // waits for box or triangle unit results
-    CycResult = 3'd4,   // a result waits for the result port
-    CycHeld   = 3'd5,   // held by the step scheduler
-    CycIdle   = 3'd6    // no ray
-  } slot_cycle_e;
-  localparam int unsigned SlotCycleClasses = 7;
 
   // Exponent of a term inside the units: the biased exponent of the
   // significand's leading one, wide and signed so that products and

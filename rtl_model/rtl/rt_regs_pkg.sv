@@ -33,8 +33,8 @@ package rt_regs_pkg;
   localparam logic [11:0] RegMemReqs       = 12'h074;
   localparam logic [11:0] RegMemReadBytes  = 12'h078;
   localparam logic [11:0] RegMemWriteBytes = 12'h07c;
-  localparam logic [11:0] RegCtrBase       = 12'h080;  // RO 10 per-ray counter sums
-  localparam logic [11:0] RegCtrCount      = 12'h00a;  // (a count, not an offset)
+  localparam logic [11:0] RegCtrBase       = 12'h080;  // RO per-ray counter sums, rt_pkg::TravCounters
+                                                       // of them (at most 16)
   localparam logic [11:0] RegExecNodeFetches = 12'h0c0;  // RO execution-scheme counters
   localparam logic [11:0] RegExecLeafVisits  = 12'h0c4;
   localparam logic [11:0] RegExecTriFetches  = 12'h0c8;

@@ -6,6 +6,7 @@
 #include "rt_message.h"
 #include "rt_read_file.h"
 #include "rt_stats.h"
+#include "rt_exec.h"
 #include "rt_trav.h"
 
 #include <cjson/cJSON.h>
@@ -522,9 +523,14 @@ std::string exec_conflict(const Params &params)
             return set + ": --exec " + exec + " has one box and one triangle unit, its lanes (set "
                    "accel.box_lanes and accel.tri_lanes); units are the slot array's (mimd, stencil)";
     }
-    if (w > 1 && param_code(params, traversal_codes()) == RT_TRAV_PARENT_BACKTRACK)
-        return "rtsim: --exec " + exec + " cannot use --traversal parent-backtrack (a packet keeps "
-               "no masks for the climb; use full-stack, short-stack or restart-trail)";
+    if (const uint32_t scheme = param_code(params, traversal_codes()); w > 1 && !rt_exec_packet_scheme_ok(scheme)) {
+        std::vector<NamedCode> ok;   // the schemes the C model's packets run
+        for (const NamedCode &e : traversal_codes().entries())
+            if (rt_exec_packet_scheme_ok(e.code))
+                ok.push_back(e);
+        return "rtsim: --exec " + exec + " cannot use --traversal " + traversal_codes().name_of(scheme) +
+               " (packets run " + CodeTable("accel.traversal", ok).choices_prose() + ")";
+    }
     return "";
 }
 

@@ -66,10 +66,13 @@ const char *CodeTable::name_of(uint32_t code) const
 
 const CodeTable &traversal_codes()
 {
-    static const CodeTable t("accel.traversal", {{"full-stack", RT_TRAV_FULL_STACK},
-                                                 {"short-stack", RT_TRAV_SHORT_STACK},
-                                                 {"restart-trail", RT_TRAV_RESTART_TRAIL},
-                                                 {"parent-backtrack", RT_TRAV_PARENT_BACKTRACK}});
+    // rt_pkg::trav_scheme_e's members, named in kebab-case (TravFullStack:
+    // full-stack)
+    static const CodeTable t("accel.traversal", {
+#define RT_TRAVERSAL_CODE(name, code, cli_name, note) {cli_name, RT_TRAV_##name},
+        RT_PKG_TRAV_SCHEME_E(RT_TRAVERSAL_CODE)
+#undef RT_TRAVERSAL_CODE
+    });
     return t;
 }
 
@@ -165,8 +168,8 @@ uint32_t param_code(const Params &p, const CodeTable &table)
     return code;
 }
 
-// tests/check_codes.sh reads both tables below (one entry a line, code order)
-// against rt_pkg.sv's slot_cycle_e and trav_ctr_t.
+// tests/check_codes.sh reads this table (one entry a line, code order)
+// against rt_pkg.sv's slot_cycle_e.
 const SlotCycleClass kSlotCycleClasses[RT_REG_SLOTS_COUNT] = {
     {RT_CYC_BUSY, "busy", "stepping its state machine"},
     {RT_CYC_MEM, "memory", "waiting for a memory response"},
@@ -177,17 +180,29 @@ const SlotCycleClass kSlotCycleClasses[RT_REG_SLOTS_COUNT] = {
     {RT_CYC_IDLE, "idle", "holding no ray"},
 };
 
+// rt_pkg::trav_ctr_t's fields, least significant first; a field named *_bytes
+// counts bytes.
+namespace {
+constexpr const char *counter_unit(const char *field)
+{
+    const char *end = field;
+    while (*end)
+        end++;
+    const char suffix[] = "_bytes";
+    const long n = (long)sizeof suffix - 1;
+    if (end - field < n)
+        return "count";
+    for (long i = 0; i < n; i++)
+        if (end[i - n] != suffix[i])
+            return "count";
+    return "bytes";
+}
+}  // namespace
+
 const CounterStat kTravCounterStats[RT_REG_CTR_COUNT] = {
-    {"nodes", "count"},
-    {"leaves", "count"},
-    {"box_tests", "count"},
-    {"tri_tests", "count"},
-    {"restarts", "count"},
-    {"max_depth", "count"},
-    {"push_bytes", "bytes"},
-    {"pop_bytes", "bytes"},
-    {"spill_bytes", "bytes"},
-    {"fill_bytes", "bytes"},
+#define RT_COUNTER_STAT(field, lsb, bits, note) {#field, counter_unit(#field)},
+    RT_PKG_TRAV_CTR_T(RT_COUNTER_STAT)
+#undef RT_COUNTER_STAT
 };
 
 }  // namespace rtsim

@@ -105,13 +105,8 @@ std::string state_bits(const Params &p)
 {
     if (exec_mode_of(param_code(p, exec_codes())) == RT_MODE_EXEC_PACKET)
         return "-";
-    switch ((rt_trav_scheme)param_code(p, traversal_codes())) {
-    case RT_TRAV_FULL_STACK: return std::to_string(8 * 64 + 32);
-    case RT_TRAV_SHORT_STACK: return std::to_string(73 * p.get_int("accel.short_stack_k") + 192);
-    case RT_TRAV_RESTART_TRAIL: return std::to_string(192);
-    case RT_TRAV_PARENT_BACKTRACK: return std::to_string(42);
-    }
-    throw std::logic_error("state_bits: no state size for accel.traversal=" + p.get_string("accel.traversal"));
+    return std::to_string(rt_trav_state_bits((rt_trav_scheme)param_code(p, traversal_codes()),
+                                             (uint32_t)p.get_int("accel.short_stack_k")));
 }
 
 // `rtsim rtl-build --area`'s answer, "ENGINE PARAMS: N cells, M flip-flops

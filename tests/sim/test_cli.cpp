@@ -580,16 +580,16 @@ static void test_cli_good()
          "rtsim: --set accel.box_lanes=8: does not divide the packet width of --exec packet:4"},
         {{"--set", "accel.tri_lanes=6"}, "rtsim: --set accel.tri_lanes=6: not a power of two"},
         {{"--exec", "packet:16", "--traversal", "parent-backtrack"},
-         "rtsim: --exec packet:16 cannot use --traversal parent-backtrack (a packet keeps no masks for "
-         "the climb; use full-stack, short-stack or restart-trail)"},
+         "rtsim: --exec packet:16 cannot use --traversal parent-backtrack (packets run full-stack, "
+         "short-stack or restart-trail)"},
         {{"--exec", "packet:8", "--traversal", "restart-trail"}, ""},
         {{"--exec", "stencil", "--traversal", "parent-backtrack"}, ""},
         {{"--exec", "stencil"}, ""},
         {{"--exec", "packet:4"}, ""},
         {{"--exec", "packet:16", "--traversal", "restart-trail"}, ""},
         {{"--exec", "packet:8", "--traversal", "parent-backtrack"},
-         "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (a packet keeps no masks for "
-         "the climb; use full-stack, short-stack or restart-trail)"},
+         "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (packets run full-stack, "
+         "short-stack or restart-trail)"},
         {{"--exec", "packet:8", "--set", "accel.box_lanes=2"}, ""},
         // Units: the slot array's, at most one per slot; none under packets.
         {{"--set", "accel.box_units=2"}, ""},

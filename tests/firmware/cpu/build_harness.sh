@@ -10,17 +10,18 @@ set -euo pipefail
 cd "$(dirname "$0")/../../.."
 out=build/rv32-cpu
 mkdir -p "$out"
+make -s --no-print-directory build/gen/rt_pkg_codes.h   # the codes of rt_pkg.sv, written at build time
 here=tests/firmware/cpu
 cflags=(--specs=picolibc.specs -std=c11 -O2 -Wall -Wextra -Werror -ffp-contract=off
         -march=rv32imf -mabi=ilp32f -ffreestanding -fno-math-errno
-        -Irtl_model/cmodel -Ifirmware/bvh -Ifirmware/hal -Ifirmware/render -I$here)
+        -Irtl_model/cmodel -Ibuild/gen -Ifirmware/bvh -Ifirmware/hal -Ifirmware/render -I$here)
 objs=()
 for f in rtl_model/cmodel/rt_fp.c rtl_model/cmodel/rt_isect.c rtl_model/cmodel/rt_trav.c \
          firmware/bvh/rt_bvh_build.c firmware/hal/rt_launch.c firmware/render/rt_render.c \
          firmware/render/rt_sample.c firmware/render/rt_light.c firmware/render/rt_bsdf.c \
          $here/cpu_harness.c; do
   obj=$out/$(basename "$f" .c).o
-  if [ ! -f "$obj" ] || [ "$f" -nt "$obj" ] || [ -n "$(find firmware rtl_model/cmodel $here -name '*.h' -newer "$obj")" ]; then
+  if [ ! -f "$obj" ] || [ "$f" -nt "$obj" ] || [ -n "$(find firmware rtl_model/cmodel build/gen $here -name '*.h' -newer "$obj")" ]; then
     riscv64-unknown-elf-gcc "${cflags[@]}" -c "$f" -o "$obj"
   fi
   objs+=("$obj")
