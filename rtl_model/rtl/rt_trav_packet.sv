@@ -1075,8 +1075,16 @@ module rt_trav_packet #(
   assign res_t_o      = (status_q == rt_pkg::StatusOk) ? bt_q[32*rl +: 32] : tmax0_q[rl];
   assign res_u_o      = (status_q == rt_pkg::StatusOk) ? bu_q[32*rl +: 32] : '0;
   assign res_v_o      = (status_q == rt_pkg::StatusOk) ? bv_q[32*rl +: 32] : '0;
-  assign res_ctr_o    = {160'b0, c_rst_q[32*rl +: 32], c_tri_q[32*rl +: 32], c_box_q[32*rl +: 32],
-                         c_leaves_q[32*rl +: 32], c_nodes_q[32*rl +: 32]};
+  // the ray's counters by name (the packet's stack counters go with
+  // pkt_ctr_o); a counter no packet step counts reads 0
+  always_comb begin
+    res_ctr_o           = '0;
+    res_ctr_o.nodes     = c_nodes_q[32*rl +: 32];
+    res_ctr_o.leaves    = c_leaves_q[32*rl +: 32];
+    res_ctr_o.box_tests = c_box_q[32*rl +: 32];
+    res_ctr_o.tri_tests = c_tri_q[32*rl +: 32];
+    res_ctr_o.restarts  = c_rst_q[32*rl +: 32];
+  end
   assign pkt_ctr_o    = {p_maxd_q, p_fill_q, p_spill_q, p_pop_q, p_push_q, p_rst_q, p_tu_q, p_ti_q,
                          p_bu_q, p_bi_q, p_tf_q, p_lv_q, p_nf_q};
 

@@ -130,11 +130,9 @@ static void accel_launch(void)
                                  c.nodes, c.leaves, c.tri_tests};
         for (int k = 0; k < 8; k++)
             rt_put_le32(h + 4 * k, rec[k]);
-        const uint32_t f[RT_TRAV_COUNTER_FIELDS] = {c.nodes, c.leaves, c.box_tests, c.tri_tests,
-                                                    c.restarts, c.max_depth, c.push_bytes,
-                                                    c.pop_bytes, c.spill_bytes, c.fill_bytes};
-        for (int k = 0; k < RT_TRAV_COUNTER_FIELDS; k++)
-            ctr[k] += f[k];
+#define ADD_COUNTER(field, lsb, bits, note) ctr[RT_TRAV_CTR_INDEX(field)] += c.field;
+        RT_PKG_TRAV_CTR_T(ADD_COUNTER)
+#undef ADD_COUNTER
     }
     regs[RT_REG_STATUS / 4] = 1u << RT_STATUS_DONE | (errors ? 1u << RT_STATUS_ERROR : 0u);
     regs[RT_REG_RAYS / 4] = n;
