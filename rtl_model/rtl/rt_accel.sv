@@ -636,7 +636,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[319:128], r_ctr[95:64], mode_q.reserved_hi, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[32*rt_pkg::TravCounters-1:128], r_ctr.box_tests, mode_q.reserved_hi, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

@@ -110,7 +110,8 @@ package rt_pkg;
   endfunction
 
   // A ray's counters (rt_trav_counters, same names and order; the launch counters
-  // sum them): nodes at bits 31:0, fill_bytes at bits 319:288
+  // sum them): 32 bits each, nodes at bits 31:0; a new one goes at the top,
+  // TravCounters (at most 16) one more
   localparam int unsigned TravCounters = 10;
   typedef struct packed {
     logic [31:0] fill_bytes;    // full stack: bytes read back
