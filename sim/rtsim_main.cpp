@@ -1249,7 +1249,7 @@ int sc_main(int argc, char **argv)
             }
         }
     for (uint32_t k = 0; k < RT_REG_CTR_COUNT; k++)
-        st.add(std::string("trav.") + rtsim::kTravCounterStats[k].name, rs.ctr[k], "sum over rays",
+        st.add(std::string("trav.") + rtsim::kTravCounterStats[k].name, rs.ctr[k], rtsim::kTravCounterStats[k].what,
                rtsim::kTravCounterStats[k].unit);
     st.add("trav.nodes_per_ray", rays > 0 ? (double)rs.ctr[RT_TRAV_CTR_INDEX(nodes)] / rays : 0.0,
            "interior node fetches per ray", "nodes/ray");

@@ -116,14 +116,14 @@ package rt_pkg;
   typedef struct packed {
     logic [31:0] fill_bytes;    // full stack: bytes read back
     logic [31:0] spill_bytes;   // full stack: bytes written to device memory
-    logic [31:0] pop_bytes;
-    logic [31:0] push_bytes;
+    logic [31:0] pop_bytes;     // stack bytes popped (on chip)
+    logic [31:0] push_bytes;    // stack bytes pushed (on chip)
     logic [31:0] max_depth;     // most stack entries held at once
-    logic [31:0] restarts;      // returns to the root
-    logic [31:0] tri_tests;
-    logic [31:0] box_tests;
-    logic [31:0] leaves;
-    logic [31:0] nodes;
+    logic [31:0] restarts;      // returns to the root (trail schemes)
+    logic [31:0] tri_tests;     // triangle tests
+    logic [31:0] box_tests;     // box tests, one per child of a fetched node
+    logic [31:0] leaves;        // leaves whose triangles were tested
+    logic [31:0] nodes;         // interior node fetches
   } trav_ctr_t;
 
   // The slot-cycle counters' classes (stats slots.*, RegSlotsBase + 4 c):

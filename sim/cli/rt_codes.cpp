@@ -2,6 +2,7 @@
 #include "rt_codes.h"
 
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "rt_hit_dump.h"
@@ -183,24 +184,16 @@ const SlotCycleClass kSlotCycleClasses[RT_REG_SLOTS_COUNT] = {
 // rt_pkg::trav_ctr_t's fields, least significant first; a field named *_bytes
 // counts bytes.
 namespace {
-constexpr const char *counter_unit(const char *field)
+constexpr const char *counter_unit(std::string_view field)
 {
-    const char *end = field;
-    while (*end)
-        end++;
-    const char suffix[] = "_bytes";
-    const long n = (long)sizeof suffix - 1;
-    if (end - field < n)
-        return "count";
-    for (long i = 0; i < n; i++)
-        if (end[i - n] != suffix[i])
-            return "count";
-    return "bytes";
+    constexpr std::string_view suffix = "_bytes";
+    return field.size() >= suffix.size() && field.substr(field.size() - suffix.size()) == suffix ? "bytes"
+                                                                                                 : "count";
 }
 }  // namespace
 
 const CounterStat kTravCounterStats[RT_REG_CTR_COUNT] = {
-#define RT_COUNTER_STAT(field, lsb, bits, note) {#field, counter_unit(#field)},
+#define RT_COUNTER_STAT(field, lsb, bits, note) {#field, counter_unit(#field), "sum over rays: " note},
     RT_PKG_TRAV_CTR_T(RT_COUNTER_STAT)
 #undef RT_COUNTER_STAT
 };

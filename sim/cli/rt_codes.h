@@ -101,6 +101,7 @@ extern const SlotCycleClass kSlotCycleClasses[RT_REG_SLOTS_COUNT];
 struct CounterStat {
     const char *name;   // rt_trav_counters' field
     const char *unit;
+    const char *what;   // the stat's description: its comment in rt_pkg.sv
 };
 extern const CounterStat kTravCounterStats[RT_REG_CTR_COUNT];
 
