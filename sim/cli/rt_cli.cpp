@@ -2,17 +2,19 @@
 #include "rt_cli.h"
 
 #include "rt_codes.h"
+#include "rt_exec.h"
 #include "rt_hit_dump.h"
 #include "rt_message.h"
 #include "rt_read_file.h"
 #include "rt_stats.h"
-#include "rt_exec.h"
 #include "rt_trav.h"
 
 #include <cjson/cJSON.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -199,6 +201,58 @@ std::string parse_dump_kinds(const std::string &list, uint32_t &mask)
     }
     mask = m;
     return "";
+}
+
+// The files a run writes into its output directory (rtsim_main.cpp,
+// rt_report.cpp, rt_image.cpp; heat_<counter>.png are the heatmaps): no other
+// output of the run may take one of these names there.
+bool is_run_file_name(const std::string &name)
+{
+    static const char *const kNames[] = {"config.json", "heatmaps.exr", "image.exr", "image.png",
+                                         "report.html", "stats.json",   "stats.txt", "timeline.csv"};
+    for (const char *n : kNames)
+        if (name == n)
+            return true;
+    return starts_with(name, "heat_") && ends_with(name, ".png");
+}
+
+// The file `path` names, as one string two outputs can be compared by: the
+// real path of its deepest existing ancestor (symbolic links and ".."
+// resolved there), then the components below it, "." and ".." taken
+// lexically (they do not exist yet).
+std::string file_key(const std::string &path)
+{
+    std::string abs = path;
+    if (abs.empty() || abs[0] != '/') {
+        char cwd[4096];
+        abs = std::string(::getcwd(cwd, sizeof cwd) ? cwd : ".") + "/" + abs;
+    }
+    std::vector<std::string> parts;   // abs's components
+    for (size_t i = 0; i < abs.size();) {
+        size_t j = abs.find('/', i);
+        if (j == std::string::npos) j = abs.size();
+        if (j > i) parts.push_back(abs.substr(i, j - i));
+        i = j + 1;
+    }
+    for (size_t n = parts.size(); ; n--) {
+        std::string prefix;
+        for (size_t k = 0; k < n; k++) prefix += "/" + parts[k];
+        char real[PATH_MAX];
+        if (::realpath(prefix.empty() ? "/" : prefix.c_str(), real)) {
+            std::vector<std::string> below;
+            for (size_t k = n; k < parts.size(); k++) {
+                if (parts[k] == "..") {
+                    if (!below.empty()) below.pop_back();
+                } else if (parts[k] != ".") {
+                    below.push_back(parts[k]);
+                }
+            }
+            std::string key = std::strcmp(real, "/") == 0 ? "" : real;
+            for (const std::string &b : below) key += "/" + b;
+            return key.empty() ? "/" : key;
+        }
+        if (n == 0) return abs;
+    }
 }
 
 // An output file the run will write (--trace, --dump-hits, --dump-geometry):
@@ -469,6 +523,26 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         if (!problem.empty()) return fail("rtsim: " + op.flag + ": " + problem);
     }
     parse_resolution(work.get_string("render.res"), o.width, o.height);
+
+    // No two outputs of the run share a file, checked before anything is made.
+    {
+        const std::string out_key = file_key(o.out_dir);
+        std::vector<std::pair<std::string, std::string>> seen;   // flag and path of each output
+        for (const auto &f : {std::make_pair("--trace", &o.trace), std::make_pair("--dump-hits", &o.dump_hits),
+                              std::make_pair("--dump-geometry", &o.dump_geometry)}) {
+            if (f.second->empty()) continue;
+            const std::string key = file_key(*f.second);
+            for (const auto &[flag, path] : seen)
+                if (file_key(path) == key)
+                    return fail("rtsim: " + flag + " " + path + " and " + f.first + " " + *f.second +
+                                " name one file (each output needs its own)");
+            const size_t slash = key.rfind('/');
+            if (key.substr(0, slash == 0 ? 1 : slash) == out_key && is_run_file_name(key.substr(slash + 1)))
+                return fail(std::string("rtsim: ") + f.first + " " + *f.second + ": the run writes its own " +
+                            key.substr(slash + 1) + " in --out " + o.out_dir + " (each output needs its own file)");
+            seen.emplace_back(f.first, *f.second);
+        }
+    }
 
     // Output directory last, so a bad command line creates nothing.
     std::string problem = make_dirs(o.out_dir);

@@ -676,6 +676,25 @@ static void test_cli_good()
     EXPECT_ERR("rtsim: --dump-hits /nonexistent/h.rthd: directory /nonexistent: No such file or directory",
                "--dump-hits", "/nonexistent/h.rthd");
 
+    // Two outputs of one run never share a file, refused before anything is made.
+    EXPECT_ERR("rtsim: --dump-hits " + g_tmp + "/x.ply and --dump-geometry " + g_tmp + "/./x.ply name one file "
+               "(each output needs its own)", "--dump-hits", g_tmp + "/x.ply", "--dump-geometry", g_tmp + "/./x.ply");
+    CHECK(::symlink(g_tmp.c_str(), (g_tmp + "/link").c_str()) == 0);
+    EXPECT_ERR("rtsim: --trace " + g_tmp + "/link/w.fst and --dump-hits " + g_tmp + "/sub/../w.fst name one file "
+               "(each output needs its own)", "--trace", g_tmp + "/link/w.fst", "--dump-hits",
+               g_tmp + "/sub/../w.fst");
+    EXPECT_ERR("rtsim: --dump-hits " + g_tmp + "/o9/image.exr: the run writes its own image.exr in --out " + g_tmp +
+               "/o9 (each output needs its own file)", "--out", g_tmp + "/o9", "--dump-hits", g_tmp + "/o9/image.exr");
+    EXPECT_ERR("rtsim: --dump-hits heat_nodes.png: the run writes its own heat_nodes.png in --out . (each output "
+               "needs its own file)", "--out", ".", "--dump-hits", "heat_nodes.png");
+    {
+        struct stat st;
+        CHECK(::stat((g_tmp + "/o9").c_str(), &st) != 0);   // nothing made
+    }
+    r = RUN_OK("--out", g_tmp + "/o9", "--dump-hits", g_tmp + "/o9/hits.rthd", "--dump-geometry",
+               g_tmp + "/o9/image.exr.ply");
+    CHECK_EQ(r.opt.dump_hits, g_tmp + "/o9/hits.rthd");
+
     // Flags.
     r = RUN_OK("--check", "--quiet");
     CHECK(r.opt.check && r.opt.quiet);
