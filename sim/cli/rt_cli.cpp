@@ -216,6 +216,8 @@ bool is_run_file_name(const std::string &name)
     return starts_with(name, "heat_") && ends_with(name, ".png");
 }
 
+}  // namespace
+
 // The file `path` names, as one string two outputs can be compared by: the
 // real path of its deepest existing ancestor (symbolic links and ".."
 // resolved there), then the components below it, "." and ".." taken
@@ -254,6 +256,8 @@ std::string file_key(const std::string &path)
         if (n == 0) return abs;
     }
 }
+
+namespace {
 
 // An output file the run will write (--trace, --dump-hits, --dump-geometry):
 // its directory exists and is writable, and an existing path is a regular

@@ -123,6 +123,11 @@ std::string cli_help(const Params &params);
 // sweep refuse them, as their runs would all write that one file.
 std::string single_run_output(const CliOptions &opt);
 
+// The file `path` names, as one string that two names of one file share: the
+// real path of its deepest existing ancestor, then the components below it
+// with "." and ".." taken lexically (rtsim's outputs, a sweep's folder).
+std::string file_key(const std::string &path);
+
 // "" when the execution scheme, its lanes, its units and the traversal
 // scheme go together, else the one-line error (rtsim: ...): the units
 // (accel.box_units, accel.tri_units) at most accel.slots, and 1 under

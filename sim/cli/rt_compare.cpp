@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -114,7 +113,7 @@ std::string state_bits(const Params &p)
 // has no such line.
 bool read_area(const std::string &log, Run &r)
 {
-    std::ifstream in(log);
+    std::istringstream in(read_text_file(log));
     for (std::string line; std::getline(in, line);) {
         const size_t colon = line.find(": ");
         unsigned long long cells = 0, flops = 0;

@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "rt_read_file.h"
 
 namespace rtsim {
 
@@ -59,10 +60,16 @@ bool option_value(int argc, char **argv, int &i, const char *name, std::string &
     return false;
 }
 
+std::string read_text_file(const std::string &path, uint64_t limit)
+{
+    std::string t;
+    return read_regular_file(path, limit, t).empty() ? t : std::string();
+}
+
 std::map<std::string, std::string> read_stats(const std::string &path)
 {
     std::map<std::string, std::string> m;
-    std::ifstream f(path);
+    std::istringstream f(read_text_file(path));
     std::string line;
     while (std::getline(f, line)) {
         std::istringstream is(line);
@@ -132,7 +139,7 @@ std::string run_children(std::vector<ChildRun> &runs, long jobs,
 
 std::string run_error(const std::string &log)
 {
-    std::ifstream f(log);
+    std::istringstream f(read_text_file(log));
     std::string line, why;
     while (std::getline(f, line))
         if (line.rfind("rtsim: ", 0) == 0)

@@ -3,6 +3,7 @@
 #ifndef RT_RUNS_H
 #define RT_RUNS_H
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -24,6 +25,11 @@ bool option_value(int argc, char **argv, int &i, const char *name, std::string &
 
 // stats.txt as name -> value; empty when the file is missing.
 std::map<std::string, std::string> read_stats(const std::string &path);
+
+// The whole of `path` when it is a regular file of at most `limit` bytes
+// (rt_read_file.h: a FIFO or a device is not read), else "": how rtsim's
+// subcommands read the files their runs leave (stats.txt, logs, records).
+std::string read_text_file(const std::string &path, uint64_t limit = 64u << 20);
 // The value of stat k as a number, 0 when it is missing.
 double stat_num(const std::map<std::string, std::string> &m, const std::string &k);
 

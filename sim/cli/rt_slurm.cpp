@@ -2,7 +2,7 @@
 #include "rt_slurm.h"
 
 #include <cctype>
-#include <fstream>
+#include <sstream>
 
 #include "rt_runs.h"
 
@@ -121,7 +121,7 @@ std::string slurm_submit(const std::string &script, const std::string &log, std:
     std::string err = run_children(run, 1, [](size_t) {});
     if (!err.empty())
         return err;
-    std::ifstream f(log);
+    std::istringstream f(read_text_file(log));
     std::string line, last;
     while (std::getline(f, line))
         if (!line.empty())

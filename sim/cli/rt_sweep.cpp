@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -20,6 +19,7 @@
 #include "rt_atomic_file.h"
 #include "rt_cli.h"
 #include "rt_params.h"
+#include "rt_read_file.h"
 #include "rt_report.h"
 #include "rt_runs.h"
 #include "rt_slurm.h"
@@ -113,12 +113,16 @@ std::string record_text(const Point &p, int status)
     return t + "exit " + std::to_string(status) + "\n";
 }
 
+// The most rtsim sweep reads of a spec, a point's record or its config.json,
+// and of a log it scans.
+const uint64_t kRecordLimit = 1u << 20;
+const uint64_t kLogLimit = 64u << 20;
+
+// A spec, record or config.json: "" when it is not a regular file of at most
+// kRecordLimit bytes (a FIFO or a device named as a record is not read).
 std::string read_file(const std::string &path)
 {
-    std::ifstream f(path, std::ios::binary);
-    std::ostringstream o;
-    o << f.rdbuf();
-    return f ? o.str() : std::string();
+    return read_text_file(path, kRecordLimit);
 }
 
 bool make_dir(const std::string &d, std::string &err)
@@ -417,12 +421,18 @@ std::string spec_text(const Sweep &s, const std::string &self, const std::string
     return t;
 }
 
-// "" or why `path` is not a spec spec_text wrote.
-std::string read_spec(const std::string &path, Sweep &s, std::string &self, std::string &cwd)
+// "" or why `path` is not a spec spec_text wrote. A spec is data: each of cwd,
+// rtsim and out once, out the folder the spec is in, and rtsim, when `runner`
+// is given (a task about to run points), the program reading it: a spec
+// cannot choose the program a task runs, nor where its points go.
+std::string read_spec(const std::string &path, Sweep &s, std::string &self, std::string &cwd,
+                      const std::string *runner)
 {
-    std::ifstream f(path);
-    if (!f)
-        return "cannot read " + path + ": " + std::strerror(errno);
+    std::string text;
+    if (std::string e = read_regular_file(path, kRecordLimit, text); !e.empty())
+        return path + ": " + e;
+    std::istringstream f(text);
+    std::map<std::string, int> once;   // cwd, rtsim, out: the line that gave it
     std::string line;
     for (int n = 1; std::getline(f, line); n++) {
         const std::string where = path + ":" + std::to_string(n) + ": ";
@@ -433,6 +443,8 @@ std::string read_spec(const std::string &path, Sweep &s, std::string &self, std:
         }
         const size_t sp = line.find(' ');
         const std::string k = line.substr(0, sp), v = sp == std::string::npos ? "" : line.substr(sp + 1);
+        if ((k == "cwd" || k == "rtsim" || k == "out") && once[k]++)
+            return where + "a second " + k + " entry (a spec names each of cwd, rtsim and out once)";
         std::string e;
         if (k == "cwd")
             cwd = v;
@@ -453,6 +465,20 @@ std::string read_spec(const std::string &path, Sweep &s, std::string &self, std:
     }
     if (cwd.empty() || self.empty() || s.out.empty() || s.scenes.empty() || s.grids.empty())
         return path + ": incomplete (it needs cwd, rtsim, out, a scene and a grid)";
+    if (cwd[0] != '/')
+        return path + ": cwd " + cwd + " is not an absolute path";
+    const std::string out = s.out[0] == '/' ? s.out : cwd + "/" + s.out;
+    const size_t slash = path.rfind('/');
+    const std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    if (file_key(out) != file_key(folder))
+        return path + ": out " + s.out + " is not the folder the spec is in (" + folder + ")";
+    if (runner) {
+        struct stat a, b;
+        if (::stat(self.c_str(), &a) != 0 || ::stat(runner->c_str(), &b) != 0 || a.st_dev != b.st_dev ||
+            a.st_ino != b.st_ino)
+            return path + ": rtsim " + self + " is not this rtsim (" + *runner +
+                   "); a task runs the rtsim that wrote its spec";
+    }
     return "";
 }
 
@@ -517,20 +543,26 @@ std::string run_points(std::vector<Point> &points, const std::vector<size_t> &to
                        const std::function<void(Point &)> &ended)
 {
     std::vector<ChildRun> kids(todo.size());
+    size_t unrecorded = 0;   // points whose record could not be written
     for (size_t k = 0; k < todo.size(); k++) {
         kids[k].argv = points[todo[k]].args;
         kids[k].log = points[todo[k]].dir + "/rtsim.log";
     }
-    return run_children(kids, jobs, [&](size_t k) {
+    const std::string e = run_children(kids, jobs, [&](size_t k) {
         Point &p = points[todo[k]];
         p.status = kids[k].status;
         read_results(p, p.dir);
         const std::string rec = record_text(p, p.status);
-        std::string e = write_file_atomic(p.dir + "/sweep-point.txt", rec.data(), rec.size());
-        if (!e.empty())
-            std::fprintf(stderr, "rtsim sweep: %s\n", e.c_str());
+        if (std::string w = write_file_atomic(p.dir + "/sweep-point.txt", rec.data(), rec.size()); !w.empty()) {
+            std::fprintf(stderr, "rtsim sweep: %s\n", w.c_str());
+            unrecorded++;
+        }
         ended(p);
     });
+    if (!e.empty() || !unrecorded)
+        return e;
+    return "the record" + std::string(unrecorded > 1 ? "s of " + std::to_string(unrecorded) + " points" : " of 1 point") +
+           " could not be written (above); a resume runs " + (unrecorded > 1 ? "them" : "it") + " again";
 }
 
 // The first line of a file, "" when there is none.
@@ -735,11 +767,11 @@ int slurm_sweep(const Sweep &s, std::vector<Point> &points, const std::vector<si
 // sweep's working directory with the local sweep's command line. Exit 0
 // when the point is done (now or before), 1 when it failed, 2 for a bad
 // spec or index.
-int task_main(const std::string &spec, const std::string &task)
+int task_main(const std::string &spec, const std::string &task, const std::string &runner)
 {
     Sweep s;
     std::string self, cwd;
-    std::string e = read_spec(spec, s, self, cwd);
+    std::string e = read_spec(spec, s, self, cwd, &runner);
     if (!e.empty())
         return fail2("rtsim sweep: --spec " + e);
     if (::chdir(cwd.c_str()) != 0)
@@ -756,6 +788,9 @@ int task_main(const std::string &spec, const std::string &task)
         std::printf("rtsim sweep: task %lu: point %s was done before\n", i, p.name.c_str());
         return 0;
     }
+    // the point's command line checked as the sweep that wrote the spec checked it
+    if (std::string why = check_points({p}, s.out); !why.empty())
+        return fail2(why);
     p.status = -1;
     p.error.clear();
     if (!make_dir(p.dir, e))
@@ -777,21 +812,33 @@ int task_main(const std::string &spec, const std::string &task)
 
 // Why a point of a collected sweep has no record: its Slurm task's log
 // says how it ended, if it has one.
-std::string missing_reason(const std::string &dir, size_t task, const std::string &point_dir)
+std::string missing_reason(const std::string &dir, size_t task, const std::string &point_dir, const Point &p)
 {
+    const std::string full = record_text(p, 0), head = full.substr(0, full.size() - std::strlen("0\n"));
     const std::string log = dir + "/slurm-task-" + std::to_string(task) + ".log";
-    std::ifstream f(log);
-    std::string line, last;
-    while (std::getline(f, line))
-        if (!line.empty())
-            last = line;
-    if (f.eof())
+    std::string text;
+    const std::string problem = read_regular_file(log, kLogLimit, text);
+    if (problem.empty()) {
+        std::istringstream f(text);
+        std::string line, last;
+        while (std::getline(f, line))
+            if (!line.empty())
+                last = line;
         return last.empty() ? "its Slurm task has not ended (" + log + " is empty)"
                             : "its Slurm task ended without it: " + last;
-    struct stat st;
-    if (::stat((point_dir + "/sweep-point.txt").c_str(), &st) == 0)
-        return "its record " + point_dir + "/sweep-point.txt is of another command line";
-    return "never ran (no " + point_dir + "/sweep-point.txt, no " + log + ")";
+    }
+    if (problem.rfind("cannot open", 0) != 0)
+        return "its Slurm log " + log + " cannot be read: " + problem;
+    const std::string record = point_dir + "/sweep-point.txt";
+    std::string rec;
+    if (const std::string e = read_regular_file(record, kRecordLimit, rec); e.rfind("cannot open", 0) == 0)
+        return "never ran (no " + record + ", no " + log + ")";
+    else if (!e.empty())
+        return "its record " + record + " cannot be read: " + e;
+    if (rec.compare(0, head.size(), head) != 0)
+        return "its record " + record + " is of another command line";
+    return "its record says it ended, but " + point_dir + "/stats.txt, which a finished point leaves, is "
+           "missing or unreadable";
 }
 
 // --collect DIR: the points done merged into DIR's sweep.csv, sweep.json
@@ -808,7 +855,7 @@ int collect_main(const std::string &dir, bool quiet)
         return fail2("rtsim sweep: --collect " + dir + ": no " + kSpecFile + " (not the directory of a sweep)");
     Sweep s;
     std::string self, cwd;
-    std::string e = read_spec(spec, s, self, cwd);
+    std::string e = read_spec(spec, s, self, cwd, nullptr);
     if (!e.empty())
         return fail2("rtsim sweep: --collect " + e);
     std::vector<Point> points = make_points(s, self);
@@ -819,7 +866,7 @@ int collect_main(const std::string &dir, bool quiet)
         if (!load_record(p, pd)) {
             missing++;
             p.status = -1;
-            p.error = missing_reason(dir, i, pd);
+            p.error = missing_reason(dir, i, pd, p);
             std::fprintf(stderr, "rtsim sweep: point %s (task %zu) missing: %s\n", p.name.c_str(), i,
                          p.error.c_str());
         } else if (p.status != 0) {
@@ -902,7 +949,7 @@ int sweep_main(int argc, char **argv, const std::string &self)
     if (!spec.empty() || !task.empty()) {
         if (spec.empty() || task.empty() || !collect.empty() || !other.empty())
             return fail2("rtsim sweep: --spec FILE --task I (a Slurm array task's command) go together, alone");
-        return task_main(spec, task);
+        return task_main(spec, task, self);
     }
     if (!collect.empty()) {
         if (!other.empty())

@@ -91,5 +91,43 @@ refused "cannot use --traversal parent-backtrack" --scene scenes/cornell.json --
   --grid accel.exec=mimd,packet:8 --traversal parent-backtrack --out "$tmp/bad"
 ok '[ ! -e $tmp/bad ]' "a refused sweep created its output directory"
 
+# a spec, a record or a log is data read by the bounded regular-file reader:
+# a device or a FIFO is refused at once, not read or waited on
+refused "rtsim sweep: --spec /dev/zero: not a regular file (a character device)" --spec /dev/zero --task 0
+mkfifo "$tmp/fifo"
+refused "rtsim sweep: --spec $tmp/fifo: not a regular file (a FIFO)" --spec "$tmp/fifo" --task 0
+# a spec names cwd, rtsim and out once, out its own folder, rtsim the program
+# reading it: appended or edited lines cannot redirect a task
+spec=$tmp/sw/sweep-spec.txt
+cp "$spec" "$tmp/spec.orig"
+echo "out /etc" >> "$spec"
+refused "rtsim sweep: --spec $spec:$(wc -l < "$spec"): a second out entry (a spec names each of cwd, rtsim and out once)" \
+  --spec "$spec" --task 0
+sed "s#^out .*#out /etc#" "$tmp/spec.orig" > "$spec"
+refused "rtsim sweep: --spec $spec: out /etc is not the folder the spec is in ($tmp/sw)" --spec "$spec" --task 0
+sed "s#^rtsim .*#rtsim /bin/true#" "$tmp/spec.orig" > "$spec"
+refused "rtsim sweep: --spec $spec: rtsim /bin/true is not this rtsim ($(realpath $bin))" --spec "$spec" --task 0
+cp "$tmp/spec.orig" "$spec"
+# a point's record that is a device: --collect says so, a resume runs the
+# point again (neither hangs); a record that cannot be written makes the exit 1
+ln -sf /dev/zero "$tmp/sw/$p3/sweep-point.txt"
+timeout 60 "$bin" sweep --collect "$tmp/sw" > "$tmp/d.out" 2> "$tmp/d.err"
+rc=$?
+ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/d.err)" = 1 ] &&
+    grep -qF "rtsim sweep: point $p3 (task 2) missing: its record $tmp/sw/$p3/sweep-point.txt cannot be read: not a regular file (a character device)" $tmp/d.err' \
+   "--collect with a device as a record: want exit 1 and the record named: rc $rc, $(cat $tmp/d.out $tmp/d.err)"
+timeout 120 bash -c "$(declare -f sweep); bin=$bin tmp=$tmp sweep" > "$tmp/e.out" 2> "$tmp/e.err"
+rc=$?
+ok '[ "$rc" = 0 ] && grep -q "8 points (1 run, 7 kept" $tmp/e.out && [ -f $tmp/sw/$p3/sweep-point.txt ] &&
+    [ ! -L $tmp/sw/$p3/sweep-point.txt ]' \
+   "resume with a device as a record: want the point run again and its record a file: rc $rc, $(cat $tmp/e.out $tmp/e.err)"
+rm "$tmp/sw/$p3/sweep-point.txt" && mkdir "$tmp/sw/$p3/sweep-point.txt"
+timeout 120 bash -c "$(declare -f sweep); bin=$bin tmp=$tmp sweep" > "$tmp/g.out" 2> "$tmp/g.err"
+rc=$?
+ok '[ "$rc" = 1 ] && grep -q "^rtsim sweep: cannot write $tmp/sw/$p3/sweep-point.txt: rename: Is a directory$" $tmp/g.err &&
+    grep -q "^rtsim sweep: the record of 1 point could not be written (above); a resume runs it again$" $tmp/g.err' \
+   "a record that cannot be written: want exit 1 and the reason: rc $rc, $(cat $tmp/g.out $tmp/g.err)"
+rmdir "$tmp/sw/$p3/sweep-point.txt"
+
 echo "rtsim-sweep: $checks checks, $failures failed -> $([ "$failures" = 0 ] && [ "$checks" -gt 0 ] && echo PASS || echo FAIL)"
 [ "$failures" = 0 ] && [ "$checks" -gt 0 ]
