@@ -652,7 +652,7 @@ int rtl_build_main(int argc, char **argv)
         const bool packet = params.get_string("accel.exec").rfind("packet:", 0) == 0;
         if (!rtsim::rtl_area(rtl_params_of(params), packet, co, a, entry, err)) {
             std::fprintf(stderr, "%s\n", err.c_str());
-            return 1;
+            return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
         }
         std::printf("%s %s: %llu cells, %llu flip-flops (%s %s)\n", a.engine.c_str(), a.params.c_str(),
                     (unsigned long long)a.cells, (unsigned long long)a.flops,
@@ -680,7 +680,7 @@ int rtl_build_main(int argc, char **argv)
     }
     if (!rtsim::rtl_model_factory(p, co, entry, err)) {
         std::fprintf(stderr, "%s\n", err.c_str());
-        return 1;
+        return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
     }
     if (entry.empty())
         std::printf("%s: linked into rtsim, no build needed\n", p.verilator_names().c_str());
@@ -944,7 +944,7 @@ int sc_main(int argc, char **argv)
         pc.rtl_model = rtsim::rtl_model_factory(rtl_params_of(params), co, entry, err);
         if (!pc.rtl_model) {
             std::fprintf(stderr, "%s\n", err.c_str());
-            return 1;
+            return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
         }
     }
 

@@ -2,6 +2,7 @@
 #include "rt_rtl_cache.h"
 
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -245,14 +246,51 @@ RtlModelFactory load(const Entry &e, const RtlBuildParams &p, std::string &why)
     return create;   // the library stays loaded for the process's life
 }
 
+// The signal (SIGINT, SIGTERM, SIGHUP) that stopped the last build or
+// synthesis run_logged ran, 0 if none did.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_build_signal(int sig)
+{
+    g_stop = sig;
+}
+
+const char *signal_name(int sig)
+{
+    return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+}
+
 // Runs argv in `cwd` with stdout and stderr to `log` (appended to, or
-// truncated first): its exit status, or -1.
+// truncated first): its exit status, -1 when it cannot start, or -2 when a
+// SIGINT, SIGTERM or SIGHUP reached rtsim meanwhile (g_stop). The child is a
+// process group of its own (make, the compilers it starts), so a terminal's
+// Ctrl-C reaches rtsim alone, and rtsim ends the whole group on such a
+// signal: SIGTERM, then SIGKILL after 5 s, and waits for it, so that no
+// compiler goes on after rtsim has gone.
 int run_logged(const std::vector<std::string> &argv, const std::string &cwd, const std::string &log, bool append)
 {
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    struct sigaction on = {}, old[3];
+    on.sa_handler = on_build_signal;   // no SA_RESTART: waitpid returns EINTR
+    sigemptyset(&on.sa_mask);
+    for (int k = 0; k < 3; k++)
+        sigaction(sigs[k], &on, &old[k]);
+    auto restore = [&]() {
+        for (int k = 0; k < 3; k++)
+            sigaction(sigs[k], &old[k], nullptr);
+    };
+    if (g_stop) {
+        restore();
+        return -2;
+    }
     pid_t pid = fork();
-    if (pid < 0)
+    if (pid < 0) {
+        restore();
         return -1;
+    }
     if (pid == 0) {
+        setpgid(0, 0);
+        for (int k = 0; k < 3; k++)
+            sigaction(sigs[k], &old[k], nullptr);
         int fd = open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
         if (fd < 0 || chdir(cwd.c_str()) != 0)
             _exit(127);
@@ -267,10 +305,28 @@ int run_logged(const std::vector<std::string> &argv, const std::string &cwd, con
         std::fprintf(stderr, "cannot run %s: %s\n", a[0], std::strerror(errno));
         _exit(127);
     }
+    setpgid(pid, pid);   // as the child does, whichever runs first
     int st = 0;
-    while (waitpid(pid, &st, 0) < 0)
-        if (errno != EINTR)
+    bool ended = false;
+    while (!ended && !g_stop) {
+        if (waitpid(pid, &st, 0) == pid)
+            ended = true;
+        else if (errno != EINTR) {
+            restore();
             return -1;
+        }
+    }
+    if (!ended) {
+        kill(-pid, SIGTERM);
+        for (int t = 0; t < 50 && waitpid(pid, &st, WNOHANG) == 0; t++)
+            usleep(100000);
+        kill(-pid, SIGKILL);   // what is left of the group, the child included if it lingers
+        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+        }
+        restore();
+        return -2;
+    }
+    restore();
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
 }
 
@@ -308,6 +364,11 @@ std::string build(const Entry &e, const RtlBuildParams &p)
     int rc = run_logged(argv, src, log, false);
     if (rc == 0)
         rc = run_logged(make, src, log, true);
+    if (rc == -2) {
+        fs::remove_all(tmp, ec);
+        return std::string("stopped by ") + signal_name(g_stop) + " while building the RTL with " +
+               p.verilator_names() + " (the partial build " + tmp + " is removed)";
+    }
     if (rc < 0) {
         fs::remove_all(tmp, ec);
         return "building the RTL with " + p.verilator_names() + ": cannot start verilator or make: " +
@@ -345,6 +406,11 @@ std::string build(const Entry &e, const RtlBuildParams &p)
 }
 
 }  // namespace
+
+int rtl_cache_stop_signal()
+{
+    return g_stop;
+}
 
 std::string rtl_cache_dir(const RtlCacheOptions &o)
 {
@@ -432,13 +498,12 @@ RtlModelFactory rtl_model_factory(const RtlBuildParams &p, const RtlCacheOptions
     if (problem.empty())
         f = load(e, p, problem);
     if (!f) {
-        if (!o.quiet) {
-            if (problem != "missing")
-                std::fprintf(stderr, "rtsim: the cached RTL build %s is stale or corrupt (%s); rebuilding\n",
-                             e.dir.c_str(), problem.c_str());
-            std::fprintf(stderr, "rtsim: building the RTL with %s (once; a few minutes) into %s\n",
-                         p.verilator_names().c_str(), e.dir.c_str());
-        }
+        // one line even under --quiet: what follows takes minutes
+        if (!o.quiet && problem != "missing")
+            std::fprintf(stderr, "rtsim: the cached RTL build %s is stale or corrupt (%s); rebuilding\n",
+                         e.dir.c_str(), problem.c_str());
+        std::fprintf(stderr, "rtsim: building the RTL with %s (once; a few minutes) into %s\n",
+                     p.verilator_names().c_str(), e.dir.c_str());
         const auto t0 = std::chrono::steady_clock::now();
         err = build(e, p);
         if (err.empty() && !(f = load(e, p, err)))
@@ -596,13 +661,12 @@ bool rtl_area(const RtlBuildParams &p, bool packet, const RtlCacheOptions &o, Rt
     if (problem.empty()) {
         area.reused = true;
     } else {
-        if (!o.quiet) {
-            if (problem != "missing")
-                std::fprintf(stderr, "rtsim: the cached area %s is stale or corrupt (%s); recomputing\n",
-                             entry.c_str(), problem.c_str());
-            std::fprintf(stderr, "rtsim: synthesising %s in yosys for its area (once) into %s\n", what.c_str(),
-                         entry.c_str());
-        }
+        // one line even under --quiet: yosys takes minutes
+        if (!o.quiet && problem != "missing")
+            std::fprintf(stderr, "rtsim: the cached area %s is stale or corrupt (%s); recomputing\n",
+                         entry.c_str(), problem.c_str());
+        std::fprintf(stderr, "rtsim: synthesising %s in yosys for its area (once) into %s\n", what.c_str(),
+                     entry.c_str());
         const std::string stat = entry + ".stat", log = entry + ".log";
         fs::remove(stat, ec);
         const auto t0 = std::chrono::steady_clock::now();
@@ -610,7 +674,10 @@ bool rtl_area(const RtlBuildParams &p, bool packet, const RtlCacheOptions &o, Rt
                                    " stat"}, src, log, false);
         area.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::string st;
-        if (rc < 0)
+        if (rc == -2)
+            error = std::string("rtsim: stopped by ") + signal_name(g_stop) + " while yosys computed the area of " +
+                    what;
+        else if (rc < 0)
             error = "rtsim: the area of " + what + ": cannot start yosys: " + std::strerror(errno);
         else if (rc != 0)
             error = "rtsim: the area of " + what + ": yosys failed (exit " + std::to_string(rc) + yosys_error(log) +

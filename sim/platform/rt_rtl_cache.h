@@ -31,11 +31,18 @@ RtlBuildParams builtin_rtl_params();
 struct RtlCacheOptions {
     std::string dir;          // the cache: "" = $RTSIM_CACHE_DIR, $XDG_CACHE_HOME/rtsim, ~/.cache/rtsim
     std::string source_dir;   // the RTL sources: "" = $RTSIM_SOURCE_DIR or the tree rtsim was built in
-    bool quiet = false;       // no "building ..." lines on stderr
+    bool quiet = false;       // only the one line that says a build or synthesis of minutes starts
 };
 
 // The cache directory the options name.
 std::string rtl_cache_dir(const RtlCacheOptions &o);
+
+// The signal (SIGINT, SIGTERM, SIGHUP) that stopped a build or an area
+// synthesis of this process, 0 if none did. While verilator, make or yosys
+// runs (in a process group of its own) such a signal ends that group, the
+// staging folder is removed and the call returns its error naming the
+// signal; the caller exits 128 + the signal.
+int rtl_cache_stop_signal();
 
 // A factory for models with parameters `p`: the linked one when `p` is
 // builtin_rtl_params(), else the cache's entry, built first if it is

@@ -115,6 +115,36 @@ ok '[ "$rc" = 1 ] && [ "$(grep -c . $tmp/swbad.err)" = 2 ] &&
     grep -q "^cornell_accel.slots=16,scenes/cornell.json,16,0," $tmp/swbad/sweep.csv' \
    "sweep whose RTL does not build: want the point failed with the build error and not run, the other done: rc $rc, $(cat $tmp/swbad.err)"
 
+# A signal during a build: with a stand-in verilator on PATH that starts a
+# long child (as make starts compilers), SIGTERM to rtsim under --quiet ends
+# the whole build's process group, removes the staging folder and exits 143
+# with the one line that said a build of minutes starts and one naming the
+# signal.
+mkdir -p "$tmp/fakebin"
+cat > "$tmp/fakebin/verilator" <<EOT
+#!/bin/bash
+[ "\$1" = --version ] && { /usr/bin/verilator --version; exit 0; }
+sleep 300 &
+echo \$! > $tmp/fake_child.pid
+wait
+EOT
+chmod +x "$tmp/fakebin/verilator"
+PATH=$tmp/fakebin:$PATH "$bin" rtl-build --set accel.slots=3 --quiet > "$tmp/sig.out" 2> "$tmp/sig.err" &
+ps_rtsim=$!
+for t in $(seq 1 100); do [ -s "$tmp/fake_child.pid" ] && break; sleep 0.1; done
+kill -TERM $ps_rtsim
+wait $ps_rtsim
+rc=$?
+sleep 0.5
+child=$(cat "$tmp/fake_child.pid" 2>/dev/null)
+# a process that is still running (a zombie no parent reaps yet has ended)
+running() { ps -o stat= -p "$1" 2>/dev/null | grep -qv '^Z'; }
+ok '[ "$rc" = 143 ] && [ "$(grep -c . $tmp/sig.err)" = 2 ] &&
+    grep -q "^rtsim: building the RTL with NumSlots=3 .* (once; a few minutes) into $tmp/cache/rt_accel-slots3-" $tmp/sig.err &&
+    grep -q "^rtsim: stopped by SIGTERM while building the RTL with NumSlots=3 .* (the partial build $tmp/cache/rt_accel-slots3-.*\.build is removed)$" $tmp/sig.err &&
+    [ -n "$child" ] && ! running "$child" && [ -z "$(ls -d $tmp/cache/*.build 2>/dev/null)" ]' \
+   "SIGTERM during a build: want exit 143, two lines, the build's processes gone and no staging folder: rc $rc, child ${child:-none} $(running ${child:-0} && echo running), $(cat $tmp/sig.err; ls -d $tmp/cache/*.build 2>/dev/null)"
+
 # The area of a configuration's engine, on a stand-in source tree whose
 # engines are shift registers as long as their parameters' sum (yosys reads
 # them in a second): computed once into the cache, then read from it.
