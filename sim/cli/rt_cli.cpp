@@ -151,6 +151,33 @@ std::string make_dirs(const std::string &dir)
     return "";
 }
 
+// make_dirs(dir)'s answer without making anything: "" when dir is a
+// writable directory or could be made (its deepest existing ancestor a
+// writable directory), else the problem as make_dirs words it.
+std::string check_dirs(const std::string &dir)
+{
+    std::string cur, last = ".";
+    for (size_t pos = 0; pos <= dir.size();) {
+        size_t slash = dir.find('/', pos);
+        if (slash == std::string::npos) slash = dir.size();
+        cur = dir.substr(0, slash);
+        pos = slash + 1;
+        if (cur.empty() || cur.back() == '/') {
+            if (cur == "/" || (cur.empty() && slash == 0)) last = "/";
+            continue;
+        }
+        struct stat st;
+        if (::stat(cur.c_str(), &st) != 0) {
+            if (errno != ENOENT) return "cannot create directory: " + errno_text(errno);
+            if (::access(last.c_str(), W_OK | X_OK) != 0) return "cannot create directory: " + errno_text(errno);
+            return "";
+        }
+        if (!S_ISDIR(st.st_mode)) return "cannot create directory: " + errno_text(ENOTDIR);
+        last = cur;
+    }
+    return "";
+}
+
 std::string parent_dir(const std::string &path)
 {
     size_t slash = path.rfind('/');
@@ -314,7 +341,7 @@ std::string unknown_option(const std::string &arg)
 
 } // namespace
 
-int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::string &err)
+int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::string &err, bool make_out)
 {
     err.clear();
     CliOptions o;
@@ -549,10 +576,16 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
     }
 
     // Output directory last, so a bad command line creates nothing.
-    std::string problem = make_dirs(o.out_dir);
+    std::string problem = make_out ? make_dirs(o.out_dir) : check_dirs(o.out_dir);
     if (!problem.empty()) return fail("rtsim: --out " + o.out_dir + ": " + problem);
     struct stat st;
-    if (::stat(o.out_dir.c_str(), &st) != 0)
+    const bool out_exists = ::stat(o.out_dir.c_str(), &st) == 0;
+    if (!make_out && !out_exists) {   // it could be made: the checks below need it
+        out = o;
+        params = work;
+        return 0;
+    }
+    if (!out_exists)
         return fail("rtsim: --out " + o.out_dir + ": " + errno_text(errno));
     if (!S_ISDIR(st.st_mode)) return fail("rtsim: --out " + o.out_dir + ": not a directory");
     if (::access(o.out_dir.c_str(), W_OK | X_OK) != 0)

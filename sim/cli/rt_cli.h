@@ -112,7 +112,10 @@ struct CliOptions {
 // loaded and --out was not created). Returns 2 on a bad command line: `err`
 // is the one-line message, `out` and `params` are unchanged.
 // Not thread-safe (getopt_long state).
-int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::string &err);
+// make_out = false checks the command line without making --out (a sweep
+// checking its points): a --out that could be made passes, and the output
+// files, which would go into it, are checked only when it exists.
+int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::string &err, bool make_out = true);
 
 // --help text: usage, every option with its default, every parameter with
 // its default, unit, range and description (from `params`).

@@ -364,15 +364,10 @@ std::vector<Point> make_points(const Sweep &s, const std::string &self)
     return points;
 }
 
-// Every point's command line checked as rtsim checks it (which creates its
-// --out directory): "" or the first refusal, with the directories the
-// check made (and DIR, if it made it) removed.
-std::string check_points(const std::vector<Point> &points, const std::string &out)
+// Every point's command line checked as rtsim checks it, without making
+// anything (parse_cli's make_out = false): "" or the first refusal.
+std::string check_points(const std::vector<Point> &points)
 {
-    struct stat st;
-    const bool out_existed = ::stat(out.c_str(), &st) == 0;
-    std::vector<std::string> made;
-    std::string why;
     for (const Point &p : points) {
         std::vector<std::string> args = p.args;
         std::vector<char *> av;
@@ -381,27 +376,33 @@ std::string check_points(const std::vector<Point> &points, const std::string &ou
         CliOptions opt;
         Params params;
         std::string err;
-        const bool existed = ::stat(p.dir.c_str(), &st) == 0;
-        const int prc = parse_cli((int)av.size(), av.data(), opt, params, err);
-        if (!existed && ::stat(p.dir.c_str(), &st) == 0)
-            made.push_back(p.dir);
+        const int prc = parse_cli((int)av.size(), av.data(), opt, params, err, false);
         if (prc == 0)
             err = engine_conflict(params, opt.engine);
         if (prc == 0 && err.empty())
             if (std::string f = single_run_output(opt); !f.empty())
                 err = "rtsim sweep: " + f + ": every point would write the same file (give it to one rtsim run)";
-        if (!err.empty()) {
-            why = err + " (in rtsim sweep's point " + p.name + ")";
-            break;
-        }
+        if (!err.empty())
+            return err + " (in rtsim sweep's point " + p.name + ")";
     }
-    if (!why.empty()) {
-        for (size_t k = made.size(); k-- > 0;)
-            ::rmdir(made[k].c_str());
-        if (!out_existed)
-            ::rmdir(out.c_str());
+    return "";
+}
+
+// The most points a sweep makes: "" or why it has more (counted before any
+// point is made, without overflow).
+const uint64_t kMaxPoints = 100000;
+std::string check_point_count(const Sweep &s)
+{
+    uint64_t n = s.scenes.size();
+    std::string how = std::to_string(s.scenes.size()) + (s.scenes.size() == 1 ? " scene" : " scenes");
+    for (const Grid &g : s.grids) {
+        n = g.values.size() && n > kMaxPoints / g.values.size() ? kMaxPoints + 1 : n * g.values.size();
+        how += " x " + std::to_string(g.values.size()) + " " + g.key;
     }
-    return why;
+    if (n <= kMaxPoints)
+        return "";
+    return "rtsim sweep: " + how + " make more than the limit of " + std::to_string(kMaxPoints) +
+           " points (split the sweep)";
 }
 
 std::string spec_text(const Sweep &s, const std::string &self, const std::string &cwd)
@@ -465,6 +466,8 @@ std::string read_spec(const std::string &path, Sweep &s, std::string &self, std:
     }
     if (cwd.empty() || self.empty() || s.out.empty() || s.scenes.empty() || s.grids.empty())
         return path + ": incomplete (it needs cwd, rtsim, out, a scene and a grid)";
+    if (std::string why = check_point_count(s); !why.empty())
+        return path + ": " + why.substr(std::strlen("rtsim sweep: "));
     if (cwd[0] != '/')
         return path + ": cwd " + cwd + " is not an absolute path";
     const std::string out = s.out[0] == '/' ? s.out : cwd + "/" + s.out;
@@ -572,6 +575,29 @@ std::string first_line_of(const std::string &path)
     return t.substr(0, t.find('\n'));
 }
 
+// What a point's RTL build depends on, as text: its engine and the
+// parameters rtl_params_of (rtsim_main.cpp) reads; "" when its engine needs
+// no RTL. Two points with the same key need the same build (a key that
+// misses a parameter would only make a point build on demand as it starts).
+std::string rtl_build_key(const Point &p)
+{
+    std::vector<std::string> args = p.args;
+    std::vector<char *> av;
+    for (std::string &a : args)
+        av.push_back(&a[0]);
+    CliOptions opt;
+    Params params;
+    std::string err;
+    if (parse_cli((int)av.size(), av.data(), opt, params, err, false) != 0 || opt.engine != "rtl")
+        return "";
+    std::string key;
+    for (const char *k : {"accel.slots", "accel.stack_onchip", "accel.traversal", "accel.packet_slots",
+                          "accel.exec", "accel.box_lanes", "accel.tri_lanes", "accel.box_units",
+                          "accel.tri_units", "accel.slot_stats"})
+        key += params.find(k)->value_text() + "\n";
+    return key;
+}
+
 // Before the points of `todo` run: every Verilated accelerator they need
 // that the RTL cache does not hold yet (platform.md, "RTL configurations on
 // demand") is built, each once, up to `jobs` at once, so that the points
@@ -591,19 +617,33 @@ std::string prebuild_rtl(std::vector<Point> &points, std::vector<size_t> &todo, 
         r.log = p.dir + (dry ? "/rtl-entry.txt" : "/rtl-build.log");
         return r;
     };
+    // One dry run per RTL configuration, not per point: the points that agree
+    // on everything the RTL build depends on share its answer.
+    std::map<std::string, size_t> group_of;   // build key -> group
+    std::vector<std::vector<size_t>> groups;  // each group's points
+    for (size_t i : todo) {
+        const std::string key = rtl_build_key(points[i]);
+        if (key.empty())
+            continue;
+        const auto it = group_of.emplace(key, groups.size()).first;
+        if (it->second == groups.size())
+            groups.emplace_back();
+        groups[it->second].push_back(i);
+    }
     std::vector<ChildRun> dry;
-    for (size_t i : todo)
-        dry.push_back(rtl_build(points[i], true));
+    for (const std::vector<size_t> &g : groups)
+        dry.push_back(rtl_build(points[g[0]], true));
     std::string err = run_children(dry, jobs, [](size_t) {});
     if (!err.empty())
         return err;
     std::map<std::string, std::vector<size_t>> missing;   // entry -> its points
-    for (size_t k = 0; k < todo.size(); k++) {
+    for (size_t k = 0; k < groups.size(); k++) {
         const std::string line = first_line_of(dry[k].log);
         ::unlink(dry[k].log.c_str());
         const size_t colon = line.find(": ");   // the entry's path, then its state
         if (dry[k].status == 1 && colon != std::string::npos && line.compare(0, 7, "rtsim: ") != 0)
-            missing[line.substr(0, colon)].push_back(todo[k]);
+            for (size_t i : groups[k])
+                missing[line.substr(0, colon)].push_back(i);
     }
     if (missing.empty())
         return "";
@@ -789,7 +829,7 @@ int task_main(const std::string &spec, const std::string &task, const std::strin
         return 0;
     }
     // the point's command line checked as the sweep that wrote the spec checked it
-    if (std::string why = check_points({p}, s.out); !why.empty())
+    if (std::string why = check_points({p}); !why.empty())
         return fail2(why);
     p.status = -1;
     p.error.clear();
@@ -971,8 +1011,10 @@ int sweep_main(int argc, char **argv, const std::string &self)
     if (jobs < 1)
         jobs = 1;
 
+    if (std::string why = check_point_count(s); !why.empty())
+        return fail2(why);
     std::vector<Point> points = make_points(s, self);
-    if (std::string why = check_points(points, s.out); !why.empty())
+    if (std::string why = check_points(points); !why.empty())
         return fail2(why);
     std::string err;
     if (!make_dir(s.out, err))

@@ -89,6 +89,10 @@ refused "at least one --grid" --scene scenes/cornell.json --out "$tmp/bad"
 refused "out DIR is required" --scene scenes/cornell.json --grid accel.slots=4
 refused "cannot use --traversal parent-backtrack" --scene scenes/cornell.json --engine golden \
   --grid accel.exec=mimd,packet:8 --traversal parent-backtrack --out "$tmp/bad"
+v1000=$(seq -s, 1 1000)
+refused "rtsim sweep: 1 scene x 1000 accel.clock_mhz x 1000 dram.latency x 1000 cache.ways make more than the limit of 100000 points (split the sweep)" \
+  --scene scenes/cornell.json --grid accel.clock_mhz=$v1000 --grid dram.latency=$v1000 --grid cache.ways=$v1000 \
+  --out "$tmp/bad"
 ok '[ ! -e $tmp/bad ]' "a refused sweep created its output directory"
 
 # a spec, a record or a log is data read by the bounded regular-file reader:
