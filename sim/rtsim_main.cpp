@@ -548,8 +548,9 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
 
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, const ExecUnits &units,
                    uint64_t cycles, double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
-                   const std::string &out)
+                   const rtsim::CliOptions &opt, uint64_t checked)
 {
+    const std::string &out = opt.out_dir;
     const double rays = (double)rs.rays;
     auto row = [](const char *name, const std::string &v) { std::printf("  %-24s %s\n", name, v.c_str()); };
     auto fmt = [](const char *f, auto... a) {
@@ -593,8 +594,15 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, c
     if (cycles)
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
     row("rays per host second", fmt("%.0f", host_s > 0 ? rays / host_s : 0.0));
+    if (opt.check)
+        row("check", fmt("passed: %llu hit records equal the C model's", (unsigned long long)checked));
     row("wrote", out + "/ (report.html, image.exr, image.png, heatmaps.exr, heat_*.png, stats.txt, "
                  "stats.json, config.json" + (cycles && pc.sample_cycles ? ", timeline.csv)" : ")"));
+    for (const auto &[what, path] : {std::make_pair("hit dump", &opt.dump_hits),
+                                     std::make_pair("geometry", &opt.dump_geometry),
+                                     std::make_pair("waveform", &opt.trace)})
+        if (!path->empty())
+            row("wrote", *path + " (" + what + ")");
 }
 
 const char kRtlBuildUsage[] =
@@ -1323,7 +1331,7 @@ int sc_main(int argc, char **argv)
     }
     if (!opt.quiet && exit_code == 0)
         print_summary(rs, pc, units, cycles, sc_core::sc_time_stamp().to_seconds(),
-                      (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms,
-                      opt.out_dir);
+                      (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms, opt,
+                      opt.check ? dynamic_cast<const rtsim::Accelerator &>(p.accel).checked() : 0);
     return exit_code;
 }

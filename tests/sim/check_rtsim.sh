@@ -232,6 +232,14 @@ ok '[ "$sum_rc" = 0 ] && grep -q "^rtsim: done" $tmp/sum.out &&
     grep -q "wrote  *$tmp/sum/" $tmp/sum.out && [ ! -s $tmp/sum.err ] &&
     [ "$(wc -l < $tmp/sum.out)" -ge 12 ] && [ "$(wc -l < $tmp/sum.out)" -le 24 ]' \
    "the terminal summary: want 12 to 24 lines matching stats.txt and nothing on stderr (no terminal): $(cat $tmp/sum.out $tmp/sum.err)"
+# under --check it says the check passed, and it names the dumps written
+"$bin" --scene "$scene" --res 16x16 --spp 1 --check --out "$tmp/sumc" --dump-hits "$tmp/sumc/h.rthd" \
+  --dump-geometry "$tmp/sumc/g.ply" > "$tmp/sumc.out" 2> "$tmp/sumc.err"
+rc=$?
+ok '[ "$rc" = 0 ] && grep -qx "  check  *passed: $(stat $tmp/sumc check.hits_compared) hit records equal the C model.s" $tmp/sumc.out &&
+    [ "$(stat $tmp/sumc check.hits_compared)" = "$(stat $tmp/sumc rays.total)" ] &&
+    grep -qx "  wrote  *$tmp/sumc/h.rthd (hit dump)" $tmp/sumc.out && grep -qx "  wrote  *$tmp/sumc/g.ply (geometry)" $tmp/sumc.out' \
+   "the summary under --check with dumps: want the check passed and both dumps named: $(cat $tmp/sumc.out $tmp/sumc.err)"
 
 # on a terminal (script(1) gives one): a progress line per pass; none with --quiet
 if command -v script > /dev/null; then
