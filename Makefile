@@ -57,7 +57,13 @@ VL_FLAGS_STAMP := $(BUILD)/vl/flags
 ACCEL_FLAGS_STAMP := $(BUILD)/vl/accel_flags
 $(VL_FLAGS_STAMP): STAMP_TEXT = $(VFLAGS) $(VCFLAGS)
 $(ACCEL_FLAGS_STAMP): STAMP_TEXT = $(ACCEL_VFLAGS) | $(ACCEL_PARAMS) | $(ACCEL_LIB_OPT)
-$(VL_FLAGS_STAMP) $(ACCEL_FLAGS_STAMP): FORCE
+# The source tree rtsim is built from: its commit (git describe), +dirty when
+# the tree differs from it, "unknown" outside a git checkout; rtsim --version
+# and config.json name it (a stamp as above, so a new commit recompiles one file).
+SOURCE_ID := $(shell git -C $(ROOT) describe --always --dirty=+dirty 2>/dev/null || echo unknown)
+SOURCE_STAMP := $(BUILD)/source_id
+$(SOURCE_STAMP): STAMP_TEXT = $(SOURCE_ID)
+$(VL_FLAGS_STAMP) $(ACCEL_FLAGS_STAMP) $(SOURCE_STAMP): FORCE
 	@mkdir -p $(@D)
 	@printf '%s\n' '$(STAMP_TEXT)' > $@.new; \
 	if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
@@ -172,6 +178,8 @@ $(BUILD)/simobj/%.o: %.cpp $(SIM_HDRS) $(ACCEL_LIB)
 # told where the sources are and how the linked one was built.
 $(BUILD)/simobj/sim/platform/rt_rtl_model.o: SIM_CXXFLAGS += $(ACCEL_PARAM_DEFS)
 $(BUILD)/simobj/sim/platform/rt_rtl_model.o $(BUILD)/simobj/sim/platform/rt_rtl_cache.o: $(ACCEL_FLAGS_STAMP)
+$(BUILD)/simobj/sim/cli/rt_cli.o: SIM_CXXFLAGS += -DRTSIM_SOURCE_ID='"$(SOURCE_ID)"'
+$(BUILD)/simobj/sim/cli/rt_cli.o: $(SOURCE_STAMP)
 $(BUILD)/simobj/sim/platform/rt_rtl_cache.o: SIM_CXXFLAGS += -DRTSIM_SOURCE_DIR='"$(CURDIR)"' \
   -DRTSIM_ACCEL_VFLAGS='"$(ACCEL_VFLAGS)"' -DRTSIM_ACCEL_OPT='"$(ACCEL_LIB_OPT)"'
 PLATFORM_OBJ := $(addprefix $(BUILD)/simobj/,sim/platform/rt_platform.o sim/platform/rt_rtl_model.o \

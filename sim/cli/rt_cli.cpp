@@ -26,12 +26,16 @@
 #ifndef RTSIM_VERSION
 #define RTSIM_VERSION "0.1.0-dev"
 #endif
+// The source tree's commit, set by the Makefile (git describe)
+#ifndef RTSIM_SOURCE_ID
+#define RTSIM_SOURCE_ID "unknown"
+#endif
 
 namespace rtsim {
 
 const char *rtsim_version()
 {
-    return "rtsim " RTSIM_VERSION;
+    return "rtsim " RTSIM_VERSION " (source " RTSIM_SOURCE_ID ")";
 }
 
 namespace {
@@ -720,6 +724,7 @@ std::string config_json(const CliOptions &opt, const Params &params)
         return r + "]";
     };
     std::string run = "{\n";
+    run += "    \"rtsim\": " + json_str(rtsim_version()) + ",\n";
     run += "    \"argv\": " + arr(opt.argv) + ",\n";
     run += "    \"scene\": " + json_str(opt.scene) + ",\n";
     run += "    \"engine\": " + json_str(opt.engine) + ",\n";

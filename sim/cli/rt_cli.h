@@ -77,7 +77,8 @@
 
 namespace rtsim {
 
-// Version string printed by --version; the build may define RTSIM_VERSION.
+// "rtsim VERSION (source ID)", printed by --version and kept in config.json;
+// the build may define RTSIM_VERSION and defines RTSIM_SOURCE_ID (git describe).
 const char *rtsim_version();
 
 struct CliOptions {

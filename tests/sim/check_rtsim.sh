@@ -232,6 +232,15 @@ ok '[ "$sum_rc" = 0 ] && grep -q "^rtsim: done" $tmp/sum.out &&
     grep -q "wrote  *$tmp/sum/" $tmp/sum.out && [ ! -s $tmp/sum.err ] &&
     [ "$(wc -l < $tmp/sum.out)" -ge 12 ] && [ "$(wc -l < $tmp/sum.out)" -le 24 ]' \
    "the terminal summary: want 12 to 24 lines matching stats.txt and nothing on stderr (no terminal): $(cat $tmp/sum.out $tmp/sum.err)"
+# --version and config.json name the source tree's commit rtsim was built from
+ver=$("$bin" --version)
+ok '[ "$(grep -o "\"rtsim\": \"[^\"]*\"" $tmp/sum/config.json)" = "\"rtsim\": \"$ver\"" ] &&
+    if git rev-parse --git-dir > /dev/null 2>&1; then
+      case "$ver" in "rtsim "*" (source "*"$(git rev-parse --short HEAD)"*")") true ;; *) false ;; esac
+    else
+      case "$ver" in "rtsim "*" (source unknown)") true ;; *) false ;; esac
+    fi' \
+   "--version and config.json: want the same version naming the commit $(git rev-parse --short HEAD 2>/dev/null): $ver; $(grep -o "\"rtsim\": \"[^\"]*\"" $tmp/sum/config.json)"
 # under --check it says the check passed, and it names the dumps written
 "$bin" --scene "$scene" --res 16x16 --spp 1 --check --out "$tmp/sumc" --dump-hits "$tmp/sumc/h.rthd" \
   --dump-geometry "$tmp/sumc/g.ply" > "$tmp/sumc.out" 2> "$tmp/sumc.err"

@@ -747,6 +747,7 @@ static void test_cli_good()
     r = run({"--config", "/nonexistent/presets.json", "--help"});
     CHECK(r.rc == 0 && r.opt.help);
     CHECK_EQ(std::string(rtsim_version()).substr(0, 6), "rtsim ");
+    CHECK(std::string(rtsim_version()).find(" (source ") != std::string::npos);
 
     // parse_cli on an empty Params registers the defaults.
     {
