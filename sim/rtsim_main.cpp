@@ -308,8 +308,16 @@ uint64_t stack_bytes(const rt_render_stats &rs)
 
 // The execution scheme's counters: lane use, node sharing, the stencil's
 // passes, and the throughput bound beside the cycles (docs/execution-schemes.md).
+// The share of a packet's W rays that take part in its node fetches: the
+// rays' interior node visits over W x the node fetches (1 under mimd and the
+// stencil, where each fetch serves one ray).
+double node_occupancy(uint64_t visits, uint64_t fetches, uint32_t w)
+{
+    return ratio((double)visits, (double)(w ? w : 1) * (double)fetches);
+}
+
 void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
-                    const ExecUnits &units, uint64_t cycles, const rtsim::MemStats *ms)
+                    const ExecUnits &units, uint64_t cycles, const rtsim::MemStats *ms, uint32_t packet_w)
 {
     const double bl = pc.box_lanes, tl = pc.tri_lanes;
     const ExecTotals t = exec_totals(rs);
@@ -336,6 +344,10 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
            "interior node fetches per ray", "nodes/ray");
     st.add("exec.node_fetches_per_packet", ratio((double)nf, (double)pk),
            "interior node fetches per packet", "nodes/packet");
+    const uint64_t visits = rs.ctr[RT_TRAV_CTR_INDEX(nodes)];
+    st.add("exec.node_occupancy", node_occupancy(visits, nf, packet_w),
+           "rays of a packet taking part in its node fetches, over its width (trav.nodes over W x "
+           "exec.node_fetches; 1 outside packets)", "fraction");
     st.add("exec.tri_fetches", tf, "triangle records fetched", "count");
     st.add("exec.box_issues", bi, "box unit issues", "count");
     st.add("exec.box_useful", bu, "ray-box tests carried by them (useful lane slots)", "count");
@@ -371,6 +383,12 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
                "ray-triangle tests per issued triangle lane slot" + of, "fraction");
         st.add(p + "node_fetches_per_ray", ratio((double)rs.k_node_fetches[k], (double)rs.k_rays[k]),
                "interior node fetches per ray" + of, "nodes/ray");
+        uint64_t extend_visits = 0;
+        for (uint32_t b = 0; b < RT_RENDER_BOUNCES; b++)
+            extend_visits += rs.b_nodes[b];
+        st.add(p + "node_occupancy",
+               node_occupancy(k == 0 ? extend_visits : visits - extend_visits, rs.k_node_fetches[k], packet_w),
+               "rays of a packet taking part in its node fetches, over its width," + of, "fraction");
         st.add(p + "mem_bytes_per_ray", ratio((double)rs.k_mem_bytes[k], (double)rs.k_rays[k]),
                "accelerator memory bytes (rays, nodes, triangles, stack, hits) per ray" + of,
                "bytes/ray");
@@ -383,6 +401,9 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
                "useful lane slots per issued lane slot in the extend launches", "fraction");
         st.add(p + "node_fetches_per_ray", ratio((double)rs.b_node_fetches[b], (double)rs.b_rays[b]),
                "interior node fetches per ray in the extend launches", "nodes/ray");
+        st.add(p + "node_occupancy", node_occupancy(rs.b_nodes[b], rs.b_node_fetches[b], packet_w),
+               "rays of a packet taking part in its node fetches, over its width, in the extend launches",
+               "fraction");
         st.add(p + "mem_bytes_per_ray", ratio((double)rs.b_mem_bytes[b], (double)rs.b_rays[b]),
                "accelerator memory bytes per ray in the extend launches", "bytes/ray");
     }
@@ -548,7 +569,7 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
 
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, const ExecUnits &units,
                    uint64_t cycles, double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
-                   const rtsim::CliOptions &opt, uint64_t checked)
+                   const rtsim::CliOptions &opt, uint64_t checked, uint32_t packet_w)
 {
     const std::string &out = opt.out_dir;
     const double rays = (double)rs.rays;
@@ -581,6 +602,11 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, c
     row("simd efficiency", fmt("%.3f", ratio((double)(t.box_useful + t.tri_useful),
                                              (double)pc.box_lanes * t.box_issues +
                                                  (double)pc.tri_lanes * t.tri_issues)));
+    if (packet_w > 1)
+        row("rays per node fetch", fmt("%.2f of a packet's %u (node occupancy %.3f)",
+                                       ratio((double)rs.ctr[RT_TRAV_CTR_INDEX(nodes)], (double)t.node_fetches),
+                                       packet_w,
+                                       node_occupancy(rs.ctr[RT_TRAV_CTR_INDEX(nodes)], t.node_fetches, packet_w)));
     const double dram = (double)dram_bytes(rs, ms);
     row("DRAM bytes per ray", fmt("%.1f (stack %.1f)%s", ratio(dram, rays),
                                   ratio((double)stack_bytes(rs), rays),
@@ -1267,7 +1293,7 @@ int sc_main(int argc, char **argv)
            "box unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
     st.add("util.tri_unit", cycles ? (double)rs.tri_busy / ((double)cycles * units.tri) : 0.0,
            "triangle unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
-    add_exec_stats(st, rs, pc, units, cycles, p.accel.mem_stats());
+    add_exec_stats(st, rs, pc, units, cycles, p.accel.mem_stats(), sc.packet_w);
     if (opt.check) {
         const auto &rtl = dynamic_cast<const rtsim::Accelerator &>(p.accel);
         st.add("check.hits_compared", rtl.checked(),
@@ -1332,6 +1358,6 @@ int sc_main(int argc, char **argv)
     if (!opt.quiet && exit_code == 0)
         print_summary(rs, pc, units, cycles, sc_core::sc_time_stamp().to_seconds(),
                       (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms, opt,
-                      opt.check ? dynamic_cast<const rtsim::Accelerator &>(p.accel).checked() : 0);
+                      opt.check ? dynamic_cast<const rtsim::Accelerator &>(p.accel).checked() : 0, sc.packet_w);
     return exit_code;
 }

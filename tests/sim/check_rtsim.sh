@@ -131,6 +131,14 @@ ok 'lt 0 "$(stat $tmp/gpacket8 util.simd_efficiency)" && lt "$(stat $tmp/gpacket
    "packet:8 with 8 lanes: want a simd efficiency in (0, 1) and fewer node fetches per ray than mimd"
 ok '[ "$(stat $tmp/gpacket4 util.simd_efficiency)" = 1 ] && lt 0 "$(stat $tmp/gpacket4 trav.spill_bytes)"' \
    "packet:4 with one lane and 2 stack entries on chip: want efficiency 1 and stack spills"
+# the share of a packet's rays at its node fetches: what simd efficiency with
+# one lane cannot show; 1 under mimd; higher for camera rays than bounces
+occ() { awk -v v="$(stat $1 trav.nodes)" -v f="$(stat $1 exec.node_fetches)" -v w=$2 'BEGIN { printf "%.6g", v / (w * f) }'; }
+ok '[ "$(stat $tmp/golden exec.node_occupancy)" = 1 ] && [ "$(stat $tmp/gpacket4 exec.node_occupancy)" = "$(occ $tmp/gpacket4 4)" ] &&
+    lt "$(stat $tmp/gpacket4 exec.node_occupancy)" 1 && lt 0 "$(stat $tmp/gpacket4 exec.node_occupancy)" &&
+    [ "$(stat $tmp/xpacket16 exec.node_occupancy)" = "$(occ $tmp/xpacket16 16)" ] &&
+    lt "$(stat $tmp/xpacket16 pt.bounce.1.node_occupancy)" "$(stat $tmp/xpacket16 pt.bounce.0.node_occupancy)"' \
+   "node occupancy: want 1 under mimd, trav.nodes over W x node fetches under packets, camera rays above bounce 1: mimd $(stat $tmp/golden exec.node_occupancy), packet:4 $(stat $tmp/gpacket4 exec.node_occupancy) ($(occ $tmp/gpacket4 4)), packet:16 $(stat $tmp/xpacket16 exec.node_occupancy) ($(occ $tmp/xpacket16 16)), bounces $(stat $tmp/xpacket16 pt.bounce.0.node_occupancy) $(stat $tmp/xpacket16 pt.bounce.1.node_occupancy)"
 ok 'lt 0 "$(stat $tmp/gxstencil stencil.passes)" && lt "$(stat $tmp/gxstencil stencil.enabled_fraction)" 1 &&
     [ -z "$(stat $tmp/golden stencil.passes)" ]' \
    "stencil: want passes with an enabled fraction below 1 (and no stencil stats under mimd)"
