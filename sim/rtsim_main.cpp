@@ -787,6 +787,17 @@ int sc_main(int argc, char **argv)
         std::fprintf(stderr, "rtsim: --check: compares the RTL with the C model, needs --engine rtl\n");
         return 2;
     }
+    if (opt.engine == "golden") {
+        const std::vector<std::string> ignored = rtsim::timing_params_set(params);
+        std::string list;
+        for (size_t k = 0; k < ignored.size() && k < 4; k++)
+            list += (k ? ", " : "") + ignored[k];
+        if (ignored.size() > 4)
+            list += " and " + std::to_string(ignored.size() - 4) + " more";
+        if (!ignored.empty())
+            std::fprintf(stderr, "rtsim: warning: the golden engine is untimed and ignores %s (--engine rtl "
+                         "uses %s)\n", list.c_str(), ignored.size() > 1 ? "them" : "it");
+    }
 
     if (params.get_string("render.rr") == "off" && params.get_int("render.max_depth") == 0) {
         std::fprintf(stderr, "rtsim: --set render.rr=off needs render.max_depth > 0: without "

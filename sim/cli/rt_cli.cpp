@@ -649,6 +649,26 @@ std::string exec_conflict(const Params &params)
     return "";
 }
 
+bool timing_only(const std::string &key)
+{
+    static const char *const kKeys[] = {"accel.slots", "accel.box_units", "accel.tri_units", "accel.packet_slots",
+                                        "accel.slot_stats", "accel.pass_switch_cycles", "accel.clock_mhz",
+                                        "report.sample_cycles"};
+    for (const char *k : kKeys)
+        if (key == k)
+            return true;
+    return starts_with(key, "cache.") || starts_with(key, "dram.");
+}
+
+std::vector<std::string> timing_params_set(const Params &params)
+{
+    std::vector<std::string> v;
+    for (const Param &p : params.all())
+        if (timing_only(p.name) && params.source(p.name) != "default")
+            v.push_back(p.name + "=" + p.value_text());
+    return v;
+}
+
 std::string engine_conflict(const Params &params, const std::string &engine)
 {
     if (std::string e = exec_conflict(params); !e.empty())

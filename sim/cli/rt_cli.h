@@ -145,6 +145,16 @@ std::string exec_conflict(const Params &params);
 // engine models lanes under any scheme).
 std::string engine_conflict(const Params &params, const std::string &engine);
 
+// The parameters only the RTL engine's timing reads (the accelerator's slots,
+// units and clock, the cache, DRAM, the stencil's pass switch, the slot-cycle
+// counters and the timeline's sampling): the golden engine is untimed and
+// ignores them.
+bool timing_only(const std::string &key);
+// The timing-only parameters `params` has from a flag, --set or a preset
+// rather than their defaults, "KEY=VALUE" each (a golden run names them in
+// one warning line).
+std::vector<std::string> timing_params_set(const Params &params);
+
 // config.json: Params::to_json() plus a "run" object with the command line
 // (argv), scene, engine, out, configs, trace, trace_window ([A, B] or
 // null), dump_hits, dump_kinds, dump_geometry, check and quiet, and an "effective" object with every parameter

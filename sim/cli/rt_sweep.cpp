@@ -1016,6 +1016,12 @@ int sweep_main(int argc, char **argv, const std::string &self)
     std::vector<Point> points = make_points(s, self);
     if (std::string why = check_points(points); !why.empty())
         return fail2(why);
+    if (rtl_build_key(points[0]).empty())   // an untimed engine
+        for (const Grid &g : s.grids)
+            if (timing_only(g.key))
+                std::fprintf(stderr, "rtsim sweep: warning: --grid %s: the golden engine is untimed and ignores "
+                             "it, so the points differ only in their other parameters (--engine rtl uses it)\n",
+                             g.key.c_str());
     std::string err;
     if (!make_dir(s.out, err))
         return fail2("rtsim sweep: " + err);

@@ -303,6 +303,10 @@ expect 2 "cannot create directory" --scene "$scene" --out "$tmp/ref/image.png/x"
 expect 2 "unknown preset" --scene "$scene" --config sim/configs/presets.json:nope
 expect 2 "needs --engine rtl" --scene "$scene" --check --engine golden
 expect 2 "the golden engine is untimed" --scene "$scene" --engine golden --max-cycles 1000
+# the golden engine says which timing parameters it ignores (one line, the run goes on)
+expect 0 "^rtsim: warning: the golden engine is untimed and ignores accel.slots=32, dram.latency=400 (--engine rtl uses them)$" \
+  --scene "$scene" --res 8x8 --spp 1 --engine golden --set dram.latency=400 --set accel.slots=32 --out "$tmp/gwarn"
+ok '[ ! -s $tmp/noprog.err ]' "a golden run with the default timing parameters warned: $(cat $tmp/noprog.err)"
 mkdir -p "$tmp/adir.fst"
 expect 2 "adir.fst: not a regular file" --scene "$scene" --trace "$tmp/adir.fst" --out "$tmp/tdir"
 checks=$((checks + 1))
