@@ -364,19 +364,26 @@ std::vector<Point> make_points(const Sweep &s, const std::string &self)
     return points;
 }
 
-// Every point's command line checked as rtsim checks it, without making
-// anything (parse_cli's make_out = false): "" or the first refusal.
+// A point's command line parsed as rtsim parses it, without making anything
+// (parse_cli's make_out = false): 0, or 2 with the refusal in err.
+int parse_point(const Point &p, CliOptions &opt, Params &params, std::string &err)
+{
+    std::vector<std::string> args = p.args;
+    std::vector<char *> av;
+    for (std::string &a : args)
+        av.push_back(&a[0]);
+    return parse_cli((int)av.size(), av.data(), opt, params, err, false);
+}
+
+// Every point's command line checked as rtsim checks it: "" or the first
+// refusal.
 std::string check_points(const std::vector<Point> &points)
 {
     for (const Point &p : points) {
-        std::vector<std::string> args = p.args;
-        std::vector<char *> av;
-        for (std::string &a : args)
-            av.push_back(&a[0]);
         CliOptions opt;
         Params params;
         std::string err;
-        const int prc = parse_cli((int)av.size(), av.data(), opt, params, err, false);
+        const int prc = parse_point(p, opt, params, err);
         if (prc == 0)
             err = engine_conflict(params, opt.engine);
         if (prc == 0 && err.empty())
@@ -581,14 +588,10 @@ std::string first_line_of(const std::string &path)
 // misses a parameter would only make a point build on demand as it starts).
 std::string rtl_build_key(const Point &p)
 {
-    std::vector<std::string> args = p.args;
-    std::vector<char *> av;
-    for (std::string &a : args)
-        av.push_back(&a[0]);
     CliOptions opt;
     Params params;
     std::string err;
-    if (parse_cli((int)av.size(), av.data(), opt, params, err, false) != 0 || opt.engine != "rtl")
+    if (parse_point(p, opt, params, err) != 0 || opt.engine != "rtl")
         return "";
     std::string key;
     for (const char *k : {"accel.slots", "accel.stack_onchip", "accel.traversal", "accel.packet_slots",
