@@ -1122,10 +1122,18 @@ int sc_main(int argc, char **argv)
         switch (rs.status) {
         case RT_RENDER_ERR_MEMORY:
             std::snprintf(msg, sizeof msg,
-                          "firmware: device memory too small for the BVH and the path tracer's "
-                          "buffers of a %dx%d frame (%u bytes free after the scene; the frame "
-                          "needs about 280 bytes per pixel): lower --res or raise "
-                          "platform.device_memory_bytes", w, h, sc.heap_bytes);
+                          "firmware: device memory too small for the path tracer's buffers of a %dx%d "
+                          "frame (%u bytes free after the scene and the frame buffer, of which the BVH "
+                          "took %u; the buffers need about 280 bytes per pixel): lower --res or raise "
+                          "platform.device_memory_bytes",
+                          w, h, sc.heap_bytes, rs.bvh_bytes);
+            break;
+        case RT_RENDER_ERR_BVH_MEMORY:
+            std::snprintf(msg, sizeof msg,
+                          "firmware: device memory too small for the BVH of %u triangles: its image and "
+                          "build scratch need up to %llu bytes, %u bytes are free after the scene and "
+                          "the frame buffer: raise platform.device_memory_bytes",
+                          sc.tri_count, (unsigned long long)rs.err_need, sc.heap_bytes);
             break;
         case RT_RENDER_ERR_ACCEL: {
             // In words: the first ray's status (with the limit it ran into)

@@ -282,7 +282,7 @@ ok '! echo "$out" | grep -qi copyright && echo "$out" | grep -q "exec packet:4"'
 expect 2 "unknown option --quite" --scene "$scene" --quite
 expect 2 "not an integer" --scene "$scene" --set cache.ways=abc
 expect 2 "render.rr=off needs render.max_depth" --scene "$scene" --set render.rr=off
-expect 3 "device memory too small for the BVH and the path tracer" --scene "$scene" --engine golden \
+expect 3 "device memory too small for the path tracer's buffers of a 2048x2048 frame" --scene "$scene" --engine golden \
   --res 2048x2048 --out "$tmp/toobig"
 checks=$((checks + 1))
 [ -s "$tmp/toobig/stats.txt" ] && [ ! -e "$tmp/toobig/image.exr" ] ||
@@ -348,7 +348,7 @@ free=$("$bin" --scene "$scene" --res 128x128 --engine golden --set platform.devi
 wmax=$(( (free - 64) / 192 ))   # 16 rows of 12-byte pixels, and the heap after it from a 64-byte boundary
 expect 2 "the frame buffer of the $((wmax + 1))x16 image" --scene "$scene" --res $((wmax + 1))x16 --engine golden \
   --set platform.device_memory_bytes=65536 --out "$tmp/size"
-expect 3 "device memory too small for the BVH" --scene "$scene" --res ${wmax}x16 --engine golden \
+expect 3 "device memory too small for the BVH of 32 triangles: its image and build scratch need up to [0-9]* bytes, [0-9]* bytes are free after the scene and the frame buffer: raise platform.device_memory_bytes$" --scene "$scene" --res ${wmax}x16 --engine golden \
   --set platform.device_memory_bytes=65536 --out "$tmp/size"
 run mem4g --engine golden --set platform.device_memory_bytes=4294967295
 ok '[ "$(cat $tmp/mem4g.rc)" = 0 ] && [ "$(stat $tmp/mem4g image.digest)" = "$(stat $tmp/golden image.digest)" ] &&
