@@ -25,6 +25,7 @@
 #include "rt_image.h"
 #include "rt_params.h"
 #include "rt_platform.h"
+#include "rt_bvh_build.h"
 #include "rt_regs.h"
 #include "rt_hal.h"
 #include "rt_render.h"
@@ -1121,19 +1122,31 @@ int sc_main(int argc, char **argv)
         char msg[320];
         switch (rs.status) {
         case RT_RENDER_ERR_MEMORY:
+            if (rs.bvh_bytes == 0) {
+                // The BVH was not built: its image and build scratch, as the
+                // firmware sizes them, did not fit.
+                rt_bvh_build_cfg bc;
+                rt_bvh_build_cfg_default(&bc);
+                bc.arity = sc.arity;
+                if (sc.bins)
+                    bc.bins = sc.bins;
+                if (sc.leaf_max)
+                    bc.leaf_max = sc.leaf_max;
+                const unsigned long long need = (unsigned long long)rt_bvh_image_bytes_max(sc.tri_count, &bc) +
+                                                rt_bvh_build_scratch_bytes(sc.tri_count, &bc);
+                std::snprintf(msg, sizeof msg,
+                              "firmware: device memory too small for the BVH of %u triangles: its image and "
+                              "build scratch need up to %llu bytes, %u bytes are free after the scene and "
+                              "the frame buffer: raise platform.device_memory_bytes",
+                              sc.tri_count, need, sc.heap_bytes);
+                break;
+            }
             std::snprintf(msg, sizeof msg,
                           "firmware: device memory too small for the path tracer's buffers of a %dx%d "
                           "frame (%u bytes free after the scene and the frame buffer, of which the BVH "
                           "took %u; the buffers need about 280 bytes per pixel): lower --res or raise "
                           "platform.device_memory_bytes",
                           w, h, sc.heap_bytes, rs.bvh_bytes);
-            break;
-        case RT_RENDER_ERR_BVH_MEMORY:
-            std::snprintf(msg, sizeof msg,
-                          "firmware: device memory too small for the BVH of %u triangles: its image and "
-                          "build scratch need up to %llu bytes, %u bytes are free after the scene and "
-                          "the frame buffer: raise platform.device_memory_bytes",
-                          sc.tri_count, (unsigned long long)rs.err_need, sc.heap_bytes);
             break;
         case RT_RENDER_ERR_ACCEL: {
             // In words: the first ray's status (with the limit it ran into)

@@ -659,8 +659,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     uint32_t scratch_mark = heap.next;
     uint32_t scratch = heap_alloc(&heap, scratch_bytes);
     if (!image || !scratch) {
-        st->status = RT_RENDER_ERR_BVH_MEMORY;
-        st->err_need = (uint64_t)image_cap + scratch_bytes;
+        st->status = RT_RENDER_ERR_MEMORY;
         return -1;
     }
     rt_bvh_build_stats bs;

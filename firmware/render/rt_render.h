@@ -140,7 +140,6 @@ typedef struct {
     uint32_t status;                   /* 0, or an RT_RENDER_ERR_* code */
     uint32_t err_status, err_unit, err_addr;
     uint32_t err_ray;                  /* the ray of err_status, in its launch */
-    uint64_t err_need;                 /* RT_RENDER_ERR_BVH_MEMORY: the bytes the BVH build needs */
 } rt_render_stats;
 
 enum {
@@ -149,9 +148,7 @@ enum {
     RT_RENDER_ERR_MEMORY = 2,          /* the heap is too small */
     RT_RENDER_ERR_BVH = 3,             /* the BVH build failed */
     RT_RENDER_ERR_LAUNCH = 4,          /* a launch failed or was stopped */
-    RT_RENDER_ERR_ACCEL = 5,           /* a launch reported errors (see err_*) */
-    RT_RENDER_ERR_BVH_MEMORY = 6       /* the heap is too small for the BVH's image and
-                                          build scratch (err_need bytes) */
+    RT_RENDER_ERR_ACCEL = 5            /* a launch reported errors (see err_*) */
 };
 
 /* Render the scene block at device address scene_addr. After each pass the
