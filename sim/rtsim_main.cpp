@@ -317,9 +317,62 @@ double node_occupancy(uint64_t visits, uint64_t fetches, uint32_t w)
     return ratio((double)visits, (double)(w ? w : 1) * (double)fetches);
 }
 
-void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
-                    const ExecUnits &units, uint64_t cycles, const rtsim::MemStats *ms, uint32_t packet_w)
+// SIMD lockstep (simd:W): the lanes of the groups' passes by what they did
+// (docs/execution-schemes.md). Every lane of a pass is useful (its step's
+// kind), idle on divergence (a ray at another kind), or empty: waiting for
+// its group or a ray on its way while the launch had rays left, or with no
+// work left; they sum to W x the passes.
+void add_lockstep_stats(rtsim::Stats &st, const rt_render_stats &rs, uint32_t w, uint32_t slots)
 {
+    const uint64_t *c = rs.stencil;
+    uint64_t passes = 0, enabled = 0, occupied = 0;
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        passes += c[k];
+        enabled += c[RT_STEP_KINDS + k];
+        occupied += c[2 * RT_STEP_KINDS + k];
+    }
+    const double lanes = (double)w * (double)passes;
+    st.add("lockstep.group_lanes", w, "lanes per lockstep group (simd:W)", "lanes");
+    st.add("lockstep.groups", slots / w, "lockstep groups of the slot array", "groups");
+    st.add("lockstep.issues", passes, "issues of the groups: one step kind for the lanes at it", "count");
+    st.add("lockstep.lane_issues", (uint64_t)w * passes, "lane-issues: W per issue", "count");
+    for (int k = 0; k < RT_STEP_KINDS; k++)
+        st.add(std::string("lockstep.useful_") + rt_step_kind_name((rt_step_kind)k), c[RT_STEP_KINDS + k],
+               std::string("lane-issues doing a ") + rt_step_kind_name((rt_step_kind)k) + " step", "count");
+    st.add("lockstep.idle_divergence", occupied - enabled,
+           "lane-issues of lanes whose ray waited for another step kind", "count");
+    st.add("lockstep.idle_wait", c[3 * RT_STEP_KINDS],
+           "lane-issues of lanes without a ray while the launch had rays left (waiting for the group, "
+           "or for a ray on its way)", "count");
+    st.add("lockstep.idle_no_work", c[3 * RT_STEP_KINDS + 1],
+           "lane-issues of lanes without a ray after the launch's last ray was taken", "count");
+    st.add("lockstep.efficiency", ratio((double)enabled, lanes), "useful lane-issues per lane-issue", "fraction");
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        const std::string p = std::string("lockstep.") + rt_step_kind_name((rt_step_kind)k) + ".";
+        st.add(p + "issues", c[k], "issues of this step kind", "count");
+        st.add(p + "efficiency", ratio((double)c[RT_STEP_KINDS + k], (double)w * (double)c[k]),
+               "useful lane-issues per lane-issue of this step kind", "fraction");
+    }
+    static const char *const kind[2] = {"extend", "shadow"};
+    for (int r = 0; r < 2; r++) {
+        uint64_t kp = 0, ke = 0;
+        for (int k = 0; k < RT_STEP_KINDS; k++) {
+            kp += rs.k_stencil[r][k];
+            ke += rs.k_stencil[r][RT_STEP_KINDS + k];
+        }
+        st.add(std::string("lockstep.") + kind[r] + ".efficiency", ratio((double)ke, (double)w * (double)kp),
+               std::string("useful lane-issues per lane-issue of the ") + kind[r] + " launches", "fraction");
+    }
+    for (uint32_t b = 0; b < RT_RENDER_BOUNCES && b < rs.deepest; b++)
+        st.add("pt.bounce." + std::to_string(b) + ".lockstep_efficiency",
+               ratio((double)rs.b_sched_enabled[b], (double)w * (double)rs.b_sched_passes[b]),
+               "useful lane-issues per lane-issue in the extend launches", "fraction");
+}
+
+void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::PlatformConfig &pc,
+                    const ExecUnits &units, uint64_t cycles, const rtsim::MemStats *ms, uint32_t exec_code)
+{
+    const uint32_t packet_w = rtsim::packet_width_of(exec_code);
     const double bl = pc.box_lanes, tl = pc.tri_lanes;
     const ExecTotals t = exec_totals(rs);
     const uint64_t bi = t.box_issues, bu = t.box_useful, ti = t.tri_issues, tu = t.tri_useful;
@@ -409,7 +462,9 @@ void add_exec_stats(rtsim::Stats &st, const rt_render_stats &rs, const rtsim::Pl
                "accelerator memory bytes per ray in the extend launches", "bytes/ray");
     }
     const uint64_t passes = t.passes, enabled = t.enabled;
-    if (passes > 0) {
+    if (rtsim::exec_mode_of(exec_code) == RT_MODE_EXEC_SIMD)
+        add_lockstep_stats(st, rs, rtsim::simd_width_of(exec_code), pc.slots);
+    else if (passes > 0) {
         st.add("stencil.passes", passes, "passes of the slot array, all kinds", "count");
         st.add("stencil.enabled_fraction", ratio((double)enabled, (double)passes * pc.slots),
                "slots enabled per slot and pass", "fraction");
@@ -570,8 +625,9 @@ void add_cpu_stats(rtsim::Stats &st, const std::vector<rtsim::CpuKernelStats> &k
 
 void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, const ExecUnits &units,
                    uint64_t cycles, double frame_s, double cpu_s, double host_s, const rtsim::MemStats *ms,
-                   const rtsim::CliOptions &opt, uint64_t checked, uint32_t packet_w)
+                   const rtsim::CliOptions &opt, uint64_t checked, uint32_t exec_code)
 {
+    const uint32_t packet_w = rtsim::packet_width_of(exec_code), simd_w = rtsim::simd_width_of(exec_code);
     const std::string &out = opt.out_dir;
     const double rays = (double)rs.rays;
     auto row = [](const char *name, const std::string &v) { std::printf("  %-24s %s\n", name, v.c_str()); };
@@ -614,9 +670,23 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, c
                                   ms ? "" : ", no cache model"));
     if (ms)
         row("cache hit rate", fmt("%.1f %%", 100.0 * ms->hit_rate()));
-    if (t.passes)
+    if (simd_w && t.passes) {
+        uint64_t kp[2] = {0, 0}, ke[2] = {0, 0};
+        for (int r = 0; r < 2; r++)
+            for (int k = 0; k < RT_STEP_KINDS; k++) {
+                kp[r] += rs.k_stencil[r][k];
+                ke[r] += rs.k_stencil[r][RT_STEP_KINDS + k];
+            }
+        row("lockstep efficiency", fmt("%.3f of %u lanes (camera %.3f, later bounces %.3f, shadow %.3f)",
+                                       ratio((double)t.enabled, (double)simd_w * t.passes), simd_w,
+                                       ratio((double)rs.b_sched_enabled[0], (double)simd_w * rs.b_sched_passes[0]),
+                                       ratio((double)(ke[0] - rs.b_sched_enabled[0]),
+                                             (double)simd_w * (kp[0] - rs.b_sched_passes[0])),
+                                       ratio((double)ke[1], (double)simd_w * kp[1])));
+    } else if (t.passes) {
         row("stencil", fmt("%llu passes, %.1f %% of the slots enabled", (unsigned long long)t.passes,
                            100.0 * ratio((double)t.enabled, (double)t.passes * pc.slots)));
+    }
     row("host time", fmt("%.2f s", host_s));
     if (cycles)
         row("cycles per host second", fmt("%.0f", host_s > 0 ? cycles / host_s : 0.0));
@@ -960,8 +1030,8 @@ int sc_main(int argc, char **argv)
     sc.max_visits = (uint32_t)params.get_int("accel.max_visits");
     const std::string exec = params.get_string("accel.exec");
     const uint32_t exec_code = code(rtsim::exec_codes());
-    sc.exec = rtsim::exec_mode_of(exec_code);
-    sc.packet_w = rtsim::packet_width_of(exec_code);
+    sc.exec_mode = exec_code;   // MODE's execution fields
+    const uint32_t packet_w = rtsim::packet_width_of(exec_code);
     sc.pass_switch = (uint32_t)params.get_int("accel.pass_switch_cycles");
     sc.max_depth = (uint32_t)params.get_int("render.max_depth");
     sc.rr_policy = code(rtsim::rr_codes());
@@ -1080,8 +1150,8 @@ int sc_main(int argc, char **argv)
         dh.stack_onchip = sc.stack_onchip;
         dh.stack_capacity = sc.stack_capacity;
         dh.max_visits = sc.max_visits;
-        dh.exec = sc.exec;
-        dh.packet_w = sc.packet_w;
+        dh.exec = rtsim::exec_mode_of(exec_code);
+        dh.packet_w = packet_w;
         dh.box_lanes = pc.box_lanes;
         dh.tri_lanes = pc.tri_lanes;
         dh.wavefront = sc.wavefront;
@@ -1126,12 +1196,7 @@ int sc_main(int argc, char **argv)
                 // The BVH was not built: its image and build scratch, as the
                 // firmware sizes them, did not fit.
                 rt_bvh_build_cfg bc;
-                rt_bvh_build_cfg_default(&bc);
-                bc.arity = sc.arity;
-                if (sc.bins)
-                    bc.bins = sc.bins;
-                if (sc.leaf_max)
-                    bc.leaf_max = sc.leaf_max;
+                rt_bvh_build_cfg_for(&bc, sc.arity, sc.bins, sc.leaf_max);
                 const unsigned long long need = (unsigned long long)rt_bvh_image_bytes_max(sc.tri_count, &bc) +
                                                 rt_bvh_build_scratch_bytes(sc.tri_count, &bc);
                 std::snprintf(msg, sizeof msg,
@@ -1325,7 +1390,7 @@ int sc_main(int argc, char **argv)
            "box unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
     st.add("util.tri_unit", cycles ? (double)rs.tri_busy / ((double)cycles * units.tri) : 0.0,
            "triangle unit issue slots used, per unit (0 for the untimed golden engine)", "fraction");
-    add_exec_stats(st, rs, pc, units, cycles, p.accel.mem_stats(), sc.packet_w);
+    add_exec_stats(st, rs, pc, units, cycles, p.accel.mem_stats(), exec_code);
     if (opt.check) {
         const auto &rtl = dynamic_cast<const rtsim::Accelerator &>(p.accel);
         st.add("check.hits_compared", rtl.checked(),
@@ -1390,6 +1455,6 @@ int sc_main(int argc, char **argv)
     if (!opt.quiet && exit_code == 0)
         print_summary(rs, pc, units, cycles, sc_core::sc_time_stamp().to_seconds(),
                       (double)cpu_cycles(p.cpu.kernel_stats()) / (pc.cpu_clock_mhz * 1e6), host_s, ms, opt,
-                      opt.check ? dynamic_cast<const rtsim::Accelerator &>(p.accel).checked() : 0, sc.packet_w);
+                      opt.check ? dynamic_cast<const rtsim::Accelerator &>(p.accel).checked() : 0, exec_code);
     return exit_code;
 }

@@ -205,7 +205,7 @@ compare_enum "slot-cycle class" slot_cycle_e Cyc RT_CYC_ "$(c_defines 'RT_CYC_[A
 # ---- the counts
 same "StepKinds (RT_STEP_KINDS)" "$(sv_param StepKinds)" "$(probe_count RT_STEP_KINDS)"
 same "step_kind_e's members" "$(sv_param StepKinds)" "$(sv_enum step_kind_e | wc -l)" StepKinds step_kind_e
-same "3 x StepKinds (RT_REG_STENCIL_COUNT)" "$(( $(sv_param StepKinds) * 3 ))" "$(probe_count RT_REG_STENCIL_COUNT)"
+same "3 x StepKinds + 2 empty-lane counters (RT_REG_STENCIL_COUNT)" "$(( $(sv_param StepKinds) * 3 + 2 ))" "$(probe_count RT_REG_STENCIL_COUNT)"
 same "SlotCycleClasses (RT_REG_SLOTS_COUNT)" "$(sv_param SlotCycleClasses)" "$(probe_count RT_REG_SLOTS_COUNT)"
 same "slot_cycle_e's members" "$(sv_param SlotCycleClasses)" "$(sv_enum slot_cycle_e | wc -l)" \
   SlotCycleClasses slot_cycle_e

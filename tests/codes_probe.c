@@ -39,6 +39,8 @@ int main(void)
     MODE_FIELD(ANY_HIT)
     MODE_FIELD(EXEC)
     MODE_FIELD(PACKET_WCODE)
+    MODE_FIELD(SIMD_RULE)
+    MODE_FIELD(SIMD_REFILL)
 #undef MODE_FIELD
 
     /* the hit record's flags word */

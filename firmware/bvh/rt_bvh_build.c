@@ -210,6 +210,16 @@ void rt_bvh_build_cfg_default(rt_bvh_build_cfg *c)
     c->max_depth = RT_BVH_MAX_DEPTH;
 }
 
+void rt_bvh_build_cfg_for(rt_bvh_build_cfg *c, uint32_t arity, uint32_t bins, uint32_t leaf_max)
+{
+    rt_bvh_build_cfg_default(c);
+    c->arity = arity;
+    if (bins)
+        c->bins = bins;
+    if (leaf_max)
+        c->leaf_max = leaf_max;
+}
+
 const char *rt_bvh_build_error_name(int err)
 {
     switch (err) {

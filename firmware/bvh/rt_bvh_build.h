@@ -102,6 +102,10 @@ typedef enum {
  * of one triangle test in the datapath's cycle budget. */
 void rt_bvh_build_cfg_default(rt_bvh_build_cfg *c);
 
+/* The defaults with a scene's choices: its arity, and its bins and leaf_max
+ * where they are not 0 (the firmware's scene block, bvh.bins, bvh.leaf_max). */
+void rt_bvh_build_cfg_for(rt_bvh_build_cfg *c, uint32_t arity, uint32_t bins, uint32_t leaf_max);
+
 /* Scratch needed for tri_count triangles (any alignment; does not depend on
  * the configuration). About 88 bytes per triangle. SIZE_MAX on overflow. */
 size_t rt_bvh_build_scratch_bytes(uint32_t tri_count, const rt_bvh_build_cfg *c);

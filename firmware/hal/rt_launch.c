@@ -11,8 +11,7 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
     const struct {
         uint32_t reg, value;
     } writes[] = {
-        {RT_REG_MODE, RT_MODE(d->scheme, d->short_k, d->arity == 4, d->any_hit) |
-                          RT_MODE_EXEC(d->exec, d->packet_w >= 16 ? 2u : d->packet_w >= 8 ? 1u : 0u)},
+        {RT_REG_MODE, RT_MODE(d->scheme, d->short_k, d->arity == 4, d->any_hit) | d->exec_mode},
         {RT_REG_NODE_BASE, d->node_base},
         {RT_REG_NODE_COUNT, d->node_count},
         {RT_REG_TRI_BASE, d->tri_base},
@@ -28,9 +27,11 @@ int rt_launch(const rt_launch_desc *d, rt_launch_result *r)
         {RT_REG_IRQ_ENABLE, 1},
         {RT_REG_CTRL, 1u << RT_CTRL_START},
     };
-    /* the stencil's pass switch only when the launch runs passes (a CSR
-     * write takes an accelerator cycle: mimd launches keep their cycles) */
-    if (d->exec == RT_MODE_EXEC_STENCIL && rt_hal_csr_write(RT_REG_PASS_SWITCH, d->pass_switch) != 0)
+    /* the pass switch only when the launch runs passes (a CSR write takes
+     * an accelerator cycle: mimd launches keep their cycles) */
+    const uint32_t exec = RT_MODE_GET(d->exec_mode, EXEC);
+    if ((exec == RT_MODE_EXEC_STENCIL || exec == RT_MODE_EXEC_SIMD) &&
+        rt_hal_csr_write(RT_REG_PASS_SWITCH, d->pass_switch) != 0)
         return -1;
     for (unsigned i = 0; i < sizeof writes / sizeof writes[0]; i++)
         if (rt_hal_csr_write(writes[i].reg, writes[i].value) != 0)

@@ -20,7 +20,8 @@ typedef struct {
     uint32_t ray_base, ray_count, hit_base;
     uint32_t spill_base, spill_stride;
     uint32_t stack_onchip, stack_capacity, max_visits;
-    uint32_t exec, packet_w;   /* RT_MODE_EXEC_*; packet width 4, 8 or 16 */
+    uint32_t exec_mode;        /* MODE's execution fields: RT_MODE_EXEC(exec, wcode) and, under
+                                  simd, RT_MODE_PUT(SIMD_RULE, r) | RT_MODE_PUT(SIMD_REFILL, f) */
     uint32_t pass_switch;      /* stencil: cycles between passes */
 } rt_launch_desc;
 

@@ -57,8 +57,9 @@
 #define RT_REG_LANES            0x0e0u  /* RO box lanes, triangle lanes, slots */
 #define RT_REG_PASS_SWITCH      0x0e4u  /* RW cycles between stencil passes */
 #define RT_REG_UNITS            0x0e8u  /* RO the slot array's box and triangle units */
-#define RT_REG_STENCIL_BASE     0x100u  /* RO passes, enabled, occupied slots per pass kind */
-#define RT_REG_STENCIL_COUNT    0x00cu  /* (a count, not an offset) */
+#define RT_REG_STENCIL_BASE     0x100u  /* RO step scheduler: passes, enabled, occupied slots per
+                                           pass kind, empty lanes (rays left, none left) */
+#define RT_REG_STENCIL_COUNT    0x00eu  /* (a count, not an offset) */
 #define RT_REG_SLOTS_BASE       0x140u  /* RO slot-cycles: busy, memory, grant, unit, result, held, idle */
 #define RT_REG_SLOTS_COUNT      0x007u  /* (a count, not an offset) */
 
@@ -74,16 +75,19 @@
 #define RT_STATUS_DONE          1
 #define RT_STATUS_ERROR         2
 /* RT_REG_MODE fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9],
- * exec [11:10] (RT_MODE_EXEC_*), packet width code [13:12] (W = 4 << code);
+ * exec [11:10] (RT_MODE_EXEC_*), packet or simd group width code [13:12]
+ * (W = 4 << code), simd rule [14] (RT_PKG_SCHED_RULE_E), simd refill [15]
+ * (RT_PKG_SCHED_REFILL_E);
  * their positions are RT_MODE_*_SHIFT and RT_MODE_*_BITS below */
 #define RT_MODE(scheme, k, arity4, any_hit) \
     (RT_MODE_PUT(SCHEME, scheme) | RT_MODE_PUT(SHORT_K, k) | RT_MODE_PUT(ARITY4, arity4) | \
      RT_MODE_PUT(ANY_HIT, any_hit))
 #define RT_MODE_EXEC(exec, wcode) (RT_MODE_PUT(EXEC, exec) | RT_MODE_PUT(PACKET_WCODE, wcode))
-#define RT_MODE_MASK            0x3ff3u
+#define RT_MODE_MASK            0xfff3u
 #define RT_MODE_EXEC_MIMD       0u
 #define RT_MODE_EXEC_PACKET     1u
 #define RT_MODE_EXEC_STENCIL    2u
+#define RT_MODE_EXEC_SIMD       3u
 /* RT_REG_LANES fields: box lanes [7:0], triangle lanes [15:8], slots [23:16],
  * bit 24 slot-cycle counters built */
 #define RT_LANES_BOX_SHIFT      0
@@ -115,6 +119,8 @@
 #define RT_MODE_GET(mode, F) \
     ((uint32_t)(mode) >> RT_PKG_MODE_T_##F##_LSB & ((1u << RT_PKG_MODE_T_##F##_BITS) - 1u))
 #define RT_MODE_PUT(F, v) ((uint32_t)(v) << RT_PKG_MODE_T_##F##_LSB)
+/* the bits of field F */
+#define RT_MODE_FIELD(F) RT_MODE_PUT(F, (1u << RT_PKG_MODE_T_##F##_BITS) - 1u)
 
 /* Hit record flags word (rt_pkg::HitFlagHit, HitFlagStatus): the hit bit and
  * the ray's rt_trav_status */

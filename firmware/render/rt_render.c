@@ -161,8 +161,10 @@ static int launch(pt_ctx *c, uint32_t kind, uint32_t any_hit, uint32_t count, rt
     st->k_tri_issues[kind] += r->tri_issues;
     st->k_tri_useful[kind] += r->tri_useful;
     st->k_mem_bytes[kind] += (uint64_t)r->mem_read_bytes + r->mem_write_bytes;
-    for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++)
+    for (uint32_t k = 0; k < RT_REG_STENCIL_COUNT; k++) {
         st->stencil[k] += r->stencil[k];
+        st->k_stencil[kind][k] += r->stencil[k];
+    }
     for (uint32_t k = 0; k < RT_REG_SLOTS_COUNT; k++)
         st->slots[k] += r->slots[k];
     st->slot_stats = r->lanes >> RT_LANES_SLOT_STATS & 1u;
@@ -518,6 +520,10 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
         st->b_tri_busy[b] += r.tri_busy;
         st->b_rays[b] += r.rays;
         st->b_node_fetches[b] += r.node_fetches;
+        for (uint32_t k = 0; k < RT_PKG_STEP_KINDS; k++) {
+            st->b_sched_passes[b] += r.stencil[k];
+            st->b_sched_enabled[b] += r.stencil[RT_PKG_STEP_KINDS + k];
+        }
         st->b_mem_bytes[b] += (uint64_t)r.mem_read_bytes + r.mem_write_bytes;
         st->b_box_issues[b] += r.box_issues;
         st->b_box_useful[b] += r.box_useful;
@@ -607,6 +613,21 @@ static int render_pass(pt_ctx *c, uint32_t pass, pt_path *paths, uint32_t *live,
     return 0;
 }
 
+/* The scene's execution fields: only MODE's execution fields, packets of 4,
+ * 8 or 16 rays, the other schemes' width code 0 except simd's (4 to 32). */
+static int exec_mode_ok(uint32_t m)
+{
+    const uint32_t fields = RT_MODE_FIELD(EXEC) | RT_MODE_FIELD(PACKET_WCODE) |
+                            RT_MODE_FIELD(SIMD_RULE) | RT_MODE_FIELD(SIMD_REFILL);
+    const uint32_t exec = RT_MODE_GET(m, EXEC), wcode = RT_MODE_GET(m, PACKET_WCODE);
+    if ((m & ~fields) != 0)
+        return 0;
+    if (exec == RT_MODE_EXEC_SIMD)
+        return 1;
+    return (exec == RT_MODE_EXEC_PACKET ? wcode <= 2 : wcode == 0) &&
+           RT_MODE_GET(m, SIMD_RULE) == 0 && RT_MODE_GET(m, SIMD_REFILL) == 0;
+}
+
 int rt_render(uint32_t scene_addr, rt_render_stats *st)
 {
     uint8_t *mem = rt_hal_mem();
@@ -627,9 +648,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     if (sc->magic != RT_SCENE_MAGIC || sc->version != RT_SCENE_VERSION || sc->tri_count == 0 ||
         npix == 0 || npix > RT_RENDER_MAX_PIXELS || sc->spp == 0 || sc->material_count == 0 ||
         sc->tile_px == 0 || !(sc->occlusion_floor > 0.0f && sc->occlusion_floor <= 1.0f) ||
-        !(sc->ray_eps >= 0.0f) || sc->exec > RT_MODE_EXEC_STENCIL ||
-        (sc->exec == RT_MODE_EXEC_PACKET && sc->packet_w != 4 && sc->packet_w != 8 &&
-         sc->packet_w != 16) ||
+        !(sc->ray_eps >= 0.0f) || !exec_mode_ok(sc->exec_mode) ||
         (uint64_t)sc->tris_addr + 36ull * sc->tri_count > mem_size ||
         (uint64_t)sc->mat_ids_addr + 4ull * sc->tri_count > mem_size ||
         (uint64_t)sc->tri_light_addr + 4ull * sc->tri_count > mem_size ||
@@ -647,12 +666,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
 
     /* ---- BVH ---- */
     rt_bvh_build_cfg bc;
-    rt_bvh_build_cfg_default(&bc);
-    bc.arity = sc->arity;
-    if (sc->bins)
-        bc.bins = sc->bins;
-    if (sc->leaf_max)
-        bc.leaf_max = sc->leaf_max;
+    rt_bvh_build_cfg_for(&bc, sc->arity, sc->bins, sc->leaf_max);
     size_t scratch_bytes = rt_bvh_build_scratch_bytes(sc->tri_count, &bc);
     size_t image_cap = rt_bvh_image_bytes_max(sc->tri_count, &bc);
     uint32_t image = heap_alloc(&heap, image_cap);
@@ -735,8 +749,7 @@ int rt_render(uint32_t scene_addr, rt_render_stats *st)
     d->stack_onchip = sc->stack_onchip;
     d->stack_capacity = sc->stack_capacity;
     d->max_visits = sc->max_visits;
-    d->exec = sc->exec;
-    d->packet_w = sc->packet_w;
+    d->exec_mode = sc->exec_mode;
     d->pass_switch = sc->pass_switch;
 
     pt_path *pp = (pt_path *)(void *)(mem + paths);

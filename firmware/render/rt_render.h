@@ -33,7 +33,7 @@ extern "C" {
 #endif
 
 #define RT_SCENE_MAGIC   0x43535452u   /* "RTSC" */
-#define RT_SCENE_VERSION 3u
+#define RT_SCENE_VERSION 4u
 #define RT_NO_LIGHT      0xffffffffu   /* tri_light entry of a triangle that is no light's */
 
 /* Russian roulette: the survival probability q before each new direction. */
@@ -63,7 +63,8 @@ typedef struct {
     uint32_t heap_addr, heap_bytes;    /* free device memory for the BVH, paths, rays, hits */
     uint32_t arity, bins, leaf_max;    /* BVH build */
     uint32_t scheme, short_k, stack_onchip, stack_capacity, max_visits;
-    uint32_t exec, packet_w;           /* execution scheme (RT_MODE_EXEC_*), packet width */
+    uint32_t exec_mode;                /* execution scheme: MODE's fields exec, packet_wcode,
+                                          simd_rule, simd_refill (rt_launch_desc) */
     uint32_t pass_switch;              /* stencil: cycles between passes */
     /* path tracer */
     uint32_t max_depth;                /* most segments per path (1 = direct lighting); 0 = no limit */
@@ -131,7 +132,10 @@ typedef struct {
      * from issue to result (rt_hal_ray_cycles; 0 untimed), summed over the
      * passes done; 0 before the buffers exist */
     uint32_t heat_addr;
-    uint64_t stencil[RT_REG_STENCIL_COUNT];   /* passes, enabled, occupied slots per pass kind */
+    uint64_t stencil[RT_REG_STENCIL_COUNT];   /* the step scheduler's counters (RT_REG_STENCIL_BASE) */
+    uint64_t k_stencil[2][RT_REG_STENCIL_COUNT];   /* the same per ray kind (0 extend, 1 shadow) */
+    uint64_t b_sched_passes[RT_RENDER_BOUNCES];    /* per bounce: its extend launches' passes */
+    uint64_t b_sched_enabled[RT_RENDER_BOUNCES];   /* and the lanes they enabled */
     uint64_t slots[RT_REG_SLOTS_COUNT];       /* slot-cycles by class (RT_CYC_*) */
     uint32_t slot_stats;               /* the accelerator counts slot-cycles (RT_REG_LANES) */
     uint32_t lanes;                    /* RT_REG_LANES of the last launch (0 before any) */

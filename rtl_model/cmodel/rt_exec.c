@@ -461,49 +461,83 @@ const char *rt_step_kind_name(rt_step_kind k)
     return (unsigned)k < RT_STEP_KINDS ? names[k] : "unknown";
 }
 
-void rt_stencil_run(const rt_step_trace *trace, uint32_t rays, uint32_t slots,
-                    rt_stencil_counters *sc)
+rt_sched_cfg rt_sched_stencil(uint32_t slots)
+{
+    return (rt_sched_cfg){slots, slots, RT_SCHED_RULE_MAJORITY, RT_SCHED_REFILL_LANE};
+}
+
+/* The kind a group's pass runs, from the tally of its lanes' tags. */
+static uint32_t sched_pick(const uint32_t wait[RT_STEP_KINDS], uint32_t occupied, uint32_t rule)
+{
+    const int leaf_last = rule == RT_SCHED_RULE_LEAF_LAST;
+    if (leaf_last && wait[RT_STEP_LEAF] == occupied)
+        return RT_STEP_LEAF;
+    uint32_t kind = RT_STEP_SETUP;   /* the first kind, not a leaf */
+    for (uint32_t k = kind + 1; k < RT_STEP_KINDS; k++)
+        if (!(leaf_last && k == RT_STEP_LEAF) && wait[k] > wait[kind])
+            kind = k;
+    return kind;
+}
+
+int rt_sched_run(const rt_step_trace *trace, uint32_t rays, const rt_sched_cfg *cfg,
+                 rt_sched_counters *sc)
 {
     enum { NONE = 0xffffffffu };
-    uint32_t ray[64], pos[64];
-    if (slots == 0 || slots > 64)
-        return;
+    const uint32_t slots = cfg->slots, w = cfg->group;
+    if (slots == 0 || slots > RT_SCHED_SLOTS_MAX || w == 0 || w > slots ||
+        (cfg->rule != RT_SCHED_RULE_MAJORITY && cfg->rule != RT_SCHED_RULE_LEAF_LAST) ||
+        (cfg->refill != RT_SCHED_REFILL_LANE && cfg->refill != RT_SCHED_REFILL_GROUP))
+        return -1;
+    const uint32_t groups = slots / w;
+    uint32_t ray[RT_SCHED_SLOTS_MAX], pos[RT_SCHED_SLOTS_MAX];
+    for (uint32_t s = 0; s < slots; s++)
+        ray[s] = NONE;
     sc->slots = slots;
+    sc->group = w;
     uint32_t next = 0;
-    for (uint32_t s = 0; s < slots; s++) {
-        ray[s] = next < rays ? next++ : NONE;
-        pos[s] = 0;
-    }
     for (;;) {
-        /* tally the slots by the kind of their next step (their stencil tag) */
-        uint32_t wait[RT_STEP_KINDS] = {0}, occupied = 0;
-        for (uint32_t s = 0; s < slots; s++)
-            if (ray[s] != NONE) {
-                const rt_step_trace *t = &trace[ray[s]];
-                wait[pos[s] < t->cap ? t->kind[pos[s]] : RT_STEP_POP]++;
-                occupied++;
-            }
-        if (occupied == 0)
-            return;
-        uint32_t kind = 0;
-        for (uint32_t k = 1; k < RT_STEP_KINDS; k++)
-            if (wait[k] > wait[kind])
-                kind = k;
-        sc->passes[kind]++;
-        sc->enabled[kind] += wait[kind];
-        sc->occupied[kind] += occupied;
-        /* the enabled slots run one step; finished rays make room for new ones */
-        for (uint32_t s = 0; s < slots; s++) {
-            if (ray[s] == NONE)
+        /* rays into the free lanes, launch order, lowest group and lane first */
+        for (uint32_t g = 0; g < groups; g++) {
+            uint32_t *r = ray + g * w, *p = pos + g * w, held = 0;
+            for (uint32_t l = 0; l < w; l++)
+                held += r[l] != NONE;
+            if (cfg->refill == RT_SCHED_REFILL_GROUP && held > 0)
                 continue;
-            const rt_step_trace *t = &trace[ray[s]];
-            uint32_t k = pos[s] < t->cap ? t->kind[pos[s]] : RT_STEP_POP;
-            if (k != kind)
-                continue;
-            if (++pos[s] == t->len) {
-                ray[s] = next < rays ? next++ : NONE;
-                pos[s] = 0;
-            }
+            for (uint32_t l = 0; l < w && next < rays; l++)
+                if (r[l] == NONE) {
+                    r[l] = next++;
+                    p[l] = 0;
+                }
         }
+        /* a round: one pass of every group that holds a ray */
+        int ran = 0;
+        for (uint32_t g = 0; g < groups; g++) {
+            uint32_t *r = ray + g * w, *p = pos + g * w;
+            uint32_t wait[RT_STEP_KINDS] = {0}, occupied = 0, tag[RT_SCHED_SLOTS_MAX];
+            for (uint32_t l = 0; l < w; l++)
+                if (r[l] != NONE) {
+                    const rt_step_trace *t = &trace[r[l]];
+                    tag[l] = p[l] < t->cap ? t->kind[p[l]] : RT_STEP_POP;
+                    wait[tag[l]]++;
+                    occupied++;
+                }
+            if (occupied == 0)
+                continue;
+            ran = 1;
+            const uint32_t kind = sched_pick(wait, occupied, cfg->rule);
+            sc->passes[kind]++;
+            sc->enabled[kind] += wait[kind];
+            sc->occupied[kind] += occupied;
+            if (next < rays)
+                sc->empty_wait += w - occupied;
+            else
+                sc->empty_done += w - occupied;
+            /* the enabled lanes take one step; a lane whose ray ends is free */
+            for (uint32_t l = 0; l < w; l++)
+                if (r[l] != NONE && tag[l] == kind && ++p[l] == trace[r[l]].len)
+                    r[l] = NONE;
+        }
+        if (!ran)
+            return 0;
     }
 }

@@ -1,7 +1,8 @@
 /*
  * rt_exec.h - the accelerator's execution schemes as bit-exact C: ray
- * packets (rt_traverse_packet) and the stencil multipass schedule of the slot
- * array (rt_stencil_*). docs/execution-schemes.md describes both.
+ * packets (rt_traverse_packet) and the step scheduler of the slot array
+ * (rt_sched_*): the stencil multipass and SIMD lockstep groups.
+ * docs/execution-schemes.md describes them.
  *
  * mimd (rt_traverse, rt_trav.h): every slot runs its own ray.
  *
@@ -30,11 +31,19 @@
  * stencil (Purcell et al. 2002): the slots run their rays as under mimd, but
  * the slot array executes one step kind at a time. rt_traverse_steps()
  * records a ray's steps (ray set-up, node fetch with its box tests, leaf with
- * its triangle tests, pop / restart / climb); rt_stencil_run() replays the
+ * its triangle tests, pop / restart / climb); rt_sched_run() replays the
  * launch's rays on R slots, pass by pass, with the rule of the RTL core
  * (rt_trav_core.sv, cfg_stencil_i; docs/execution-schemes.md) but without
  * memory timing, and counts passes and enabled slots per kind. The steps of
  * each kind are the RTL's exactly; its passes depend on timing.
+ *
+ * simd:W (Aila and Laine 2009): the slots form groups of W lanes in lockstep;
+ * each lane holds its own ray and traversal state, a group issues one step
+ * kind at a time for the lanes that want it, and the others idle.
+ * while-while and if-if are the pass rules of rt_sched_run; a group takes
+ * W new rays when all its lanes are done, or (+persistent) each lane takes
+ * the next ray as soon as its own ends. Each lane's steps are mimd's, so the
+ * hits and the work are mimd's; the lockstep costs lane-passes.
  */
 #ifndef RT_EXEC_H
 #define RT_EXEC_H
@@ -109,24 +118,76 @@ rt_trav_status rt_traverse_steps(const rt_mem *mem, const rt_trav_cfg *cfg,
                                  const rt_ray_prep *ray, rt_hit *hit,
                                  rt_trav_counters *ctr, rt_step_trace *trace);
 
-typedef struct {
-    uint64_t passes[RT_STEP_KINDS];     /* passes of each kind */
-    uint64_t enabled[RT_STEP_KINDS];    /* slot steps executed (enabled slots) */
-    uint64_t occupied[RT_STEP_KINDS];   /* slots holding a ray in those passes */
-    uint64_t slots;                     /* R */
-} rt_stencil_counters;
+/* ---- the step scheduler: the stencil and SIMD lockstep ---- */
 
-/* The pass rule: the kind most occupied slots wait for, equal counts by the
- * lower kind. Each pass enables exactly the slots whose tag (the kind of
- * their next step) matches; each runs that step; a slot whose ray ended
- * takes the next ray of the launch at the end of the pass. Rays take the
- * free slots in launch order, lowest slot first. */
+/* How a group picks the kind of its next pass: rt_pkg::sched_rule_e
+ * (RT_SCHED_RULE_MAJORITY: if-if and the stencil; RT_SCHED_RULE_LEAF_LAST:
+ * while-while) */
+typedef enum {
+#define RT_SCHED_RULE_CODE(name, code, cli_name, note) RT_SCHED_RULE_##name = code,
+    RT_PKG_SCHED_RULE_E(RT_SCHED_RULE_CODE)
+#undef RT_SCHED_RULE_CODE
+} rt_sched_rule;
+
+/* When a group's slots take new rays: rt_pkg::sched_refill_e
+ * (RT_SCHED_REFILL_GROUP: simd:W; RT_SCHED_REFILL_LANE: the stencil and
+ * simd:W+persistent) */
+typedef enum {
+#define RT_SCHED_REFILL_CODE(name, code, cli_name, note) RT_SCHED_REFILL_##name = code,
+    RT_PKG_SCHED_REFILL_E(RT_SCHED_REFILL_CODE)
+#undef RT_SCHED_REFILL_CODE
+} rt_sched_refill;
+
+#define RT_SCHED_SLOTS_MAX 64u
+
+typedef struct {
+    uint32_t slots;    /* the slot array: 1 .. RT_SCHED_SLOTS_MAX */
+    uint32_t group;    /* lanes per group, 1 .. slots: slots / group groups of
+                          consecutive slots (the rest idle); the stencil's group
+                          is the whole array, simd:W's is W */
+    uint32_t rule;     /* rt_sched_rule */
+    uint32_t refill;   /* rt_sched_refill */
+} rt_sched_cfg;
+
+/* The stencil: one group of every slot, the majority rule, lane refill. */
+rt_sched_cfg rt_sched_stencil(uint32_t slots);
+
+typedef struct {
+    uint64_t passes[RT_STEP_KINDS];     /* passes (lockstep issues) of each kind, over the groups */
+    uint64_t enabled[RT_STEP_KINDS];    /* lane steps executed in them (enabled slots) */
+    uint64_t occupied[RT_STEP_KINDS];   /* lanes holding a ray in those passes */
+    uint64_t empty_wait;                /* lanes of the passes' groups without a ray while
+                                           the launch had rays not yet taken */
+    uint64_t empty_done;                /* ... when every ray had been taken */
+    uint64_t slots, group;              /* the configuration's */
+} rt_sched_counters;
+/* The registers' order (RT_REG_STENCIL_BASE): passes, enabled and occupied
+ * per kind, then empty_wait and empty_done. The lanes of a group's passes sum
+ * to group x passes: enabled + (occupied - enabled: idle on divergence) +
+ * empty_wait + empty_done. */
+
 const char *rt_step_kind_name(rt_step_kind k);
 
-/* Run the whole schedule of a launch of `rays` rays on `slots` (1..64)
- * slots; trace[i] is ray i's. Adds to sc. */
-void rt_stencil_run(const rt_step_trace *trace, uint32_t rays, uint32_t slots,
-                    rt_stencil_counters *sc);
+/* Run the schedule of a launch of `rays` rays whose step traces are trace[i]
+ * (rt_traverse_steps). The groups run in rounds: in each, every group that
+ * holds a ray makes one pass: it tallies its lanes by the kind of their next
+ * step (their tag), picks a kind by cfg->rule and enables exactly the lanes
+ * at that kind, each of which takes that one step.
+ *   RT_SCHED_RULE_MAJORITY: the kind most lanes wait for, equal counts by the
+ *     lower kind (setup, node, leaf, pop);
+ *   RT_SCHED_RULE_LEAF_LAST: leaf only when every lane with a ray waits for a
+ *     leaf; else the majority among the other kinds.
+ * After the round, rays are taken in launch order, the groups in order:
+ *   RT_SCHED_REFILL_LANE: every lane whose ray ended takes the next ray;
+ *   RT_SCHED_REFILL_GROUP: a group of which no lane holds a ray takes the
+ *     next `group` rays (fewer at the launch's end), lane 0 first.
+ * Under group refill each group's passes depend only on the rays it took,
+ * W consecutive rays of the launch, so its counters are those of any timing;
+ * under lane refill the rounds are an idealised timing (every pass takes the
+ * same time). Adds to sc; returns 0, or -1 (nothing counted) for a
+ * configuration outside the limits above. */
+int rt_sched_run(const rt_step_trace *trace, uint32_t rays, const rt_sched_cfg *cfg,
+                 rt_sched_counters *sc);
 
 #ifdef __cplusplus
 }

@@ -35,10 +35,7 @@ module rt_accel #(
   localparam int unsigned WriteDepth = 16,   // hit writes in flight, <= 16
   localparam int unsigned EntW       = $clog2(FetchDepth),
   localparam int unsigned WrW        = $clog2(WriteDepth),
-  localparam int unsigned CoreTagW   = (NumSlots > 1) ? $clog2(NumSlots) : 1,
-  // MODE without the packet engine: neither exec 1 nor a packet width
-  // can be written
-  localparam logic [31:0] ModeMaskNoPackets = rt_regs_pkg::ModeMask & ~32'h0000_3400
+  localparam int unsigned CoreTagW   = (NumSlots > 1) ? $clog2(NumSlots) : 1
 ) (
   input  logic            clk_i,
   input  logic            rst_ni,
@@ -75,12 +72,13 @@ module rt_accel #(
   logic [31:0] node_base_q, node_count_q, tri_base_q, tri_count_q;
   logic [31:0] ray_base_q, ray_count_q, hit_base_q, spill_base_q, spill_stride_q;
   logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q, pass_switch_q;
-  logic [383:0] c_stat_stencil;
+  logic [447:0] c_stat_stencil;
   logic [223:0] c_stat_slots;
   logic [31:0] err_status_q, err_ray_q, err_addr_q, err_unit_q;
   logic        ray_err_seen_q, mem_err_seen_q;
   logic [31:0] cycles_q, mem_reqs_q, rd_bytes_q, wr_bytes_q;
   logic [31:0] fetch_idx_q, retired_q;
+  logic        work_left;   // the launch has rays not yet handed to the traversal core
 
   logic csr_write, start, clear;
   assign csr_write = csr_valid_i && csr_we_i && !csr_err_o;
@@ -89,11 +87,23 @@ module rt_accel #(
   assign clear = start || (csr_write && csr_addr_i == rt_regs_pkg::RegCtrl &&
                            csr_wdata_i[rt_regs_pkg::CtrlClearStats] && !busy_q);
 
-  // The execution scheme of the launch (MODE exec; the reserved code 3 runs
-  // as packets where they are built, else as the stencil)
+  // The execution scheme of the launch (MODE exec). SIMD lockstep groups
+  // (exec simd) are not built in this RTL yet: such a launch runs as mimd,
+  // with the same hits (docs/execution-schemes.md).
   logic exec_packet, exec_stencil;
-  assign exec_packet  = mode_q.exec[0];
-  assign exec_stencil = mode_q.exec[1];
+  assign exec_packet  = mode_q.exec == rt_pkg::ExecPacket;
+  assign exec_stencil = mode_q.exec == rt_pkg::ExecStencil;
+
+  // MODE as written: without the packet engine, exec packet is kept as mimd
+  // (and reads back so)
+  rt_pkg::mode_t mode_wr;
+  always_comb begin
+    mode_wr = rt_pkg::mode_t'(csr_wdata_i & rt_regs_pkg::ModeMask);
+    if (!Packets && mode_wr.exec == rt_pkg::ExecPacket) begin
+      mode_wr.exec         = rt_pkg::ExecMimd;
+      mode_wr.packet_wcode = '0;
+    end
+  end
 
   // ---- traversal core ----
   logic            c_ray_valid, c_ray_ready, c_res_valid, c_res_ready, c_res_hit;
@@ -132,6 +142,7 @@ module rt_accel #(
     .cfg_max_visits_i     (max_visits_q),
     .cfg_stencil_i        (exec_stencil),
     .cfg_pass_switch_i    (pass_switch_q[7:0]),
+    .work_left_i          (work_left),
     .ray_valid_i          (c_ray_valid),
     .ray_ready_o          (c_ray_ready),
     .ray_id_i             (c_ray_id),
@@ -281,6 +292,7 @@ module rt_accel #(
   logic [256*FetchDepth-1:0] ent_ray_q;   // entry e at bits 256 e
   logic [31:0]  ent_addr_q  [FetchDepth];
   logic [EntW-1:0] free_ent, ready_ent;
+  assign work_left = busy_q && (fetch_idx_q < ray_count_q || ent_pend_q != '0 || ent_ready_q != '0);
   logic         have_free, have_ready;
   // the lowest free and the lowest ready entry
   assign have_free  = !(&(ent_pend_q | ent_ready_q | ent_fail_q));
@@ -424,7 +436,7 @@ module rt_accel #(
         unique case (csr_addr_i)
           rt_regs_pkg::RegIrqEnable:     irq_en_q         <= csr_wdata_i[0];
           // MODE: exec 1 (packets, with the width code) only when the engine is built
-          rt_regs_pkg::RegMode:          mode_q           <= csr_wdata_i & (Packets ? rt_regs_pkg::ModeMask : ModeMaskNoPackets);
+          rt_regs_pkg::RegMode:          mode_q           <= mode_wr;
           rt_regs_pkg::RegNodeBase:      node_base_q      <= csr_wdata_i;
           rt_regs_pkg::RegNodeCount:     node_count_q     <= csr_wdata_i;
           rt_regs_pkg::RegTriBase:       tri_base_q       <= csr_wdata_i;
@@ -636,7 +648,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[32*rt_pkg::TravCounters-1:128], r_ctr.box_tests, mode_q.reserved_hi, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[32*rt_pkg::TravCounters-1:128], r_ctr.box_tests, mode_q.reserved_hi, mode_q.simd_rule, mode_q.simd_refill, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

@@ -76,22 +76,32 @@ package rt_pkg;
     SchedMimd    = 1'b0,   // every slot
     SchedStencil = 1'b1    // per group, the slots at the step kind its rule picks
   } sched_policy_e;
-  // How a stencil group picks the kind of its next pass
+  // How a group of the step scheduler picks the kind of its next pass;
+  // under exec simd, MODE simd_rule
   typedef enum logic [0:0] {
-    RuleMajority = 1'b0    // the kind most of its slots wait for; the lower kind on a tie
+    RuleMajority = 1'b0,   // if-if and the stencil: the kind most of its slots wait for; the lower kind on a tie
+    RuleLeafLast = 1'b1    // while-while: a leaf only when every slot with a ray waits for one; else RuleMajority over the other kinds
   } sched_rule_e;
+  // When the slots of a group take new rays; under exec simd, MODE simd_refill
+  typedef enum logic [0:0] {
+    RefillGroup = 1'b0,    // simd: the group takes its next W rays when every slot of it is done
+    RefillLane  = 1'b1     // the stencil and simd+persistent: a slot whose ray ended takes the next ray
+  } sched_refill_e;
 
   // Execution scheme, MODE[11:10] (RT_MODE_EXEC_* in firmware/hal/rt_regs.h)
   typedef enum logic [1:0] {
     ExecMimd    = 2'd0,   // independent slots
     ExecPacket  = 2'd1,   // ray packets on the packet engine
-    ExecStencil = 2'd2    // stencil multipass over the slot array
+    ExecStencil = 2'd2,   // stencil multipass over the slot array
+    ExecSimd    = 2'd3    // SIMD lockstep groups of W slots
   } exec_mode_e;
 
   // The MODE register (rt_regs_pkg::RegMode), field by field
   typedef struct packed {
-    logic [17:0]  reserved_hi;   // [31:14]
-    logic [1:0]   packet_wcode;  // [13:12] packet width 4 << code
+    logic [15:0]  reserved_hi;   // [31:16]
+    sched_refill_e simd_refill;  // [15] simd: when lanes take new rays
+    sched_rule_e  simd_rule;     // [14] simd: the pass rule (while-while, if-if)
+    logic [1:0]   packet_wcode;  // [13:12] packet width, or simd group width, 4 << code
     exec_mode_e   exec;          // [11:10]
     logic         any_hit;       // [9]
     logic         arity4;        // [8] BVH4 (else BVH2)

@@ -46,8 +46,9 @@ package rt_regs_pkg;
   localparam logic [11:0] RegLanes           = 12'h0e0;  // RO box lanes, triangle lanes, slots
   localparam logic [11:0] RegPassSwitch      = 12'h0e4;  // RW cycles between stencil passes
   localparam logic [11:0] RegUnits           = 12'h0e8;  // RO the slot array's box and triangle units
-  localparam logic [11:0] RegStencilBase     = 12'h100;  // RO passes, enabled, occupied per kind
-  localparam logic [11:0] RegStencilCount    = 12'h00c;  // (a count, not an offset)
+  localparam logic [11:0] RegStencilBase     = 12'h100;  // RO step scheduler: passes, enabled, occupied
+                                                         // per kind, empty lanes (rays left, none left)
+  localparam logic [11:0] RegStencilCount    = 12'h00e;  // (a count, not an offset)
   localparam logic [11:0] RegSlotsBase       = 12'h140;  // RO slot-cycles: busy, memory, grant,
                                                          // unit, result, held, idle
   localparam logic [11:0] RegSlotsCount      = 12'h007;  // (a count, not an offset)
@@ -64,11 +65,13 @@ package rt_regs_pkg;
   localparam int unsigned StatusDone       = 1;
   localparam int unsigned StatusError      = 2;
   // RegMode fields: scheme [1:0], short_k [7:4], arity4 [8], any_hit [9],
-  // exec [11:10], packet width code [13:12]
-  localparam logic [31:0] ModeMask         = 32'h0000_3ff3;
+  // exec [11:10], packet or group width code [13:12], simd rule [14],
+  // simd refill [15]
+  localparam logic [31:0] ModeMask         = 32'h0000_fff3;
   localparam logic [31:0] ModeExecMimd     = 32'd0;
   localparam logic [31:0] ModeExecPacket   = 32'd1;
   localparam logic [31:0] ModeExecStencil  = 32'd2;
+  localparam logic [31:0] ModeExecSimd     = 32'd3;
   // RegLanes fields
   localparam int unsigned LanesBoxShift    = 0;
   localparam int unsigned LanesTriShift    = 8;

@@ -21,7 +21,10 @@
 //
 // Statistics, summed over the groups since stat_clear_i: per step kind k the
 // passes (at 32 k), the slots they enabled (32 (4 + k)) and the slots that
-// held a ray when they started (32 (8 + k)).
+// held a ray when they started (32 (8 + k)); and the slots of the passes'
+// groups that held no ray when they started, while the launch still had rays
+// not yet handed to the slots (work_left_i, at 32 x 12) or when it had none
+// (at 32 x 13).
 module rt_step_sched #(
   parameter int unsigned NumSlots  = 4,
   parameter int unsigned GroupSize = NumSlots,          // divides NumSlots
@@ -39,9 +42,10 @@ module rt_step_sched #(
   input  logic [NumSlots-1:0] step_fresh_i,        // at the start of its step
   input  logic [NumSlots-1:0] tick_i,              // its state machine takes an edge
   output logic [NumSlots-1:0] hold_o,              // keep the slot's state
+  input  logic                work_left_i,         // the launch has rays the slots have not taken
 
   input  logic                stat_clear_i,
-  output logic [383:0]        stat_stencil_o
+  output logic [447:0]        stat_stencil_o
 );
   localparam int unsigned K = rt_pkg::StepKinds;
 
@@ -130,10 +134,12 @@ module rt_step_sched #(
   logic [31:0] st_pass_q [K];
   logic [31:0] st_en_q [K];
   logic [31:0] st_occ_q [K];
+  logic [31:0] st_empty_q [2];   // empty slots of started passes: rays left, none left
   // what the passes starting in this cycle add, per kind
   logic [31:0] add_pass [K];
   logic [31:0] add_en [K];
   logic [31:0] add_occ [K];
+  logic [31:0] add_empty;
   /* verilator tracing_off */
   always_comb begin
     for (int k = 0; k < K; k++) begin
@@ -141,11 +147,13 @@ module rt_step_sched #(
       add_en[k]   = '0;
       add_occ[k]  = '0;
     end
+    add_empty = '0;
     for (int g = 0; g < Groups; g++) begin
       if (pass_start[g]) begin
         add_pass[g_pick[g]] = add_pass[g_pick[g]] + 32'd1;
         add_en[g_pick[g]]   = add_en[g_pick[g]] + 32'(g_enabled[g]);
         add_occ[g_pick[g]]  = add_occ[g_pick[g]] + 32'(g_occupied[g]);
+        add_empty           = add_empty + 32'(GroupSize) - 32'(g_occupied[g]);
       end
     end
   end
@@ -158,18 +166,24 @@ module rt_step_sched #(
         st_en_q[k]   <= '0;
         st_occ_q[k]  <= '0;
       end
+      st_empty_q[0] <= '0;
+      st_empty_q[1] <= '0;
     end else if (stat_clear_i) begin
       for (int k = 0; k < K; k++) begin
         st_pass_q[k] <= '0;
         st_en_q[k]   <= '0;
         st_occ_q[k]  <= '0;
       end
+      st_empty_q[0] <= '0;
+      st_empty_q[1] <= '0;
     end else begin
       for (int k = 0; k < K; k++) begin
         st_pass_q[k] <= st_pass_q[k] + add_pass[k];
         st_en_q[k]   <= st_en_q[k] + add_en[k];
         st_occ_q[k]  <= st_occ_q[k] + add_occ[k];
       end
+      if (work_left_i) st_empty_q[0] <= st_empty_q[0] + add_empty;
+      else             st_empty_q[1] <= st_empty_q[1] + add_empty;
     end
   end
   /* verilator tracing_on */
@@ -186,4 +200,6 @@ module rt_step_sched #(
     assign stat_stencil_o[32*(4+k) +: 32] = st_en_q[k];
     assign stat_stencil_o[32*(8+k) +: 32] = st_occ_q[k];
   end
+  assign stat_stencil_o[32*12 +: 32] = st_empty_q[0];
+  assign stat_stencil_o[32*13 +: 32] = st_empty_q[1];
 endmodule

@@ -58,6 +58,7 @@ module rt_trav_core #(
   input  logic [31:0]     cfg_max_visits_i,
   input  logic            cfg_stencil_i,      // stencil multipass instead of mimd
   input  logic [7:0]      cfg_pass_switch_i,  // cycles between two stencil passes
+  input  logic            work_left_i,        // the launch has rays not yet on the ray port's way
 
   input  logic            ray_valid_i,
   output logic            ray_ready_o,
@@ -101,8 +102,10 @@ module rt_trav_core #(
   output logic [31:0]     stat_box_busy_o,    // tests the box units accepted (unit-cycles)
   output logic [31:0]     stat_tri_busy_o,    // tests the triangle units accepted
   output logic [31:0]     stat_cycles_o,      // cycles with a slot busy
-  output logic [383:0]    stat_stencil_o,     // per pass kind k: passes at 32 k, enabled
-                                              // slots at 32 (4 + k), occupied at 32 (8 + k)
+  output logic [447:0]    stat_stencil_o,     // per pass kind k: passes at 32 k, enabled
+                                              // slots at 32 (4 + k), occupied at 32 (8 + k);
+                                              // empty slots of the passes at 32 x 12 (rays
+                                              // left) and 32 x 13 (none left)
   output logic [223:0]    stat_slots_o,       // slot-cycles while stat_count_i: busy, waiting
                                               // for memory, for a grant, for unit results,
                                               // for the result port, held by the stencil, idle
@@ -550,6 +553,7 @@ module rt_trav_core #(
     .step_fresh_i      (s_step_fresh),
     .tick_i            (tick),
     .hold_o            (s_hold),
+    .work_left_i       (work_left_i || ray_valid_i || reserved_q != '0),
     .stat_clear_i      (stat_clear_i),
     .stat_stencil_o    (stat_stencil_o)
   );

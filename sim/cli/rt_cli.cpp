@@ -89,8 +89,9 @@ const OptSpec kOpts[] = {
     {"engine", O_ENGINE, "rtl|golden", nullptr, "rtl", "traversal engine: RTL core or golden C model"},
     {"traversal", O_TRAVERSAL, "SCHEME", "accel.traversal", nullptr,
      "traversal scheme, a value of accel.traversal (below); short-stack:K also sets accel.short_stack_k = K"},
-    {"exec", O_EXEC, "mimd|packet:W|stencil", "accel.exec", nullptr,
-     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil; sets accel.exec (mimd and the stencil "
+    {"exec", O_EXEC, "mimd|packet:W|stencil|simd:W", "accel.exec", nullptr,
+     "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil | simd:W[:while-while|:if-if][+persistent] "
+     "(W = 4, 8, 16, 32 lanes in lockstep; golden engine); sets accel.exec (mimd, the stencil and simd "
      "share accel.box_units/tri_units; packet:W's units are its lanes, accel.box_lanes/tri_lanes)"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
@@ -459,14 +460,20 @@ int parse_cli(int argc, char **argv, CliOptions &out, Params &params, std::strin
         }
         case O_EXEC: {
             std::string head = val.substr(0, val.find(':'));
-            if (exec_codes().has(val))
-                e = param_op("accel.exec", val);
+            const std::string name = exec_canonical(val);
+            if (exec_codes().has(name))
+                e = param_op("accel.exec", name);
             else if (head == "packet")
                 e = "rtsim: " + fv + ": expected packet:4, packet:8 or packet:16";
+            else if (head == "simd" && val.find("+speculative") != std::string::npos)
+                e = "rtsim: " + fv + ": +speculative is not implemented yet (simd:W[:while-while|:if-if]"
+                    "[+persistent] are)";
             else if (head == "simd")
-                e = "rtsim: " + fv + ": not implemented yet (mimd, packet:W and stencil are)";
+                e = "rtsim: " + fv + ": expected simd:W[:while-while|:if-if][+persistent] with W = 4, 8, 16 "
+                    "or 32";
             else
-                e = "rtsim: " + fv + ": expected " + exec_codes().choices_prose();
+                e = "rtsim: " + fv + ": expected mimd, packet:W, stencil or simd:W[:while-while|:if-if]"
+                    "[+persistent]";
             break;
         }
         case O_TRACE:
@@ -628,6 +635,9 @@ std::string exec_conflict(const Params &params)
     }
     // Units are the slot array's (mimd, stencil); a packet's lanes are its units.
     const int64_t slots = params.get_int("accel.slots");
+    if (const int64_t sw = simd_width_of(param_code(params, exec_codes())); sw && slots % sw != 0)
+        return "rtsim: --exec " + exec + ": accel.slots=" + std::to_string(slots) + " does not form groups of " +
+               std::to_string(sw) + " lanes (set accel.slots to a multiple of " + std::to_string(sw) + ")";
     for (const char *key : {"accel.box_units", "accel.tri_units"}) {
         const int64_t u = params.get_int(key);
         const std::string set = "rtsim: --set " + std::string(key) + "=" + std::to_string(u);
@@ -674,7 +684,11 @@ std::string engine_conflict(const Params &params, const std::string &engine)
     if (std::string e = exec_conflict(params); !e.empty())
         return e;
     const std::string exec = params.get_string("accel.exec");
-    if (engine != "rtl" || exec_mode_of(param_code(params, exec_codes())) == RT_MODE_EXEC_PACKET)
+    const uint32_t mode = exec_mode_of(param_code(params, exec_codes()));
+    if (engine == "rtl" && mode == RT_MODE_EXEC_SIMD)
+        return "rtsim: --exec " + exec + ": SIMD lockstep runs on the golden engine only for now (the RTL's "
+               "step scheduler does not group its slots yet): use --engine golden";
+    if (engine != "rtl" || mode == RT_MODE_EXEC_PACKET)
         return "";
     for (const char *key : {"accel.box_lanes", "accel.tri_lanes"})
         if (const int64_t l = params.get_int(key); l != 1)

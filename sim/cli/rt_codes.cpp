@@ -5,14 +5,15 @@
 #include <string_view>
 #include <utility>
 
+#include "rt_exec.h"
 #include "rt_hit_dump.h"
 #include "rt_render.h"
 #include "rt_trav.h"
 
 namespace rtsim {
 
-CodeTable::CodeTable(const char *key, std::vector<NamedCode> entries)
-    : key_(key), entries_(std::move(entries))
+CodeTable::CodeTable(const char *key, std::vector<NamedCode> entries, const char *summary)
+    : key_(key), entries_(std::move(entries)), summary_(summary)
 {
 }
 
@@ -26,6 +27,8 @@ std::vector<std::string> CodeTable::names() const
 
 std::string CodeTable::choices_text() const
 {
+    if (summary_)
+        return summary_;
     std::string s;
     for (const NamedCode &e : entries_)
         s += (s.empty() ? "" : "|") + std::string(e.name);
@@ -85,12 +88,40 @@ const CodeTable &bvh_codes()
 
 const CodeTable &exec_codes()
 {
-    static const CodeTable t("accel.exec", {{"mimd", RT_MODE_EXEC(RT_MODE_EXEC_MIMD, 0)},
-                                            {"packet:4", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 0)},
-                                            {"packet:8", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 1)},
-                                            {"packet:16", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 2)},
-                                            {"stencil", RT_MODE_EXEC(RT_MODE_EXEC_STENCIL, 0)}});
+    // simd:W[:if-if][+persistent]: while-while (the default) or if-if, group
+    // or lane refill; W = 4 << wcode
+    static const CodeTable t("accel.exec", [] {
+        static std::vector<std::string> names;   // the entries' names outlive the table's construction
+        std::vector<NamedCode> e = {{"mimd", RT_MODE_EXEC(RT_MODE_EXEC_MIMD, 0)},
+                                    {"packet:4", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 0)},
+                                    {"packet:8", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 1)},
+                                    {"packet:16", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 2)},
+                                    {"stencil", RT_MODE_EXEC(RT_MODE_EXEC_STENCIL, 0)}};
+        for (uint32_t refill : {RT_SCHED_REFILL_GROUP, RT_SCHED_REFILL_LANE})
+            for (uint32_t rule : {RT_SCHED_RULE_LEAF_LAST, RT_SCHED_RULE_MAJORITY})
+                for (uint32_t wcode = 0; wcode < 4; wcode++)
+                    names.push_back("simd:" + std::to_string(4u << wcode) +
+                                    (rule == RT_SCHED_RULE_MAJORITY ? ":if-if" : "") +
+                                    (refill == RT_SCHED_REFILL_LANE ? "+persistent" : ""));
+        size_t i = 0;
+        for (uint32_t refill : {RT_SCHED_REFILL_GROUP, RT_SCHED_REFILL_LANE})
+            for (uint32_t rule : {RT_SCHED_RULE_LEAF_LAST, RT_SCHED_RULE_MAJORITY})
+                for (uint32_t wcode = 0; wcode < 4; wcode++)
+                    e.push_back({names[i++].c_str(), RT_MODE_EXEC(RT_MODE_EXEC_SIMD, wcode) |
+                                                         RT_MODE_PUT(SIMD_RULE, rule) |
+                                                         RT_MODE_PUT(SIMD_REFILL, refill)});
+        return e;
+    }(), "mimd|packet:4|packet:8|packet:16|stencil|simd:W[:if-if][+persistent] (W = 4, 8, 16, 32)");
     return t;
+}
+
+std::string exec_canonical(const std::string &value)
+{
+    const std::string ww = ":while-while";
+    const size_t at = value.find(ww);
+    if (value.rfind("simd:", 0) != 0 || at == std::string::npos)
+        return value;
+    return value.substr(0, at) + value.substr(at + ww.size());
 }
 
 const CodeTable &rr_codes()
@@ -153,7 +184,8 @@ const std::vector<const CodeTable *> &code_tables()
 void add_code_enum(Params &p, const CodeTable &table, const std::string &def,
                    const std::string &unit, const std::string &description)
 {
-    p.add_enum(table.key(), def, table.names(), unit, description);
+    p.add_enum(table.key(), def, table.names(), unit, description,
+               table.summary() ? table.choices_text() : std::string());
 }
 
 std::string param_code(const Params &p, const CodeTable &table, uint32_t &code)

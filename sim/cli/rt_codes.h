@@ -29,13 +29,16 @@ struct NamedCode {
 
 class CodeTable {
 public:
-    CodeTable(const char *key, std::vector<NamedCode> entries);
+    // summary: how choices_text() names the choices when their list is
+    // long (a pattern), else nullptr
+    CodeTable(const char *key, std::vector<NamedCode> entries, const char *summary = nullptr);
 
     const char *key() const { return key_; }
     const std::vector<NamedCode> &entries() const { return entries_; }
+    const char *summary() const { return summary_; }
     // The names in table order (the parameter's choices).
     std::vector<std::string> names() const;
-    // "a|b|c", as the registry lists choices.
+    // "a|b|c", as the registry lists choices (or the summary).
     std::string choices_text() const;
     // "a, b or c", for a flag's message.
     std::string choices_prose() const;
@@ -49,6 +52,7 @@ public:
 private:
     const char *key_;
     std::vector<NamedCode> entries_;
+    const char *summary_;
 };
 
 // accel.traversal: rt_trav_scheme (RT_TRAV_*).
@@ -77,6 +81,14 @@ inline uint32_t exec_mode_of(uint32_t exec_code) { return RT_MODE_GET(exec_code,
 inline uint32_t packet_width_of(uint32_t exec_code)
 {
     return exec_mode_of(exec_code) == RT_MODE_EXEC_PACKET ? 4u << RT_MODE_GET(exec_code, PACKET_WCODE) : 1u;
+}
+// The table's name for an --exec value: simd's default rule spelled out
+// (simd:8:while-while is simd:8), else the value itself
+std::string exec_canonical(const std::string &value);
+// simd:W's W (the group's lanes; 0 outside simd)
+inline uint32_t simd_width_of(uint32_t exec_code)
+{
+    return exec_mode_of(exec_code) == RT_MODE_EXEC_SIMD ? 4u << RT_MODE_GET(exec_code, PACKET_WCODE) : 0u;
 }
 
 // Registers enum parameter table.key() with the table's names as choices.

@@ -1,6 +1,7 @@
 // rt_compare.cpp - see rt_compare.h.
 #include "rt_compare.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -314,6 +315,21 @@ int compare_main(int argc, char **argv, const std::string &self)
         {"box busy %", "%.1f", [](const Run &r) { return 100.0 * num(r.stats, "util.box_unit"); }},
         {"simd eff", "%.3f", [](const Run &r) { return num(r.stats, "util.simd_efficiency"); }},
     };
+    // SIMD lockstep (simd:W): useful lane-issues, in all and by ray kind,
+    // when a run has them
+    if (std::any_of(runs.begin(), runs.end(), [](const Run &r) { return r.stats.count("lockstep.efficiency"); })) {
+        const std::vector<Col> lock = {
+            {"lockstep eff", "%.3f", [](const Run &r) { return num(r.stats, "lockstep.efficiency"); },
+             "lockstep.efficiency"},
+            {"camera", "%.3f", [](const Run &r) { return num(r.stats, "pt.bounce.0.lockstep_efficiency"); },
+             "pt.bounce.0.lockstep_efficiency"},
+            {"bounce 1", "%.3f", [](const Run &r) { return num(r.stats, "pt.bounce.1.lockstep_efficiency"); },
+             "pt.bounce.1.lockstep_efficiency"},
+            {"shadow", "%.3f", [](const Run &r) { return num(r.stats, "lockstep.shadow.efficiency"); },
+             "lockstep.shadow.efficiency"},
+        };
+        cols.insert(cols.end(), lock.begin(), lock.end());
+    }
     if (area) {
         cols.push_back({"cells", "%.0f", [](const Run &r) { return num(r.stats, "area.cells"); }, "area.cells"});
         cols.push_back({"flip-flops", "%.0f", [](const Run &r) { return num(r.stats, "area.flops"); },

@@ -33,7 +33,8 @@ void register_default_params(Params &p)
     add_code_enum(p, bvh_codes(), "2", "children", "BVH arity: BVH2 or BVH4 nodes");
     add_code_enum(p, exec_codes(), "mimd", "",
                   "execution scheme (docs/execution-schemes.md): mimd = every slot issues "
-                  "independently, packet:W = W rays traverse as one, stencil = one step kind at a time");
+                  "independently, packet:W = W rays traverse as one, stencil = one step kind at a time, "
+                  "simd:W[:if-if][+persistent] = lockstep groups of W slots (while-while by default)");
     p.add_int("accel.box_lanes", 1, 1, 16, "rays",
               "rays a box unit issue carries (a power of two dividing the packet width)");
     p.add_int("accel.tri_lanes", 1, 1, 16, "rays",

@@ -176,6 +176,8 @@ std::string Param::range_text() const
     }
     case ParamType::Bool: return "true|false";
     case ParamType::Enum: {
+        if (!choices_summary.empty())
+            return choices_summary;
         std::string r;
         for (size_t k = 0; k < choices.size(); k++) r += (k ? "|" : "") + choices[k];
         return r;
@@ -255,12 +257,13 @@ void Params::add_string(const std::string &name, const std::string &def,
 
 void Params::add_enum(const std::string &name, const std::string &def,
                       const std::vector<std::string> &choices,
-                      const std::string &unit, const std::string &description)
+                      const std::string &unit, const std::string &description,
+                      const std::string &summary)
 {
     if (choices.empty()) throw std::logic_error("rt_params: no choices for " + name);
     Param p;
     p.name = name; p.type = ParamType::Enum; p.unit = unit; p.description = description;
-    p.choices = choices; p.s = p.def_s = def;
+    p.choices = choices; p.choices_summary = summary; p.s = p.def_s = def;
     add(std::move(p));
 }
 

@@ -66,6 +66,7 @@ struct Param {
     int64_t imin = 0, imax = 0;
     double dmin = 0, dmax = 0;
     std::vector<std::string> choices; // Enum values, in registration order
+    std::string choices_summary;      // Enum: range_text() instead of the list, when not empty
     StringValidator validator;        // String only, may be empty
 
     // Effective value: i for Int and Bool (0/1), d for Double, s for
@@ -99,9 +100,12 @@ public:
     void add_string(const std::string &name, const std::string &def,
                     const std::string &unit, const std::string &description,
                     StringValidator validator = StringValidator());
+    // summary: how range_text() names a long list of choices (a pattern),
+    // "" to list them
     void add_enum(const std::string &name, const std::string &def,
                   const std::vector<std::string> &choices,
-                  const std::string &unit, const std::string &description);
+                  const std::string &unit, const std::string &description,
+                  const std::string &summary = "");
 
     // Lookup; nullptr when not registered.
     const Param *find(const std::string &name) const;

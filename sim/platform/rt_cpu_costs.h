@@ -2,7 +2,7 @@
 // tests/firmware/cpu/calibrate_cpu.sh (make calibrate-cpu); do not edit.
 //
 // Measured under qemu-riscv32 (the plugin qemu_icount.c) on the firmware built
-// for rv32imf, tree 73fbdc7b5e75ee168f9ff4bd2506baee7c82d158 of firmware/, and fitted per
+// for rv32imf, tree 618608eaba56f5550df55df0c94298cd9bbc59b0 of firmware/ with uncommitted changes, and fitted per
 // kernel over every call of these frames (rtsim --engine golden):
 //   cornell16: scenes/cornell.json --res 16x16 --spp 2
 //   cornell24: scenes/cornell.json --res 24x24 --spp 1
@@ -20,19 +20,19 @@
 
 #include "rt_hal.h"
 
-#define RT_CPU_COSTS_FIRMWARE_TREE "73fbdc7b5e75ee168f9ff4bd2506baee7c82d158"
+#define RT_CPU_COSTS_FIRMWARE_TREE "618608eaba56f5550df55df0c94298cd9bbc59b0"
 
 // {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
 static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
-    {0.0000, 1689.929196, 0.000000, 466.077401},   // 0 bvh_build
-    {345.5747, 27.032554, 6.822848, 0.000000},   // 1 setup
-    {63.6443, 332.003218, 0.000000, 0.000000},   // 2 raygen
-    {29.2007, 113.018208, 0.000000, 0.000000},   // 3 ray_records
-    {0.0000, 50.374740, 0.000000, 0.000000},   // 4 stencil
-    {0.0000, 1884.106557, 0.000000, 0.000000},   // 5 launch
-    {404.6468, 1502.957054, 171.702482, 0.000000},   // 6 shade
-    {81.9259, 137.113271, 5.947373, 0.000000},   // 7 shadow
-    {20.7877, 13.054257, 0.000000, 0.000000},   // 8 compaction
+    {0.0000, 1711.762502, 0.000000, 464.708224},   // 0 bvh_build
+    {343.5747, 27.032554, 6.822848, 0.000000},   // 1 setup
+    {61.6443, 332.003218, 0.000000, 0.000000},   // 2 raygen
+    {25.1506, 113.013656, 0.000000, 0.000000},   // 3 ray_records
+    {0.0000, 51.245182, 0.000000, 0.000000},   // 4 stencil
+    {0.0000, 2049.172131, 0.000000, 0.000000},   // 5 launch
+    {474.6529, 1531.549247, 170.719103, 0.000000},   // 6 shade
+    {77.9259, 137.113271, 5.947373, 0.000000},   // 7 shadow
+    {19.9388, 13.053539, 0.000000, 0.000000},   // 8 compaction
     {27.0000, 89.000000, 14.606934, 0.000000},   // 9 accumulate
 };
 

@@ -274,7 +274,8 @@ void GoldenAccelerator::launch()
     rt_exec_counters ec = {};
     // (a packet with a scheme it cannot use reports an error on every ray)
     const bool packets = exec == RT_MODE_EXEC_PACKET && !onchip_too_deep;
-    const bool stencil = exec == RT_MODE_EXEC_STENCIL;
+    // the stencil and simd:W replay the rays' step traces on the slot array
+    const bool stencil = exec == RT_MODE_EXEC_STENCIL || exec == RT_MODE_EXEC_SIMD;
     if (stencil) {
         steps_.clear();
         step_off_.assign(1, 0);
@@ -358,13 +359,19 @@ void GoldenAccelerator::launch()
             const uint32_t len = step_off_[r + 1] - step_off_[r];
             tr[r] = {steps_.data() + step_off_[r], len, len};
         }
-        rt_stencil_counters sc = {};
-        rt_stencil_run(tr.data(), (uint32_t)rays, cfg_.slots, &sc);
+        rt_sched_cfg sched = rt_sched_stencil(cfg_.slots);
+        if (exec == RT_MODE_EXEC_SIMD)
+            sched = {cfg_.slots, w < cfg_.slots ? w : cfg_.slots, RT_MODE_GET(mode, SIMD_RULE),
+                     RT_MODE_GET(mode, SIMD_REFILL)};
+        rt_sched_counters sc = {};
+        rt_sched_run(tr.data(), (uint32_t)rays, &sched, &sc);
         for (int k = 0; k < RT_STEP_KINDS; k++) {
             stencil_[k] = (uint32_t)sc.passes[k];
             stencil_[RT_STEP_KINDS + k] = (uint32_t)sc.enabled[k];
             stencil_[2 * RT_STEP_KINDS + k] = (uint32_t)sc.occupied[k];
         }
+        stencil_[3 * RT_STEP_KINDS] = (uint32_t)sc.empty_wait;
+        stencil_[3 * RT_STEP_KINDS + 1] = (uint32_t)sc.empty_done;
     }
     reg(reg_, RT_REG_RAYS) = (uint32_t)rays;
     reg(reg_, RT_REG_ERRORS) = (uint32_t)errors;

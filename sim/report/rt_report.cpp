@@ -283,6 +283,25 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
              "plot $units using 2:xtic(1) title 'busy (an issue)', '' using 3 title 'waiting'\n";
     }
 
+    // SIMD lockstep: the lane-issues of each step kind's issues by outcome.
+    if (st.has("lockstep.lane_issues")) {
+        static const char *const kKinds[] = {"setup", "node", "leaf", "pop"};
+        const double w = stat_value(st, "lockstep.group_lanes");
+        g << "$lockstep << EOD\n";
+        for (const char *k : kKinds) {
+            const double issues = stat_value(st, std::string("lockstep.") + k + ".issues");
+            const double eff = stat_value(st, std::string("lockstep.") + k + ".efficiency");
+            g << k << " " << issues * w * eff << " " << issues * w * (1 - eff) << "\n";
+        }
+        g << "EOD\n";
+        begin("SIMD lockstep: lane-issues of each step kind's issues, useful or idle (" +
+              fmt("%.3f", stat_value(st, "lockstep.efficiency")) + " useful in all)");
+        g << "set ylabel 'lane-issues'\nset yrange [0:*]\nset style data histograms\n"
+             "set style histogram rowstacked\nset style fill solid 0.7 border -1\nset boxwidth 0.5\n"
+             "plot $lockstep using 2:xtic(1) title 'useful (the lane does the step)', "
+             "'' using 3 title 'idle (other kind, waiting for its group, or no work)'\n";
+    }
+
     // The platform's timeline.
     if (!in.timeline.empty()) {
         g << "$timeline << EOD\n";

@@ -22,11 +22,21 @@
  *   - directions: with 8 lanes, packet:8 simd efficiency is higher on
  *     camera rays than on random rays, and packets fetch fewer nodes per
  *     ray than mimd on camera rays.
- * Stencil: the step trace of every ray matches its counters (one set-up
- * step, a node step per fetch, a leaf step per leaf) and leaves the hit
- * unchanged; the schedule executes every step exactly once, enables at
- * most the occupied slots, with one slot enables every pass fully, and on
- * the incoherent launch the enabled fraction is below 1.
+ * Stencil, under each traversal scheme: the step trace of every ray matches
+ * its counters (one set-up step, a node step per fetch, a leaf step per
+ * leaf) and leaves the hit unchanged; the schedule executes every step
+ * exactly once, enables at most the occupied slots, with one slot enables
+ * every pass fully, and on the incoherent launch the enabled fraction is
+ * below 1.
+ * simd:W (W = 4 .. 32), while-while and if-if, with group and lane
+ * (+persistent) refill, on the same traces: every step once; the lanes of
+ * the passes (useful, idle on divergence, empty) sum to W x passes;
+ * while-while's leaf passes enable every lane with a ray; under group refill
+ * the counters equal a group-by-group reference (each batch of W consecutive
+ * rays alone) with one group and with four, so they do not depend on how the
+ * groups interleave; no lane waits with rays left under lane refill;
+ * directions: simd:8 while-while more efficient on camera than random rays,
+ * and if-if+persistent more than if-if on random rays.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -204,67 +214,200 @@ static double simd_eff(const rt_exec_counters *e, uint32_t lanes)
     return issued ? (double)(e->box_useful + e->tri_useful) / (double)issued : 0.0;
 }
 
-/* Step traces and the stencil schedule of a launch. */
-static void stencil(const image_t *im, const rayset_t *rs, const rt_hit *ref, int diverged)
+/* The lockstep of one group holding rays r0 .. r0 + n - 1 until all are
+ * done, by the definition of docs/execution-schemes.md (the reference for
+ * group refill): per kind, passes, enabled and occupied lanes; the empty
+ * lanes of its passes. */
+static void one_group(const rt_step_trace *tr, uint32_t r0, uint32_t n, uint32_t w, uint32_t rule,
+                      uint64_t passes[RT_STEP_KINDS], uint64_t en[RT_STEP_KINDS],
+                      uint64_t occ[RT_STEP_KINDS], uint64_t *empty)
 {
-    rt_trav_cfg cfg = im->cfg;
-    cfg.any_hit = (uint32_t)rs->any;
-    cfg.scheme = RT_TRAV_SHORT_STACK;
-    cfg.short_k = 8;
+    uint32_t pos[32] = {0};
+    for (;;) {
+        uint32_t at[RT_STEP_KINDS] = {0}, live = 0;
+        for (uint32_t l = 0; l < n; l++)
+            if (pos[l] < tr[r0 + l].len) {
+                at[tr[r0 + l].kind[pos[l]]]++;
+                live++;
+            }
+        if (!live)
+            return;
+        uint32_t pick = RT_STEP_KINDS;
+        if (rule == RT_SCHED_RULE_LEAF_LAST && at[RT_STEP_LEAF] == live) {
+            pick = RT_STEP_LEAF;
+        } else {
+            uint32_t best = 0;
+            for (uint32_t k = 0; k < RT_STEP_KINDS; k++)
+                if ((rule != RT_SCHED_RULE_LEAF_LAST || k != RT_STEP_LEAF) && at[k] > best) {
+                    best = at[k];
+                    pick = k;
+                }
+        }
+        passes[pick]++;
+        en[pick] += at[pick];
+        occ[pick] += live;
+        *empty += w - live;
+        for (uint32_t l = 0; l < n; l++)
+            if (pos[l] < tr[r0 + l].len && tr[r0 + l].kind[pos[l]] == pick)
+                pos[l]++;
+    }
+}
+
+static double lock_eff(const rt_sched_counters *sc)
+{
+    uint64_t en = 0, passes = 0;
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        en += sc->enabled[k];
+        passes += sc->passes[k];
+    }
+    return passes ? (double)en / ((double)passes * sc->group) : 0.0;
+}
+
+/* simd:W on a launch's traces: every variant x W in 4 .. 32 */
+static double g_cam_eff[2][2][RT_TRAV_SCHEMES];   /* camera rays, simd:8 while-while: [image][arity4][scheme] */
+static void lockstep(const image_t *im, const rayset_t *rs, uint32_t si, const rt_trav_cfg *cfg,
+                     const rt_step_trace *tr, uint64_t steps, uint32_t img)
+{
+    double eff[2][2] = {{0}};   /* simd:8 [rule][refill] */
+    for (uint32_t w = 4; w <= 32; w *= 2)
+        for (uint32_t rule = 0; rule < 2; rule++)
+            for (uint32_t refill = 0; refill < 2; refill++) {
+                const char *rn = rule == RT_SCHED_RULE_LEAF_LAST ? "while-while" : "if-if";
+                const char *fn = refill == RT_SCHED_REFILL_LANE ? "+persistent" : "";
+                rt_sched_counters sc = {0}, one = {0};
+                const rt_sched_cfg c4 = {4 * w > 64 ? 64 : 4 * w, w, rule, refill}, c1 = {w, w, rule, refill};
+                int rc = rt_sched_run(tr, rs->n, &c4, &sc);
+                rc |= rt_sched_run(tr, rs->n, &c1, &one);
+                uint64_t en = 0, passes = 0, occ = 0;
+                for (int k = 0; k < RT_STEP_KINDS; k++) {
+                    en += sc.enabled[k];
+                    passes += sc.passes[k];
+                    occ += sc.occupied[k];
+                }
+                rt_check(&S, rc == 0 && en == steps && occ + sc.empty_wait + sc.empty_done == passes * w,
+                         "%s BVH%u %s %s simd:%u:%s%s: %llu steps of %llu, %llu + %llu + %llu lanes of %llu passes",
+                         im->name, cfg->arity, rt_trav_scheme_name(cfg->scheme), rs->name, w, rn, fn,
+                         (unsigned long long)en, (unsigned long long)steps, (unsigned long long)occ,
+                         (unsigned long long)sc.empty_wait, (unsigned long long)sc.empty_done,
+                         (unsigned long long)passes);
+                if (rule == RT_SCHED_RULE_LEAF_LAST)
+                    rt_check(&S, sc.enabled[RT_STEP_LEAF] == sc.occupied[RT_STEP_LEAF],
+                             "%s simd:%u while-while: a leaf pass with %llu of %llu lanes at a leaf", rs->name, w,
+                             (unsigned long long)sc.enabled[RT_STEP_LEAF],
+                             (unsigned long long)sc.occupied[RT_STEP_LEAF]);
+                if (refill == RT_SCHED_REFILL_GROUP) {
+                    /* each group's passes are its batch's: against batch by batch, whatever the groups */
+                    uint64_t p[RT_STEP_KINDS] = {0}, e[RT_STEP_KINDS] = {0}, o[RT_STEP_KINDS] = {0}, empty = 0;
+                    for (uint32_t r0 = 0; r0 < rs->n; r0 += w)
+                        one_group(tr, r0, rs->n - r0 < w ? rs->n - r0 : w, w, rule, p, e, o, &empty);
+                    int same = sc.empty_wait + sc.empty_done == empty && one.empty_wait + one.empty_done == empty;
+                    for (int k = 0; k < RT_STEP_KINDS; k++)
+                        same = same && sc.passes[k] == p[k] && sc.enabled[k] == e[k] && sc.occupied[k] == o[k] &&
+                               one.passes[k] == p[k] && one.enabled[k] == e[k] && one.occupied[k] == o[k];
+                    rt_check(&S, same, "%s BVH%u %s %s simd:%u:%s: the groups' passes differ from the batches'",
+                             im->name, cfg->arity, rt_trav_scheme_name(cfg->scheme), rs->name, w, rn);
+                } else {
+                    rt_check(&S, sc.empty_wait == 0,
+                             "%s simd:%u+persistent: %llu empty lanes with rays left", rs->name, w,
+                             (unsigned long long)sc.empty_wait);
+                }
+                if (w == 8)
+                    eff[rule][refill] = lock_eff(&sc);
+            }
+    const uint32_t a4 = cfg->arity == 4;
+    if (si == 0)
+        g_cam_eff[img][a4][cfg->scheme] = eff[RT_SCHED_RULE_LEAF_LAST][RT_SCHED_REFILL_GROUP];
+    if (si == 1) {
+        /* incoherent rays: below the camera rays. +persistent under if-if
+         * idles less (no lane waits for its group); under while-while it
+         * goes either way (docs/execution-schemes.md): fresh rays at the
+         * root keep the group's lanes from reaching leaves together */
+        const double ww = eff[RT_SCHED_RULE_LEAF_LAST][RT_SCHED_REFILL_GROUP];
+        rt_check(&S, g_cam_eff[img][a4][cfg->scheme] > ww,
+                 "%s BVH%u %s simd:8: efficiency on camera rays %.3f not above random rays' %.3f", im->name,
+                 cfg->arity, rt_trav_scheme_name(cfg->scheme), g_cam_eff[img][a4][cfg->scheme], ww);
+        const double ii = eff[RT_SCHED_RULE_MAJORITY][RT_SCHED_REFILL_GROUP];
+        const double iip = eff[RT_SCHED_RULE_MAJORITY][RT_SCHED_REFILL_LANE];
+        rt_check(&S, iip > ii, "%s BVH%u %s random simd:8:if-if: +persistent %.3f not above %.3f", im->name,
+                 cfg->arity, rt_trav_scheme_name(cfg->scheme), iip, ii);
+        if (rs->any == 0)
+            printf("  %s BVH%u %s random simd:8: while-while %.3f (+persistent %.3f), if-if %.3f (%.3f)\n",
+                   im->name, cfg->arity, rt_trav_scheme_name(cfg->scheme), ww,
+                   eff[RT_SCHED_RULE_LEAF_LAST][RT_SCHED_REFILL_LANE], ii, iip);
+    }
+}
+
+/* Step traces of a launch under each traversal scheme; the stencil
+ * schedule and the simd lockstep of them. */
+static void stencil(const image_t *im, const rayset_t *rs, const rt_hit *ref, uint32_t si, uint32_t img)
+{
+    const int diverged = si == 1;
     rt_step_trace *tr = calloc(rs->n, sizeof *tr);
     uint8_t *buf = malloc((size_t)rs->n * 1024);
     if (!tr || !buf) {
         rt_check(&S, 0, "out of memory");
         return;
     }
-    uint64_t steps = 0, bad = 0;
-    for (uint32_t i = 0; i < rs->n; i++) {
-        tr[i].kind = buf + (size_t)i * 1024;
-        tr[i].cap = 1024;
-        rt_hit h, hm;
-        rt_trav_counters c, cm;
-        rt_trav_status st = rt_traverse_steps(&im->mem, &cfg, &rs->prep[i], &h, &c, &tr[i]);
-        rt_traverse(&im->mem, &cfg, &rs->prep[i], &hm, &cm);
-        uint32_t n[RT_STEP_KINDS] = {0};
-        for (uint32_t k = 0; k < tr[i].len && k < tr[i].cap; k++)
-            n[tr[i].kind[k]]++;
-        int ok = st == RT_TRAV_OK && tr[i].len <= tr[i].cap && tr[i].kind[0] == RT_STEP_SETUP &&
-                 n[RT_STEP_SETUP] == 1 && n[RT_STEP_NODE] == c.nodes && n[RT_STEP_LEAF] == c.leaves &&
-                 same_hit(&h, &hm) && memcmp(&c, &cm, sizeof c) == 0 &&
-                 (rs->any ? h.hit == ref[i].hit : same_hit(&h, &ref[i]));
-        if (!ok && bad++ < 3)
-            rt_check(&S, 0, "%s BVH%u %s ray %u: trace of %u steps (%u node, %u leaf) for %u nodes, %u leaves",
-                     im->name, cfg.arity, rs->name, i, tr[i].len, n[1], n[2], c.nodes, c.leaves);
-        else
-            S.checks++;
-        steps += tr[i].len;
-    }
-    for (uint32_t slots = 1; slots <= 64; slots *= 4) {
-        rt_stencil_counters sc = {0};
-        rt_stencil_run(tr, rs->n, slots, &sc);
-        uint64_t en = 0, passes = 0;
-        int ok = sc.slots == slots;
-        for (int k = 0; k < RT_STEP_KINDS; k++) {
-            en += sc.enabled[k];
-            passes += sc.passes[k];
-            ok = ok && sc.enabled[k] <= sc.occupied[k] && sc.occupied[k] <= sc.passes[k] * slots &&
-                 sc.enabled[k] >= sc.passes[k];
+    for (uint32_t scheme = 0; scheme < RT_TRAV_SCHEMES; scheme++) {
+        rt_trav_cfg cfg = im->cfg;
+        cfg.any_hit = (uint32_t)rs->any;
+        cfg.scheme = scheme;
+        cfg.short_k = 8;
+        uint64_t steps = 0, bad = 0;
+        for (uint32_t i = 0; i < rs->n; i++) {
+            tr[i].kind = buf + (size_t)i * 1024;
+            tr[i].cap = 1024;
+            rt_hit h, hm;
+            rt_trav_counters c, cm;
+            rt_trav_status st = rt_traverse_steps(&im->mem, &cfg, &rs->prep[i], &h, &c, &tr[i]);
+            rt_traverse(&im->mem, &cfg, &rs->prep[i], &hm, &cm);
+            uint32_t n[RT_STEP_KINDS] = {0};
+            for (uint32_t k = 0; k < tr[i].len && k < tr[i].cap; k++)
+                n[tr[i].kind[k]]++;
+            int ok = st == RT_TRAV_OK && tr[i].len <= tr[i].cap && tr[i].kind[0] == RT_STEP_SETUP &&
+                     n[RT_STEP_SETUP] == 1 && n[RT_STEP_NODE] == c.nodes && n[RT_STEP_LEAF] == c.leaves &&
+                     same_hit(&h, &hm) && memcmp(&c, &cm, sizeof c) == 0 &&
+                     (rs->any ? h.hit == ref[i].hit : same_hit(&h, &ref[i]));
+            if (!ok && bad++ < 3)
+                rt_check(&S, 0, "%s BVH%u %s %s ray %u: trace of %u steps (%u node, %u leaf) for %u nodes, %u leaves",
+                         im->name, cfg.arity, rt_trav_scheme_name(scheme), rs->name, i, tr[i].len, n[1], n[2],
+                         c.nodes, c.leaves);
+            else
+                S.checks++;
+            steps += tr[i].len;
         }
-        rt_check(&S, ok && en == steps, "%s BVH%u %s stencil %u slots: %llu steps executed of %llu",
-                 im->name, cfg.arity, rs->name, slots, (unsigned long long)en, (unsigned long long)steps);
-        if (slots == 1)
-            rt_check(&S, passes == steps, "%s: one slot, %llu passes for %llu steps", rs->name,
-                     (unsigned long long)passes, (unsigned long long)steps);
-        if (slots == 16 && diverged)
-            rt_check(&S, en < passes * slots, "%s BVH%u %s stencil: every pass fully enabled (%llu of %llu)",
-                     im->name, cfg.arity, rs->name, (unsigned long long)en,
-                     (unsigned long long)(passes * slots));
+        for (uint32_t slots = 1; slots <= 64; slots *= 4) {
+            rt_sched_counters sc = {0};
+            const rt_sched_cfg sched = rt_sched_stencil(slots);
+            int rc = rt_sched_run(tr, rs->n, &sched, &sc);
+            uint64_t en = 0, passes = 0, occ = 0;
+            int ok = rc == 0 && sc.slots == slots && sc.group == slots;
+            for (int k = 0; k < RT_STEP_KINDS; k++) {
+                en += sc.enabled[k];
+                passes += sc.passes[k];
+                occ += sc.occupied[k];
+                ok = ok && sc.enabled[k] <= sc.occupied[k] && sc.occupied[k] <= sc.passes[k] * slots &&
+                     sc.enabled[k] >= sc.passes[k];
+            }
+            rt_check(&S, ok && en == steps && occ + sc.empty_wait + sc.empty_done == passes * slots,
+                     "%s BVH%u %s %s stencil %u slots: %llu steps executed of %llu", im->name, cfg.arity,
+                     rt_trav_scheme_name(scheme), rs->name, slots, (unsigned long long)en,
+                     (unsigned long long)steps);
+            if (slots == 1)
+                rt_check(&S, passes == steps, "%s: one slot, %llu passes for %llu steps", rs->name,
+                         (unsigned long long)passes, (unsigned long long)steps);
+            if (slots == 16 && diverged)
+                rt_check(&S, en < passes * slots, "%s BVH%u %s stencil: every pass fully enabled (%llu of %llu)",
+                         im->name, cfg.arity, rs->name, (unsigned long long)en,
+                         (unsigned long long)(passes * slots));
+        }
+        lockstep(im, rs, si, &cfg, tr, steps, img);
     }
     free(buf);
     free(tr);
 }
 
-static void test_image(const image_t *im, rayset_t *sets, uint32_t nsets, double *eff_coh,
+static void test_image(const image_t *im, rayset_t *sets, uint32_t nsets, uint32_t img, double *eff_coh,
                        double *eff_inc, double *nodes_pkt, double *nodes_mimd)
 {
     for (uint32_t si = 0; si < nsets; si++) {
@@ -299,7 +442,7 @@ static void test_image(const image_t *im, rayset_t *sets, uint32_t nsets, double
                     }
                 }
         copies(im, rs, ref);
-        stencil(im, rs, ref, si == 1);
+        stencil(im, rs, ref, si, img);
         free(ref);
     }
 }
@@ -355,11 +498,11 @@ int main(void)
             }
             double ec = 0, ei = 0, np = 0, nm = 0;
             /* closest hit on camera and random rays, then both as any hit, and shadow rays */
-            test_image(&im, sets, 3, &ec, &ei, &np, &nm);
+            test_image(&im, sets, 3, (uint32_t)sc, &ec, &ei, &np, &nm);
             sets[0].any = sets[1].any = 1;
             sets[2].any = 0;
             double d0, d1, d2, d3;
-            test_image(&im, sets, 3, &d0, &d1, &d2, &d3);
+            test_image(&im, sets, 3, (uint32_t)sc, &d0, &d1, &d2, &d3);
             sets[0].any = sets[1].any = 0;
             sets[2].any = 1;
             printf("  %s BVH%u: packet:8, 8 lanes: simd efficiency camera %.3f, random %.3f; "

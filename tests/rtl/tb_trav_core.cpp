@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "Vrt_trav_core.h"
+#include "rt_regs.h"
 #include "tb_core.h"
 #include "tb_mem.h"
 #include "verilated.h"
@@ -88,6 +89,7 @@ class Bench {
         Vrt_trav_core &m = *model_;
         m.cfg_stencil_i = stencil;
         m.cfg_pass_switch_i = 2;
+        m.work_left_i = 0;   // the rays still to come are those on the ray port
         tb_core_configure(m, cfg, spill_base, kSpillStride);
         m.stat_clear_i = 1;
         tick();
@@ -273,7 +275,7 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
     if (stencil && !corrupt) {
         // every step ran in a pass of its kind, once; no pass ran more
         // slots than hold a ray, nor more than the core has
-        uint64_t passes = 0;
+        uint64_t passes = 0, occupied = 0;
         for (unsigned k = 0; k < RT_STEP_KINDS; k++) {
             const uint64_t np = tb.stat_stencil(k), en = tb.stat_stencil(4 + k), occ = tb.stat_stencil(8 + k);
             rt_check(s, en == steps[k], "%s: stencil enabled %llu slots for %s steps, C model %llu steps",
@@ -285,7 +287,15 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
                      (unsigned long long)en, (unsigned long long)occ);
             g_stencil_steps[k] += steps[k];
             passes += np;
+            occupied += occ;
         }
+        // every slot of every pass held a ray or was empty, with rays to
+        // come (empty 0) or none (empty 1)
+        const uint64_t empty0 = tb.stat_stencil(12), empty1 = tb.stat_stencil(13);
+        rt_check(s, occupied + empty0 + empty1 == passes * kSlots,
+                 "%s: stencil: %llu occupied + %llu + %llu empty slots in %llu passes of %u slots", what,
+                 (unsigned long long)occupied, (unsigned long long)empty0, (unsigned long long)empty1,
+                 (unsigned long long)passes, kSlots);
         g_stencil_passes += passes;
     }
     // slot-cycles: each slot in each launch cycle in exactly one class
@@ -301,7 +311,7 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
     for (unsigned k = 0; k < 7; k++)
         g_slot_cycles[stencil][k] += tb.stat_slots(k);
     if (!stencil)
-        for (unsigned k = 0; k < 12; k++)
+        for (unsigned k = 0; k < RT_REG_STENCIL_COUNT; k++)
             rt_check(s, tb.stat_stencil(k) == 0, "%s: stencil counter %u is %u under mimd", what, k,
                      tb.stat_stencil(k));
     // every box and triangle test takes one unit-cycle of one of the units

@@ -84,6 +84,7 @@ class Bench {
         m_->stat_count_i = 0;
         m_->cfg_stencil_i = 0;
         m_->cfg_pass_switch_i = 2;
+        m_->work_left_i = 0;
         for (int i = 0; i < 3; i++)
             tick(nullptr);
         m_->rst_ni = 1;

@@ -56,7 +56,11 @@ for v in "golden|--engine golden --traversal short-stack:8" \
          "xpacket8|--exec packet:8 --traversal short-stack:2 --check" \
          "xpacket4|--exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4 --check" \
          "gxpacket4|--engine golden --exec packet:4 --traversal full-stack --set accel.stack_onchip=2 --bvh 4" \
-         "xpacket16|--exec packet:16 --traversal restart-trail"; do
+         "xpacket16|--exec packet:16 --traversal restart-trail" \
+         "gsimd8|--engine golden --exec simd:8 --traversal full-stack" \
+         "gsimd8p|--engine golden --exec simd:8+persistent --traversal full-stack" \
+         "gsimd8ii|--engine golden --exec simd:8:if-if+persistent --traversal restart-trail --bvh 4" \
+         "gsimd32|--engine golden --exec simd:32:while-while --traversal parent-backtrack --set accel.slots=32"; do
   name=${v%%|*}; args=${v#*|}
   run "$name" $args
   ok '[ "$(cat $tmp/$name.rc)" = 0 ] && [ "$(stat $tmp/$name image.digest)" = "$ref" ]' \
@@ -147,6 +151,29 @@ for k in setup node leaf pop; do
       [ "$(stat $tmp/xstencil stencil.$k.steps)" = "$(stat $tmp/gxstencil stencil.$k.steps)" ]' \
      "stencil $k steps: RTL $(stat $tmp/xstencil stencil.$k.steps), C model $(stat $tmp/gxstencil stencil.$k.steps)"
 done
+# SIMD lockstep (golden): the lanes of the groups' issues by outcome sum to W
+# x issues; every step of mimd's rays runs once (the stencil's steps); the
+# groups are less efficient on the first diffuse bounce than on camera rays
+lanes_sum() {
+  awk '$1 ~ /^lockstep\.(useful_(setup|node|leaf|pop)|idle_divergence|idle_wait|idle_no_work)$/ { s += $2 }
+       END { print s + 0 }' "$tmp/$1/stats.txt"
+}
+for v in gsimd8 gsimd8p gsimd8ii gsimd32; do
+  ok '[ "$(lanes_sum $v)" = "$(stat $tmp/$v lockstep.lane_issues)" ] &&
+      [ "$(stat $tmp/$v lockstep.useful_node)" = "$(stat $tmp/$v trav.nodes)" ] &&
+      [ "$(stat $tmp/$v lockstep.useful_leaf)" = "$(stat $tmp/$v trav.leaves)" ] &&
+      lt 0 "$(stat $tmp/$v lockstep.efficiency)" && lt "$(stat $tmp/$v lockstep.efficiency)" 1 &&
+      lt "$(stat $tmp/$v pt.bounce.1.lockstep_efficiency)" "$(stat $tmp/$v pt.bounce.0.lockstep_efficiency)" &&
+      [ "$(stat $tmp/$v exec.node_fetches)" = "$(stat $tmp/$v trav.nodes)" ] &&
+      [ -z "$(stat $tmp/$v stencil.passes)" ]' \
+     "$v lockstep: lanes $(lanes_sum $v) of $(stat $tmp/$v lockstep.lane_issues), nodes $(stat $tmp/$v lockstep.useful_node) of $(stat $tmp/$v trav.nodes), efficiency $(stat $tmp/$v lockstep.efficiency), camera $(stat $tmp/$v pt.bounce.0.lockstep_efficiency), bounce 1 $(stat $tmp/$v pt.bounce.1.lockstep_efficiency)"
+done
+ok '[ "$(stat $tmp/gsimd8 lockstep.group_lanes)" = 8 ] && [ "$(stat $tmp/gsimd8 lockstep.groups)" = 2 ] &&
+    [ "$(stat $tmp/gsimd32 lockstep.groups)" = 1 ] && lt 0 "$(stat $tmp/gsimd8 lockstep.idle_wait)" &&
+    [ "$(stat $tmp/gsimd8p lockstep.idle_wait)" = 0 ] &&
+    "$bin" --scene "$scene" --res 8x8 --spp 1 --engine golden --exec simd:4 --out $tmp/simdsum |
+      grep -q "^  lockstep efficiency  *0\.[0-9]* of 4 lanes (camera "' \
+   "lockstep: groups of 8 (2) and 32 (1), lanes waiting for their group only without +persistent, a summary row"
 # packets on the RTL engine: the C model's node fetches, unit issues and
 # stack traffic (golden engine, same launch), and fewer fetches than mimd
 for k in exec.packets exec.node_fetches exec.box_issues exec.tri_issues exec.tri_fetches \
@@ -291,8 +318,15 @@ expect 2 "unknown parameter" --scene "$scene" --set cache.wayz=4
 # a name that has no code (sim/cli/rt_codes.cpp) is refused, with the names that have one
 expect 2 "^rtsim: --set accel.traversal=bogus: not one of full-stack|short-stack|restart-trail|parent-backtrack$" \
   --scene "$scene" --set accel.traversal=bogus
-expect 2 "^rtsim: --set accel.exec=simd: not one of mimd|packet:4|packet:8|packet:16|stencil$" \
+expect 2 "^rtsim: --set accel.exec=simd: not one of mimd|packet:4|packet:8|packet:16|stencil|simd:W\[:if-if\]\[+persistent\] (W = 4, 8, 16, 32)$" \
   --scene "$scene" --set accel.exec=simd
+expect 2 "^rtsim: --exec simd:12: expected simd:W\[:while-while|:if-if\]\[+persistent\] with W = 4, 8, 16 or 32$" \
+  --scene "$scene" --engine golden --exec simd:12
+expect 2 "^rtsim: --exec simd:8+speculative: +speculative is not implemented yet" \
+  --scene "$scene" --engine golden --exec simd:8+speculative
+expect 2 "^rtsim: --exec simd:8: SIMD lockstep runs on the golden engine only for now" --scene "$scene" --exec simd:8
+expect 2 "^rtsim: --exec simd:32: accel.slots=16 does not form groups of 32 lanes" \
+  --scene "$scene" --engine golden --exec simd:32
 expect 2 "^rtsim: --set render.wavefront=dense: not one of compact|stencil$" \
   --scene "$scene" --set render.wavefront=dense
 expect 2 "^rtsim: --traversal bogus: expected full-stack, short-stack:K, restart-trail or parent-backtrack$" \
@@ -423,7 +457,7 @@ ok '[ "$bar_rc" = 0 ] && grep -q "7 runs, the same image" $tmp/bar.out &&
 ok '[ "$(grep -c "<svg" $tmp/bar/compare.html)" = 11 ] && grep -q "<td>restart-trail_mimd_bvh2</td>" $tmp/bar/compare.html' \
    "compare.html: want 11 bar charts (one per column) and the table"
 page_ok "$tmp/bar/compare.html" compare.html
-expect 2 "no comparison \"nope\" in sim/configs/presets.json (it has barringer2013)" compare --preset nope \
+expect 2 "no comparison \"nope\" in sim/configs/presets.json (it has barringer2013, aila-laine2009)" compare --preset nope \
   --scene "$scene" --out "$tmp/cmp4"
 expect 2 "cannot use --traversal parent-backtrack" compare --scene "$scene" --engine golden \
   --traversal parent-backtrack --exec packet:8 --out "$tmp/cmp2"

@@ -562,11 +562,22 @@ static void test_cli_good()
     CHECK_EQ(r.params.source("accel.exec"), "--exec");
     r = RUN_OK("--exec=mimd");
     CHECK_EQ(r.params.get_string("accel.exec"), "mimd");
-    for (const char *x : {"packet:4", "packet:8", "packet:16", "stencil"}) {
-        r = RUN_OK("--exec", x);
+    for (const char *x : {"packet:4", "packet:8", "packet:16", "stencil", "simd:4", "simd:16:if-if",
+                          "simd:8+persistent", "simd:32:if-if+persistent"}) {
+        r = RUN_OK("--exec", x, "--set", "accel.slots=32");
         CHECK_EQ(r.params.get_string("accel.exec"), x);
         CHECK_EQ(r.params.source("accel.exec"), "--exec");
     }
+    // simd's default rule may be spelled out; the parameter holds the table's name
+    r = RUN_OK("--exec", "simd:8:while-while+persistent");
+    CHECK_EQ(r.params.get_string("accel.exec"), "simd:8+persistent");
+    r = RUN_OK("--exec", "simd:16:while-while");
+    CHECK_EQ(r.params.get_string("accel.exec"), "simd:16");
+    EXPECT_ERR("rtsim: --exec simd:64: expected simd:W[:while-while|:if-if][+persistent] with W = 4, 8, 16 or 32",
+               "--exec", "simd:64");
+    EXPECT_ERR("rtsim: --exec simd:8:if-if+speculative: +speculative is not implemented yet "
+               "(simd:W[:while-while|:if-if][+persistent] are)",
+               "--exec", "simd:8:if-if+speculative");
 
     // The execution scheme against its lanes and the traversal (either
     // engine: the RTL is built on demand for any lane count).
@@ -591,6 +602,14 @@ static void test_cli_good()
          "rtsim: --exec packet:8 cannot use --traversal parent-backtrack (packets run full-stack, "
          "short-stack or restart-trail)"},
         {{"--exec", "packet:8", "--set", "accel.box_lanes=2"}, ""},
+        // simd: groups of W of the slots, any traversal scheme
+        {{"--exec", "simd:8", "--traversal", "parent-backtrack"}, ""},
+        {{"--exec", "simd:16:if-if", "--set", "accel.box_units=4"}, ""},
+        {{"--exec", "simd:32"}, "rtsim: --exec simd:32: accel.slots=16 does not form groups of 32 lanes (set "
+                                "accel.slots to a multiple of 32)"},
+        {{"--exec", "simd:8+persistent", "--set", "accel.slots=12"},
+         "rtsim: --exec simd:8+persistent: accel.slots=12 does not form groups of 8 lanes (set accel.slots to "
+         "a multiple of 8)"},
         // Units: the slot array's, at most one per slot; none under packets.
         {{"--set", "accel.box_units=2"}, ""},
         {{"--exec", "stencil", "--set", "accel.box_units=4", "--set", "accel.tri_units=2"}, ""},
@@ -817,14 +836,17 @@ static void test_cli_errors()
     EXPECT_ERR("rtsim: --traversal bfs: expected full-stack, short-stack:K, restart-trail or parent-backtrack",
                "--traversal", "bfs");
     EXPECT_ERR("rtsim: --exec packet:32: expected packet:4, packet:8 or packet:16", "--exec", "packet:32");
-    EXPECT_ERR("rtsim: --exec simd:8: not implemented yet (mimd, packet:W and stencil are)", "--exec=simd:8");
+    EXPECT_ERR("rtsim: --exec simd: expected simd:W[:while-while|:if-if][+persistent] with W = 4, 8, 16 or 32",
+               "--exec=simd");
     EXPECT_ERR("rtsim: --exec packet: expected packet:4, packet:8 or packet:16", "--exec", "packet");
-    EXPECT_ERR("rtsim: --exec simt: expected mimd, packet:4, packet:8, packet:16 or stencil",
+    EXPECT_ERR("rtsim: --exec simt: expected mimd, packet:W, stencil or simd:W[:while-while|:if-if][+persistent]",
                "--exec", "simt");
     EXPECT_ERR("rtsim: --set accel.slots=65: out of range (1..64)", "--set", "accel.slots=65");
     EXPECT_ERR("rtsim: --set cache.enabled=2: not a boolean (true|false)", "--set", "cache.enabled=2");
-    EXPECT_ERR("rtsim: --set accel.exec=simd: not one of mimd|packet:4|packet:8|packet:16|stencil",
-               "--set", "accel.exec=simd");
+    EXPECT_ERR("rtsim: --set accel.exec=simd: not one of " + exec_codes().choices_text(), "--set",
+               "accel.exec=simd");
+    CHECK_EQ(exec_codes().choices_text(),
+             "mimd|packet:4|packet:8|packet:16|stencil|simd:W[:if-if][+persistent] (W = 4, 8, 16, 32)");
     EXPECT_ERR("rtsim: --set accel.box_lanes=32: out of range (1..16)", "--set", "accel.box_lanes=32");
     EXPECT_ERR("rtsim: --set cache.ways: expected NAME=VALUE", "--set", "cache.ways");
     EXPECT_ERR("rtsim: --trace wave.vcd: expected a file name ending in .fst", "--trace", "wave.vcd");
@@ -883,7 +905,7 @@ static void test_cli_errors()
 
     // Every error is one line starting with "rtsim: ".
     const std::vector<std::vector<std::string>> bad = {
-        {"--bogus"}, {"--spp"}, {"--res", "1"}, {"--set", "x=1"}, {"--exec", "simd:4"},
+        {"--bogus"}, {"--spp"}, {"--res", "1"}, {"--set", "x=1"}, {"--exec", "simd:4+speculative"},
         {"--config", "/nonexistent.json"}, {"--scene", "/nonexistent"}, {"--trace-window", "1:2"}};
     for (const auto &args : bad) {
         Run r = run(args);
@@ -1379,7 +1401,14 @@ static void test_codes()
                               {"parent-backtrack", RT_TRAV_PARENT_BACKTRACK}}},
         {&bvh_codes(), {{"2", 2}, {"4", 4}}},
         {&exec_codes(), {{"mimd", 0x000}, {"packet:4", 0x400}, {"packet:8", 0x1400}, {"packet:16", 0x2400},
-                         {"stencil", 0x800}}},
+                         {"stencil", 0x800},
+                         // simd: exec 3, W = 4 << [13:12], [14] 1 while-while / 0 if-if, [15] 1 persistent
+                         {"simd:4", 0x4c00}, {"simd:8", 0x5c00}, {"simd:16", 0x6c00}, {"simd:32", 0x7c00},
+                         {"simd:4:if-if", 0x0c00}, {"simd:8:if-if", 0x1c00}, {"simd:16:if-if", 0x2c00},
+                         {"simd:32:if-if", 0x3c00}, {"simd:4+persistent", 0xcc00}, {"simd:8+persistent", 0xdc00},
+                         {"simd:16+persistent", 0xec00}, {"simd:32+persistent", 0xfc00},
+                         {"simd:4:if-if+persistent", 0x8c00}, {"simd:8:if-if+persistent", 0x9c00},
+                         {"simd:16:if-if+persistent", 0xac00}, {"simd:32:if-if+persistent", 0xbc00}}},
         {&rr_codes(), {{"off", RT_RR_OFF}, {"half", RT_RR_HALF}, {"avg", RT_RR_AVG}, {"max", RT_RR_MAX}}},
         {&rr_of_codes(), {{"albedo", RT_RR_OF_ALBEDO}, {"throughput", RT_RR_OF_THROUGHPUT}}},
         {&hemisphere_codes(), {{"cosine", RT_HEMI_COSINE}, {"uniform", RT_HEMI_UNIFORM}}},
@@ -1419,19 +1448,20 @@ static void test_codes()
         CHECK(!t.has(""));
     }
     CHECK_EQ(traversal_codes().choices_text(), "full-stack|short-stack|restart-trail|parent-backtrack");
-    CHECK_EQ(exec_codes().choices_prose(), "mimd, packet:4, packet:8, packet:16 or stencil");
+    CHECK_EQ(exec_codes().choices_prose().substr(0, 54), "mimd, packet:4, packet:8, packet:16, stencil, simd:4, ");
     CHECK(traversal_codes().name_of(4) == nullptr);
 
     // the exec codes are the MODE register's exec and packet width fields
     const std::vector<std::tuple<std::string, uint32_t, uint32_t>> execs = {
         {"mimd", RT_MODE_EXEC_MIMD, 1}, {"packet:4", RT_MODE_EXEC_PACKET, 4},
         {"packet:8", RT_MODE_EXEC_PACKET, 8}, {"packet:16", RT_MODE_EXEC_PACKET, 16},
-        {"stencil", RT_MODE_EXEC_STENCIL, 1}};
+        {"stencil", RT_MODE_EXEC_STENCIL, 1}, {"simd:32:if-if", RT_MODE_EXEC_SIMD, 1}};
     for (const auto &[name, mode, width] : execs) {
         uint32_t c = 0;
         CHECK_EQ(exec_codes().code_of(name, c), "");
         CHECK_NUM(exec_mode_of(c), mode);
         CHECK_NUM(packet_width_of(c), width);
+        CHECK_NUM(simd_width_of(c), mode == RT_MODE_EXEC_SIMD ? 32u : 0u);
         CHECK_NUM(c & ~RT_MODE_MASK, 0u);
     }
 

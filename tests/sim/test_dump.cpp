@@ -132,12 +132,7 @@ int hits(const char *scene_path, const char *dump_path, const char *kinds)
 
     // The BVH as the firmware builds it.
     rt_bvh_build_cfg bc;
-    rt_bvh_build_cfg_default(&bc);
-    bc.arity = h.arity;
-    if (h.bins)
-        bc.bins = h.bins;
-    if (h.leaf_max)
-        bc.leaf_max = h.leaf_max;
+    rt_bvh_build_cfg_for(&bc, h.arity, h.bins, h.leaf_max);
     const uint32_t n = s.tri_count();
     std::vector<uint8_t> scratch(rt_bvh_build_scratch_bytes(n, &bc));
     std::vector<uint8_t> image(rt_bvh_image_bytes_max(n, &bc));
