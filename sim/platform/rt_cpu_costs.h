@@ -2,7 +2,7 @@
 // tests/firmware/cpu/calibrate_cpu.sh (make calibrate-cpu); do not edit.
 //
 // Measured under qemu-riscv32 (the plugin qemu_icount.c) on the firmware built
-// for rv32imf, tree 618608eaba56f5550df55df0c94298cd9bbc59b0 of firmware/ with uncommitted changes, and fitted per
+// for rv32imf, tree 6122a31e1f3c9d889db9d068edcbefc44c4ac7f6 of firmware/, and fitted per
 // kernel over every call of these frames (rtsim --engine golden):
 //   cornell16: scenes/cornell.json --res 16x16 --spp 2
 //   cornell24: scenes/cornell.json --res 24x24 --spp 1
@@ -20,7 +20,7 @@
 
 #include "rt_hal.h"
 
-#define RT_CPU_COSTS_FIRMWARE_TREE "618608eaba56f5550df55df0c94298cd9bbc59b0"
+#define RT_CPU_COSTS_FIRMWARE_TREE "6122a31e1f3c9d889db9d068edcbefc44c4ac7f6"
 
 // {fixed, per_item, per_inner, per_nlogn} by rt_cpu_kernel
 static const double rt_cpu_costs[RT_CPU_KERNELS][4] = {
