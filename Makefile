@@ -82,6 +82,7 @@ CMODEL_LIB := $(BUILD)/librtcm.a
 FP_UNITS   := add mul div det2 cmp
 UNIT_TBS   := $(foreach u,$(FP_UNITS),$(BUILD)/tb_fp_$(u)) $(BUILD)/tb_box_unit $(BUILD)/tb_tri_unit \
               $(BUILD)/tb_ray_setup $(BUILD)/tb_trav_core $(BUILD)/tb_trav_core_ungated $(BUILD)/tb_trav_core_units \
+              $(BUILD)/tb_trav_core_simd \
               $(BUILD)/tb_packet_core \
               $(BUILD)/tb_trav_latency \
               $(BUILD)/tb_accel
@@ -355,22 +356,31 @@ $(BUILD)/tb_packet_core: tests/rtl/tb_packet_core.cpp tests/rtl/tb_mem.h $(RTL_S
 	  > $(BUILD)/vl_rt_packet_core.log 2>&1 || { cat $(BUILD)/vl_rt_packet_core.log; exit 1; }
 	cp $(BUILD)/vl/rt_packet_core/tb $@
 
+# Variants of the traversal core's testbench, each a build of rt_trav_core
+# with other parameters: $(call tb_core_variant,NAME,VERILATOR PARAMETERS,EXTRA CFLAGS)
+TB_CORE_DEPS := tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) \
+                $(CMODEL_LIB) $(VL_FLAGS_STAMP)
+define tb_core_variant
+	@rm -rf $(BUILD)/vl/rt_trav_core_$(1)
+	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core $(2) -Mdir $(BUILD)/vl/rt_trav_core_$(1) \
+	  $(ROOT)/$< -CFLAGS "$(VCFLAGS) $(3)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
+	  > $(BUILD)/vl_rt_trav_core_$(1).log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_$(1).log; exit 1; }
+	cp $(BUILD)/vl/rt_trav_core_$(1)/tb $@
+endef
+
 # The traversal core without clock gating, for tests/check_clock_gate.sh.
-$(BUILD)/tb_trav_core_ungated: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
-	@rm -rf $(BUILD)/vl/rt_trav_core_ungated
-	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GClockGate=0 -Mdir $(BUILD)/vl/rt_trav_core_ungated \
-	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
-	  > $(BUILD)/vl_rt_trav_core_ungated.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_ungated.log; exit 1; }
-	cp $(BUILD)/vl/rt_trav_core_ungated/tb $@
+$(BUILD)/tb_trav_core_ungated: $(TB_CORE_DEPS)
+	$(call tb_core_variant,ungated,-GClockGate=0,)
 
 # The traversal core with 2 box units and 2 triangle units over its 4 slots
 # (suite rtl-trav-units): the same results and counters as the C model.
-$(BUILD)/tb_trav_core_units: tests/rtl/tb_trav_core.cpp tests/rtl/tb_pipe.h tests/rtl/tb_mem.h tests/rtl/tb_core.h $(RTL_SRC) $(CMODEL_LIB) $(VL_FLAGS_STAMP)
-	@rm -rf $(BUILD)/vl/rt_trav_core_units
-	$(VERILATOR) $(VFLAGS) --top-module rt_trav_core -GBoxUnits=2 -GTriUnits=2 -Mdir $(BUILD)/vl/rt_trav_core_units \
-	  $(ROOT)/$< -CFLAGS "$(VCFLAGS)" -LDFLAGS "$(ROOT)/$(CMODEL_LIB)" -o tb \
-	  > $(BUILD)/vl_rt_trav_core_units.log 2>&1 || { cat $(BUILD)/vl_rt_trav_core_units.log; exit 1; }
-	cp $(BUILD)/vl/rt_trav_core_units/tb $@
+$(BUILD)/tb_trav_core_units: $(TB_CORE_DEPS)
+	$(call tb_core_variant,units,-GBoxUnits=2 -GTriUnits=2,)
+
+# The traversal core with 16 slots (suite rtl-simd): simd:4, 8 and 16
+# groups, several groups at once.
+$(BUILD)/tb_trav_core_simd: $(TB_CORE_DEPS)
+	$(call tb_core_variant,simd,-GNumSlots=16,-DTB_SLOTS=16)
 
 # A testbench linked with the platform's memory timing model (the
 # single-ray latencies, docs/timing.md): $(call vl_timed_tb,TOP,DIR).
@@ -419,6 +429,7 @@ TEST_SUITES := \
   "rtl-trav-core|$(BUILD)/tb_trav_core 625" \
   "rtl-stencil|$(BUILD)/tb_trav_core 10000 stencil" \
   "rtl-trav-units|$(BUILD)/tb_trav_core_units 300" \
+  "rtl-simd|$(BUILD)/tb_trav_core_simd 1300 simd" \
   "rtl-assertions|tests/rtl/check_assertions.sh" \
   "rtl-packet-core|$(BUILD)/tb_packet_core 400" \
   "rtl-packets|$(BUILD)/tb_packet_core 10082 long" \

@@ -8,7 +8,8 @@
 # accelerator memory bytes per ray (uncached: every request); for the
 # stencil the enabled fraction of its passes. Then the frame on the RTL
 # engine under mimd and the stencil: cycles per ray and cycles over the
-# throughput bound. Every figure
+# throughput bound; then SIMD lockstep groups (simd:W) on the RTL engine:
+# their efficiency by ray kind and cycles per ray. Every figure
 # comes from the runs' stats.txt (docs/execution-schemes.md).
 # BENCH_QUICK=1: a 16 x 16 frame at 1 spp.
 set -euo pipefail
@@ -60,4 +61,23 @@ for x in mimd packet:4 packet:8 packet:16 stencil; do
     "$(awk -v c="$(stat "$o" sim.cycles)" -v r="$(stat "$o" rays.total)" 'BEGIN { print c / r }')" \
     "$(stat "$o" bound.achieved_over_bound)" \
     "box $(stat "$o" bound.box_cycles), triangle $(stat "$o" bound.tri_cycles), DRAM $(stat "$o" bound.dram_cycles) cycles"
+done
+# SIMD lockstep (Aila and Laine 2009; docs/execution-schemes.md, simd:W):
+# the groups' useful lane-issues by ray kind (the same on both engines under
+# group refill), and the cycles per ray on the RTL engine at equal units
+# (the linked build: 16 slots, one box and one triangle unit)
+echo "SIMD lockstep, $scene, ${frame[1]}, ${frame[3]} spp: lockstep efficiency (useful lane-issues), RTL cycles per ray"
+printf '  %-26s %7s %8s %7s %7s %11s %8s\n' scheme camera bounce1 shadow all cycles/ray x_bound
+for x in mimd simd:8 simd:8:if-if simd:8+persistent simd:8:if-if+persistent simd:16 simd:16:if-if+persistent; do
+  o=$tmp/lock-$x
+  build/rtsim --scene "$scene" "${frame[@]}" --engine rtl --exec "$x" --out "$o" --quiet
+  if [ "$(stat "$o" image.digest)" != "$digest" ]; then
+    echo "bench_exec.sh: --engine rtl --exec $x rendered another image" >&2
+    exit 1
+  fi
+  eff() { local v; v=$(stat "$o" "$1"); [ -n "$v" ] && printf '%.3f' "$v" || printf '%s' -; }
+  printf '  %-26s %7s %8s %7s %7s %11.1f %8s\n' "$x" "$(eff pt.bounce.0.lockstep_efficiency)" \
+    "$(eff pt.bounce.1.lockstep_efficiency)" "$(eff lockstep.shadow.efficiency)" "$(eff lockstep.efficiency)" \
+    "$(awk -v c="$(stat "$o" sim.cycles)" -v r="$(stat "$o" rays.total)" 'BEGIN { print c / r }')" \
+    "$(stat "$o" bound.achieved_over_bound)"
 done

@@ -68,7 +68,7 @@ module rt_accel #(
 );
   // ---- registers ----
   logic        busy_q, done_q, irq_q, irq_en_q, err_q;
-  rt_pkg::mode_t mode_q;
+  rt_pkg::mode_t mode_q, mode_wr;
   logic [31:0] node_base_q, node_count_q, tri_base_q, tri_count_q;
   logic [31:0] ray_base_q, ray_count_q, hit_base_q, spill_base_q, spill_stride_q;
   logic [31:0] stack_onchip_q, stack_capacity_q, max_visits_q, pass_switch_q;
@@ -87,18 +87,27 @@ module rt_accel #(
   assign clear = start || (csr_write && csr_addr_i == rt_regs_pkg::RegCtrl &&
                            csr_wdata_i[rt_regs_pkg::CtrlClearStats] && !busy_q);
 
-  // The execution scheme of the launch (MODE exec). SIMD lockstep groups
-  // (exec simd) are not built in this RTL yet: such a launch runs as mimd,
-  // with the same hits (docs/execution-schemes.md).
-  logic exec_packet, exec_stencil;
+  // The execution scheme of the launch (MODE exec): packets go to the packet
+  // engine; the stencil and simd:W are policies of the slot array's step
+  // scheduler (docs/execution-schemes.md). simd_batch: a simd launch whose
+  // groups take batches of W rays (not +persistent), which the slots take in
+  // launch order, holes included.
+  logic exec_packet, exec_stencil, exec_simd, simd_batch;
   assign exec_packet  = mode_q.exec == rt_pkg::ExecPacket;
   assign exec_stencil = mode_q.exec == rt_pkg::ExecStencil;
+  assign exec_simd    = mode_q.exec == rt_pkg::ExecSimd;
+  assign simd_batch   = exec_simd && mode_q.simd_refill == rt_pkg::RefillGroup;
+  // simd's groups: W = 4 << MODE[13:12] slots, at most the largest power of
+  // two the slot array holds (so every group it forms is whole)
+  localparam int unsigned SlotsLog2 = $clog2(NumSlots + 1) - 1;   // floor(log2(NumSlots))
+  logic [2:0] simd_log2;
+  assign simd_log2 = (32'(mode_q.packet_wcode) + 32'd2 > SlotsLog2) ? 3'(SlotsLog2)
+                                                                   : 3'd2 + 3'(mode_q.packet_wcode);
 
   // MODE as written: without the packet engine, exec packet is kept as mimd
   // (and reads back so)
-  rt_pkg::mode_t mode_wr;
   always_comb begin
-    mode_wr = rt_pkg::mode_t'(csr_wdata_i & rt_regs_pkg::ModeMask);
+    mode_wr = csr_wdata_i & rt_regs_pkg::ModeMask;
     if (!Packets && mode_wr.exec == rt_pkg::ExecPacket) begin
       mode_wr.exec         = rt_pkg::ExecMimd;
       mode_wr.packet_wcode = '0;
@@ -140,11 +149,17 @@ module rt_accel #(
     .cfg_spill_stride_i   (spill_stride_q),
     .cfg_any_hit_i        (mode_q.any_hit),
     .cfg_max_visits_i     (max_visits_q),
-    .cfg_stencil_i        (exec_stencil),
+    .cfg_policy_i         ((exec_stencil || exec_simd) ? rt_pkg::SchedStencil : rt_pkg::SchedMimd),
+    .cfg_group_all_i      (!exec_simd),
+    .cfg_group_log2_i     (simd_log2),
+    .cfg_rule_i           (exec_simd ? mode_q.simd_rule : rt_pkg::RuleMajority),
+    .cfg_refill_i         (exec_simd ? mode_q.simd_refill : rt_pkg::RefillLane),
     .cfg_pass_switch_i    (pass_switch_q[7:0]),
     .work_left_i          (work_left),
     .ray_valid_i          (c_ray_valid),
     .ray_ready_o          (c_ray_ready),
+    .ray_hole_i           (p_ray_hole),
+    .ray_last_i           (p_ray_last),
     .ray_id_i             (c_ray_id),
     .ray_org_i            (c_ray[95:0]),
     .ray_dir_i            (c_ray[191:96]),
@@ -297,20 +312,23 @@ module rt_accel #(
   // the lowest free and the lowest ready entry
   assign have_free  = !(&(ent_pend_q | ent_ready_q | ent_fail_q));
   assign free_ent   = rt_pkg::lowest16(16'(~(ent_pend_q | ent_ready_q | ent_fail_q)));
-  // Independent slots take the lowest ready entry; the packet engine takes
-  // the rays in launch order (take_idx_q), holes included.
+  // Independent slots take the lowest ready entry; the packet engine and
+  // simd's batches take the rays in launch order (take_idx_q), holes
+  // included.
   logic [31:0]     take_idx_q;
   logic [FetchDepth-1:0] in_order;
+  logic            by_order;
+  assign by_order = pk_mode || simd_batch;
   always_comb begin
     in_order = '0;
-    if (pk_mode) begin
+    if (by_order) begin
       for (int e = 0; e < FetchDepth; e++) begin
         in_order[e] = (ent_ready_q[e] || ent_fail_q[e]) && ent_id_q[e] == take_idx_q;
       end
     end
   end
-  assign have_ready = pk_mode ? |in_order : |ent_ready_q;
-  assign ready_ent  = rt_pkg::lowest16(16'(pk_mode ? in_order : ent_ready_q));
+  assign have_ready = by_order ? |in_order : |ent_ready_q;
+  assign ready_ent  = rt_pkg::lowest16(16'(by_order ? in_order : ent_ready_q));
   logic fetch_req;
   assign fetch_req   = busy_q && fetch_idx_q < ray_count_q && have_free;
   assign c_ray_valid = have_ready && !pk_mode;
@@ -318,9 +336,10 @@ module rt_accel #(
   assign c_ray       = ent_ray_q[256*ready_ent +: 256];
   assign p_ray_valid = have_ready && pk_mode;
   assign p_ray_hole  = ent_fail_q[ready_ent];
-  logic [3:0] pk_wmask;   // W - 1
-  assign pk_wmask    = pk_w[3:0] - 4'd1;
-  assign p_ray_last  = (take_idx_q[3:0] | ~pk_wmask) == 4'hf ||
+  // the last ray of a packet of W = 4 << MODE[13:12], or of a simd batch
+  logic [4:0] batch_wmask;   // W - 1
+  assign batch_wmask = exec_simd ? 5'((6'd1 << simd_log2) - 6'd1) : 5'((6'd4 << mode_q.packet_wcode) - 6'd1);
+  assign p_ray_last  = (take_idx_q[4:0] | ~batch_wmask) == 5'h1f ||
                        take_idx_q + 32'd1 == ray_count_q;
   logic ray_taken;
   assign ray_taken = (c_ray_valid && c_ray_ready) || (p_ray_valid && p_ray_ready);
@@ -488,7 +507,7 @@ module rt_accel #(
         ent_ray_q[256*mem_rsp_tag_i[EntW-1:0] +: 256] <= mem_rsp_data_i[255:0];
         ent_pend_q[mem_rsp_tag_i[EntW-1:0]]  <= 1'b0;
         ent_ready_q[mem_rsp_tag_i[EntW-1:0]] <= !mem_rsp_err_i;
-        ent_fail_q[mem_rsp_tag_i[EntW-1:0]]  <= mem_rsp_err_i && pk_mode;
+        ent_fail_q[mem_rsp_tag_i[EntW-1:0]]  <= mem_rsp_err_i && by_order;
       end
       if (ray_taken) begin
         ent_ready_q[ready_ent] <= 1'b0;
@@ -648,7 +667,7 @@ module rt_accel #(
   /* verilator lint_off UNUSEDSIGNAL */
   logic unused;
   /* verilator lint_on UNUSEDSIGNAL */
-  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[32*rt_pkg::TravCounters-1:128], r_ctr.box_tests, mode_q.reserved_hi, mode_q.simd_rule, mode_q.simd_refill, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
+  assign unused = ^{c_busy, mem_rsp_tag_i[5:0], r_ctr[32*rt_pkg::TravCounters-1:128], r_ctr.box_tests, mode_q.reserved_hi, p_busy, mode_q.reserved_lo, pass_switch_q[31:8],
                     stack_onchip_q[31:8], stack_capacity_q[31:16], res_id_q[31:27],
                     fetch_idx_q[31:27]};
 endmodule

@@ -56,12 +56,20 @@ module rt_trav_core #(
   input  logic [31:0]     cfg_spill_stride_i,
   input  logic            cfg_any_hit_i,
   input  logic [31:0]     cfg_max_visits_i,
-  input  logic            cfg_stencil_i,      // stencil multipass instead of mimd
-  input  logic [7:0]      cfg_pass_switch_i,  // cycles between two stencil passes
+  // the step scheduler (rt_step_sched): mimd, or groups of slots running one
+  // step kind at a time: the stencil (one group of every slot) or simd:W
+  input  rt_pkg::sched_policy_e cfg_policy_i,
+  input  logic            cfg_group_all_i,
+  input  logic [2:0]      cfg_group_log2_i,
+  input  rt_pkg::sched_rule_e cfg_rule_i,
+  input  rt_pkg::sched_refill_e cfg_refill_i,
+  input  logic [7:0]      cfg_pass_switch_i,  // cycles between two passes
   input  logic            work_left_i,        // the launch has rays not yet on the ray port's way
 
   input  logic            ray_valid_i,
   output logic            ray_ready_o,
+  input  logic            ray_hole_i,         // a ray the launch could not read (RefillGroup only)
+  input  logic            ray_last_i,         // the last ray of its batch of W (RefillGroup only)
   input  logic [31:0]     ray_id_i,
   input  logic [95:0]     ray_org_i,          // {z, y, x}
   input  logic [95:0]     ray_dir_i,
@@ -164,21 +172,25 @@ module rt_trav_core #(
   rt_pkg::slot_activity_e s_activity [R];   // read only when SlotStats != 0
   /* verilator lint_on UNUSEDSIGNAL */
 
-  // ---- ray port: the lowest idle slot not yet promised takes the ray ----
-  logic [R-1:0]    reserved_q, free;
+  // ---- ray port: the lowest idle slot not yet promised that the step
+  // scheduler lets take a ray (any, or one of the group a batch fills) ----
+  logic [R-1:0]    reserved_q, init_q, free, take, pending;
+  logic            hole_ok;
   logic [TagW-1:0] free_idx;
-  assign free = s_idle & ~reserved_q;
+  assign free    = s_idle & ~reserved_q;
+  assign pending = reserved_q | init_q;   // promised, or in set-up, or waiting for its tmax product
   // tracing_off/on around a process: its block-local temporaries stay out
   // of waveforms, so Verilator keeps them in C++ locals (docs/platform.md)
   /* verilator tracing_off */
   always_comb begin
     free_idx = '0;
     for (int i = R - 1; i >= 0; i--) begin
-      if (free[i]) free_idx = TagW'(i);
+      if (take[i]) free_idx = TagW'(i);
     end
   end
   /* verilator tracing_on */
-  assign ray_ready_o = |free;
+  // a hole takes no slot
+  assign ray_ready_o = ray_hole_i ? hole_ok : |take;
 
   logic            setup_valid;
   logic [TagW-1:0] setup_slot;
@@ -188,7 +200,7 @@ module rt_trav_core #(
   // The set-up unit has its own gated clock (ClockGate), running while a ray
   // is in it (rt_pipe_gate).
   logic setup_in, setup_clk;
-  assign setup_in = ray_valid_i && ray_ready_o;
+  assign setup_in = ray_valid_i && ray_ready_o && !ray_hole_i;
   rt_pipe_gate #(.Latency (rt_pkg::RaySetupLatency), .Enabled (ClockGate)) u_setup_gate (
     .clk_i (clk_i), .rst_ni (rst_ni), .valid_i (setup_in), .clk_o (setup_clk)
   );
@@ -237,10 +249,13 @@ module rt_trav_core #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       reserved_q <= '0;
+      init_q     <= '0;
     end else begin
       for (int i = 0; i < R; i++) begin
-        if (ray_valid_i && ray_ready_o && free_idx == TagW'(i)) reserved_q[i] <= 1'b1;
+        if (setup_in && free_idx == TagW'(i)) reserved_q[i] <= 1'b1;
         else if (s_start[i]) reserved_q[i] <= 1'b0;
+        if (s_start[i]) init_q[i] <= 1'b1;
+        else if (s_init[i]) init_q[i] <= 1'b0;
       end
     end
   end
@@ -540,19 +555,27 @@ module rt_trav_core #(
   // the cycles a slot's state machine takes an edge
   assign tick = ClockGate ? s_clk_en : {R{1'b1}};
   rt_step_sched #(
-    .NumSlots  (R),
-    .GroupSize (R),
-    .Rule      (rt_pkg::RuleMajority)
+    .NumSlots  (R)
   ) u_sched (
     .clk_i             (clk_i),
     .rst_ni            (rst_ni),
-    .cfg_policy_i      (cfg_stencil_i ? rt_pkg::SchedStencil : rt_pkg::SchedMimd),
+    .cfg_policy_i      (cfg_policy_i),
+    .cfg_group_all_i   (cfg_group_all_i),
+    .cfg_group_log2_i  (cfg_group_log2_i),
+    .cfg_rule_i        (cfg_rule_i),
+    .cfg_refill_i      (cfg_refill_i),
     .cfg_pass_switch_i (cfg_pass_switch_i),
     .step_valid_i      (s_step_valid),
     .step_kind_i       (s_step_kinds),
     .step_fresh_i      (s_step_fresh),
     .tick_i            (tick),
     .hold_o            (s_hold),
+    .free_i            (free),
+    .pending_i         (pending),
+    .ray_take_i        (ray_valid_i && ray_ready_o),
+    .ray_last_i        (ray_last_i),
+    .take_o            (take),
+    .hole_ok_o         (hole_ok),
     .work_left_i       (work_left_i || ray_valid_i || reserved_q != '0),
     .stat_clear_i      (stat_clear_i),
     .stat_stencil_o    (stat_stencil_o)

@@ -91,7 +91,7 @@ const OptSpec kOpts[] = {
      "traversal scheme, a value of accel.traversal (below); short-stack:K also sets accel.short_stack_k = K"},
     {"exec", O_EXEC, "mimd|packet:W|stencil|simd:W", "accel.exec", nullptr,
      "execution scheme: mimd | packet:W (W = 4, 8, 16) | stencil | simd:W[:while-while|:if-if][+persistent] "
-     "(W = 4, 8, 16, 32 lanes in lockstep; golden engine); sets accel.exec (mimd, the stencil and simd "
+     "(W = 4, 8, 16, 32 lanes in lockstep); sets accel.exec (mimd, the stencil and simd "
      "share accel.box_units/tri_units; packet:W's units are its lanes, accel.box_lanes/tri_lanes)"},
     {"bvh", O_BVH, "2|4", "accel.bvh", nullptr, "BVH arity; sets accel.bvh"},
     {"max-cycles", O_MAX_CYCLES, "N", "sim.max_cycles", nullptr, "stop after N cycles, 0 = no limit; sets sim.max_cycles"},
@@ -684,11 +684,7 @@ std::string engine_conflict(const Params &params, const std::string &engine)
     if (std::string e = exec_conflict(params); !e.empty())
         return e;
     const std::string exec = params.get_string("accel.exec");
-    const uint32_t mode = exec_mode_of(param_code(params, exec_codes()));
-    if (engine == "rtl" && mode == RT_MODE_EXEC_SIMD)
-        return "rtsim: --exec " + exec + ": SIMD lockstep runs on the golden engine only for now (the RTL's "
-               "step scheduler does not group its slots yet): use --engine golden";
-    if (engine != "rtl" || mode == RT_MODE_EXEC_PACKET)
+    if (engine != "rtl" || exec_mode_of(param_code(params, exec_codes())) == RT_MODE_EXEC_PACKET)
         return "";
     for (const char *key : {"accel.box_lanes", "accel.tri_lanes"})
         if (const int64_t l = params.get_int(key); l != 1)

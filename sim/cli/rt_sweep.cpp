@@ -57,6 +57,11 @@ struct Point {
     int status = -1;
     std::string error;
     std::map<std::string, std::string> stats;
+    // what its RTL build depends on, as text (check_points): its engine and
+    // the parameters rtl_params_of (rtsim_main.cpp) reads; "" when its engine
+    // needs no RTL. Points with the same key need the same build (a key that
+    // missed a parameter would only make a point build on demand as it starts).
+    std::string rtl_key;
 };
 
 // A directory name part: letters, digits and . - + = kept, the rest '_'.
@@ -375,17 +380,23 @@ int parse_point(const Point &p, CliOptions &opt, Params &params, std::string &er
     return parse_cli((int)av.size(), av.data(), opt, params, err, false);
 }
 
-// Every point's command line checked as rtsim checks it: "" or the first
-// refusal.
-std::string check_points(const std::vector<Point> &points)
+// Every point's command line checked as rtsim checks it, and its RTL build
+// key set: "" or the first refusal.
+std::string check_points(std::vector<Point> &points)
 {
-    for (const Point &p : points) {
+    for (Point &p : points) {
         CliOptions opt;
         Params params;
         std::string err;
         const int prc = parse_point(p, opt, params, err);
         if (prc == 0)
             err = engine_conflict(params, opt.engine);
+        p.rtl_key.clear();
+        if (prc == 0 && opt.engine == "rtl")
+            for (const char *k : {"accel.slots", "accel.stack_onchip", "accel.traversal", "accel.packet_slots",
+                                  "accel.exec", "accel.box_lanes", "accel.tri_lanes", "accel.box_units",
+                                  "accel.tri_units", "accel.slot_stats"})
+                p.rtl_key += params.find(k)->value_text() + "\n";
         if (prc == 0 && err.empty())
             if (std::string f = single_run_output(opt); !f.empty())
                 err = "rtsim sweep: " + f + ": every point would write the same file (give it to one rtsim run)";
@@ -582,25 +593,6 @@ std::string first_line_of(const std::string &path)
     return t.substr(0, t.find('\n'));
 }
 
-// What a point's RTL build depends on, as text: its engine and the
-// parameters rtl_params_of (rtsim_main.cpp) reads; "" when its engine needs
-// no RTL. Two points with the same key need the same build (a key that
-// misses a parameter would only make a point build on demand as it starts).
-std::string rtl_build_key(const Point &p)
-{
-    CliOptions opt;
-    Params params;
-    std::string err;
-    if (parse_point(p, opt, params, err) != 0 || opt.engine != "rtl")
-        return "";
-    std::string key;
-    for (const char *k : {"accel.slots", "accel.stack_onchip", "accel.traversal", "accel.packet_slots",
-                          "accel.exec", "accel.box_lanes", "accel.tri_lanes", "accel.box_units",
-                          "accel.tri_units", "accel.slot_stats"})
-        key += params.find(k)->value_text() + "\n";
-    return key;
-}
-
 // Before the points of `todo` run: every Verilated accelerator they need
 // that the RTL cache does not hold yet (platform.md, "RTL configurations on
 // demand") is built, each once, up to `jobs` at once, so that the points
@@ -625,7 +617,7 @@ std::string prebuild_rtl(std::vector<Point> &points, std::vector<size_t> &todo, 
     std::map<std::string, size_t> group_of;   // build key -> group
     std::vector<std::vector<size_t>> groups;  // each group's points
     for (size_t i : todo) {
-        const std::string key = rtl_build_key(points[i]);
+        const std::string &key = points[i].rtl_key;
         if (key.empty())
             continue;
         const auto it = group_of.emplace(key, groups.size()).first;
@@ -832,7 +824,8 @@ int task_main(const std::string &spec, const std::string &task, const std::strin
         return 0;
     }
     // the point's command line checked as the sweep that wrote the spec checked it
-    if (std::string why = check_points({p}); !why.empty())
+    std::vector<Point> one = {p};
+    if (std::string why = check_points(one); !why.empty())
         return fail2(why);
     p.status = -1;
     p.error.clear();
@@ -1019,7 +1012,7 @@ int sweep_main(int argc, char **argv, const std::string &self)
     std::vector<Point> points = make_points(s, self);
     if (std::string why = check_points(points); !why.empty())
         return fail2(why);
-    if (rtl_build_key(points[0]).empty())   // an untimed engine
+    if (points[0].rtl_key.empty())   // an untimed engine
         for (const Grid &g : s.grids)
             if (timing_only(g.key))
                 std::fprintf(stderr, "rtsim sweep: warning: --grid %s: the golden engine is untimed and ignores "

@@ -11,8 +11,12 @@
 // step kind as the C model's step trace holds steps. Corrupt images check
 // that errors are reported with the C model's status and that no slot hangs.
 //
-// usage: tb_trav_core [rays per launch [stencil]]   (default 700; "stencil":
-// the correct-image launches of the room and the soup under the stencil only)
+// usage: tb_trav_core [rays per launch [stencil|simd]]   (default 700;
+// "stencil": the correct-image launches of the room and the soup under the
+// stencil only; "simd": those with the full stack and the restart trail
+// under every simd:W variant with W up to the slots, whose groups' issues,
+// enabled and occupied lanes per step kind equal the C model's rt_sched_run
+// under group refill)
 #include <cstdio>
 #include <cstdlib>
 #include <algorithm>
@@ -33,7 +37,33 @@
 namespace {
 
 const uint32_t kImageAddr = 0x1000;
-const uint32_t kSlots = 4;
+#ifndef TB_SLOTS
+#define TB_SLOTS 4   // the core's NumSlots (its build's -GNumSlots)
+#endif
+const uint32_t kSlots = TB_SLOTS;
+
+// The step scheduler's policy of a launch: mimd, the stencil (one group of
+// every slot) or simd:W (groups of W = 1 << log2, a rule, a refill)
+struct Sched {
+    bool grouped = false, simd = false;
+    uint32_t log2 = 2, rule = RT_SCHED_RULE_MAJORITY, refill = RT_SCHED_REFILL_LANE;
+    uint32_t w() const { return simd ? 1u << log2 : kSlots; }
+    std::string name() const
+    {
+        if (!grouped)
+            return "mimd";
+        if (!simd)
+            return "stencil";
+        return "simd:" + std::to_string(w()) + (rule == RT_SCHED_RULE_MAJORITY ? ":if-if" : ":while-while") +
+               (refill == RT_SCHED_REFILL_LANE ? "+persistent" : "");
+    }
+};
+Sched stencil_sched()
+{
+    Sched q;
+    q.grouped = true;
+    return q;
+}
 const uint32_t kSpillStride = 4096;   // bytes of spill area per slot
 const uint64_t kHangCycles = 2000000; // no result for this long: a hang
 
@@ -84,10 +114,15 @@ class Bench {
 
     // Run one launch; false on a hang (reported through the suite).
     bool launch(rt_suite *s, const rt_trav_cfg &cfg, uint32_t spill_base,
-                const std::vector<rt_ray> &rays, std::vector<Result> &out, bool stencil)
+                const std::vector<rt_ray> &rays, std::vector<Result> &out, const Sched &q)
     {
         Vrt_trav_core &m = *model_;
-        m.cfg_stencil_i = stencil;
+        m.cfg_policy_i = q.grouped;
+        m.cfg_group_all_i = !q.simd;
+        m.cfg_group_log2_i = q.log2;
+        m.cfg_rule_i = q.rule;
+        m.cfg_refill_i = q.refill;
+        m.ray_hole_i = 0;
         m.cfg_pass_switch_i = 2;
         m.work_left_i = 0;   // the rays still to come are those on the ray port
         tb_core_configure(m, cfg, spill_base, kSpillStride);
@@ -103,6 +138,8 @@ class Bench {
         while (done < rays.size()) {
             // inputs for this cycle
             m.ray_valid_i = next < rays.size();
+            // in launch order: the last of each batch of W, and of the launch
+            m.ray_last_i = (next + 1) % q.w() == 0 || next + 1 == rays.size();
             if (next < rays.size())
                 drive_ray(next, rays[next]);
             m.res_ready_i = rt_rng_below(&rng_, 8) != 0;
@@ -227,28 +264,36 @@ void make_rays(SceneCase &c, rt_rng *r, uint32_t n, int inside, const float *in_
 // One launch on both engines; compare everything.
 // Under the stencil: launch sums of the C model's steps per kind.
 uint64_t g_stencil_steps[RT_STEP_KINDS], g_stencil_passes;
-// Slot-cycles of the launches by class, [stencil][class].
+// Slot-cycles of the launches by class, [grouped][class].
 uint64_t g_slot_cycles[2][7];
+// simd launches: rays, and those whose groups' issues were checked equal
+uint64_t g_simd_rays, g_simd_exact_rays;
 
 void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spill_base,
                     const std::vector<rt_ray> &rays, const char *what, bool corrupt,
-                    uint64_t *errors_seen, bool stencil = false)
+                    uint64_t *errors_seen, const Sched &q = Sched())
 {
+    const bool stencil = q.grouped;
     std::vector<Result> got;
-    if (!tb.launch(s, cfg, spill_base, rays, got, stencil))
+    if (!tb.launch(s, cfg, spill_base, rays, got, q))
         std::exit(rt_suite_end(s));
     rt_mem mem = {tb.mem.data(), tb.mem.size()};
     uint64_t sum[RT_TRAV_COUNTER_FIELDS] = {0}, steps[RT_STEP_KINDS] = {0};
     uint32_t errors = 0;
-    std::vector<uint8_t> trace(1u << 16);
+    // every ray's step trace, for the C model's schedule of the launch
+    const uint32_t kTraceCap = 1u << 16;
+    std::vector<uint8_t> trace(kTraceCap * (q.simd ? rays.size() : 1));
+    std::vector<rt_step_trace> traces(rays.size());
     for (size_t i = 0; i < rays.size(); i++) {
         rt_hit h;
         rt_trav_counters c;
         rt_ray_prep p = rt_ray_setup(&rays[i]);
-        rt_step_trace tr = {trace.data(), 0, (uint32_t)trace.size()};
+        uint8_t *buf = trace.data() + (q.simd ? i * kTraceCap : 0);
+        rt_step_trace tr = {buf, 0, kTraceCap};
         rt_trav_status st = rt_traverse_steps(&mem, &cfg, &p, &h, &c, &tr);
+        traces[i] = tr;
         for (uint32_t k = 0; k < tr.len && k < tr.cap; k++)
-            steps[trace[k]]++;
+            steps[buf[k]]++;
         const Result &r = got[i];
         const uint32_t *cc = &c.nodes;
         if (!rt_check(s, r.status == (uint32_t)st, "%s ray %zu: status %u, C model %u (%s)", what,
@@ -281,7 +326,7 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
             rt_check(s, en == steps[k], "%s: stencil enabled %llu slots for %s steps, C model %llu steps",
                      what, (unsigned long long)en, rt_step_kind_name((rt_step_kind)k),
                      (unsigned long long)steps[k]);
-            rt_check(s, en >= np && en <= occ && occ <= np * kSlots,
+            rt_check(s, en >= np && en <= occ && occ <= np * q.w(),
                      "%s: stencil %s: %llu passes, %llu enabled, %llu occupied", what,
                      rt_step_kind_name((rt_step_kind)k), (unsigned long long)np,
                      (unsigned long long)en, (unsigned long long)occ);
@@ -292,11 +337,30 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
         // every slot of every pass held a ray or was empty, with rays to
         // come (empty 0) or none (empty 1)
         const uint64_t empty0 = tb.stat_stencil(12), empty1 = tb.stat_stencil(13);
-        rt_check(s, occupied + empty0 + empty1 == passes * kSlots,
-                 "%s: stencil: %llu occupied + %llu + %llu empty slots in %llu passes of %u slots", what,
+        rt_check(s, occupied + empty0 + empty1 == passes * q.w(),
+                 "%s: %llu occupied + %llu + %llu empty slots in %llu passes of %u slots", what,
                  (unsigned long long)occupied, (unsigned long long)empty0, (unsigned long long)empty1,
-                 (unsigned long long)passes, kSlots);
+                 (unsigned long long)passes, q.w());
         g_stencil_passes += passes;
+        if (q.simd && q.refill == RT_SCHED_REFILL_GROUP && errors == 0) {
+            // each group's issues are its batch's: the C model's, exactly
+            rt_sched_counters sc = {};
+            const rt_sched_cfg c = {kSlots, q.w(), q.rule, q.refill};
+            rt_check(s, rt_sched_run(traces.data(), (uint32_t)rays.size(), &c, &sc) == 0, "%s: rt_sched_run", what);
+            for (unsigned k = 0; k < RT_STEP_KINDS; k++)
+                rt_check(s, tb.stat_stencil(k) == sc.passes[k] && tb.stat_stencil(4 + k) == sc.enabled[k] &&
+                                tb.stat_stencil(8 + k) == sc.occupied[k],
+                         "%s: %s issues %u, lanes enabled %u, occupied %u; C model %llu, %llu, %llu", what,
+                         rt_step_kind_name((rt_step_kind)k), tb.stat_stencil(k), tb.stat_stencil(4 + k),
+                         tb.stat_stencil(8 + k), (unsigned long long)sc.passes[k],
+                         (unsigned long long)sc.enabled[k], (unsigned long long)sc.occupied[k]);
+            rt_check(s, empty0 + empty1 == sc.empty_wait + sc.empty_done,
+                     "%s: %llu empty lanes, C model %llu", what, (unsigned long long)(empty0 + empty1),
+                     (unsigned long long)(sc.empty_wait + sc.empty_done));
+            g_simd_exact_rays += rays.size();
+        }
+        if (q.simd)
+            g_simd_rays += rays.size();
     }
     // slot-cycles: each slot in each launch cycle in exactly one class
     uint64_t slot_sum = 0;
@@ -361,11 +425,25 @@ int main(int argc, char **argv)
     uint32_t n = argc > 1 ? (uint32_t)std::strtoul(argv[1], nullptr, 0) : 700;
     // "stencil": the correct-image launches under the stencil only
     const bool only_stencil = argc > 2 && std::strcmp(argv[2], "stencil") == 0;
+    // "simd": the same launches under every simd:W variant (W up to the
+    // slots) only
+    const bool only_simd = argc > 2 && std::strcmp(argv[2], "simd") == 0;
+    std::vector<Sched> variants;
+    for (uint32_t log2 = 2; (1u << log2) <= kSlots; log2++)
+        for (uint32_t rule : {RT_SCHED_RULE_LEAF_LAST, RT_SCHED_RULE_MAJORITY})
+            for (uint32_t refill : {RT_SCHED_REFILL_GROUP, RT_SCHED_REFILL_LANE}) {
+                Sched q;
+                q.grouped = q.simd = true;
+                q.log2 = log2;
+                q.rule = rule;
+                q.refill = refill;
+                variants.push_back(q);
+            }
     // "fault": one launch whose memory answers a read twice; the core's
     // assertions (built with --assert) must stop it (suite rtl-assertions)
     const bool fault = argc > 2 && std::strcmp(argv[2], "fault") == 0;
     rt_suite s;
-    rt_suite_begin(&s, "rtl-trav-core");
+    rt_suite_begin(&s, only_simd ? "rtl-simd" : "rtl-trav-core");
     rt_rng rng;
     rt_rng_seed(&rng, 2026);
 
@@ -403,7 +481,7 @@ int main(int argc, char **argv)
         rays.resize(std::min<size_t>(rays.size(), 16));
         std::vector<Result> got;
         tb.plant_duplicate_response();
-        tb.launch(&s, base_cfg(image), spill_base, rays, got, false);
+        tb.launch(&s, base_cfg(image), spill_base, rays, got, Sched());
         std::free(image);
         std::printf("FAIL rtl-assertions: a duplicated memory response went unnoticed\n");
         return 1;
@@ -413,7 +491,7 @@ int main(int argc, char **argv)
     for (size_t ci = 0; ci < cases.size(); ci++) {
         // the stencil-only run (suite rtl-stencil): the room and the
         // 3,000-triangle soup
-        if (only_stencil && (ci == 1 || ci == 3))
+        if ((only_stencil || only_simd) && (ci == 1 || ci == 3))
             continue;
         SceneCase &c = cases[ci];
         const std::vector<rt_ray> &rays = c.rays, &shadow = c.shadow;
@@ -438,20 +516,31 @@ int main(int argc, char **argv)
                                   rt_trav_scheme_name((rt_trav_scheme)scheme),
                                   any ? " any-hit" : "", cfg.short_k);
                     const std::vector<rt_ray> &set = any ? shadow : rays;
+                    if (only_simd) {
+                        // the full stack and the restart trail (the other schemes' steps are
+                        // checked under the stencil)
+                        if (scheme != RT_TRAV_FULL_STACK && scheme != RT_TRAV_RESTART_TRAIL)
+                            continue;
+                        for (const Sched &q : variants) {
+                            std::string sw = std::string(what) + " " + q.name();
+                            compare_launch(&s, tb, cfg, spill_base, set, sw.c_str(), false, &errors, q);
+                        }
+                        continue;
+                    }
                     if (!only_stencil) {
                         compare_launch(&s, tb, cfg, spill_base, set, what, false, &errors);
                         rays_per_scheme[scheme] += set.size();
                     }
                     // the same launch under the stencil: the same results
                     std::string sw = std::string(what) + " stencil";
-                    compare_launch(&s, tb, cfg, spill_base, set, sw.c_str(), false, &errors, true);
+                    compare_launch(&s, tb, cfg, spill_base, set, sw.c_str(), false, &errors, stencil_sched());
                     rays_stencil += set.size();
                 }
             }
             std::free(image);
         }
     }
-    for (uint32_t scheme = 0; scheme < 4 && !only_stencil; scheme++)
+    for (uint32_t scheme = 0; scheme < 4 && !only_stencil && !only_simd; scheme++)
         std::printf("  %-17s %llu rays, RTL == C model\n",
                     rt_trav_scheme_name((rt_trav_scheme)scheme),
                     (unsigned long long)rays_per_scheme[scheme]);
@@ -461,7 +550,7 @@ int main(int argc, char **argv)
                 (unsigned long long)g_totals[2], (unsigned long long)g_totals[3],
                 (unsigned long long)g_totals[4], (unsigned long long)g_totals[8],
                 (unsigned long long)g_totals[9]);
-    {
+    if (!only_simd) {
         uint64_t en = 0;
         for (unsigned k = 0; k < RT_STEP_KINDS; k++)
             en += g_stencil_steps[k];
@@ -475,7 +564,15 @@ int main(int argc, char **argv)
         rt_check(&s, g_stencil_passes > 0 && en < g_stencil_passes * kSlots,
                  "stencil: %llu passes, every slot enabled in every pass", (unsigned long long)g_stencil_passes);
     }
-    for (int st = only_stencil ? 1 : 0; st < 2; st++) {
+    if (only_simd) {
+        std::printf("  simd: %zu variants, %llu rays, RTL == C model; the groups' issues equal the C model's "
+                    "under group refill (%llu rays)\n", variants.size(), (unsigned long long)g_simd_rays,
+                    (unsigned long long)g_simd_exact_rays);
+        rt_check(&s, g_simd_exact_rays > 0 && g_simd_exact_rays < g_simd_rays,
+                 "simd: %llu of %llu rays under group refill", (unsigned long long)g_simd_exact_rays,
+                 (unsigned long long)g_simd_rays);
+    }
+    for (int st = only_stencil || only_simd ? 1 : 0; st < 2; st++) {
         uint64_t all = 0;
         for (int k = 0; k < 7; k++)
             all += g_slot_cycles[st][k];

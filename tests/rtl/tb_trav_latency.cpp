@@ -82,7 +82,13 @@ class Bench {
         m_->mem_rsp_valid_i = 0;
         m_->stat_clear_i = 0;
         m_->stat_count_i = 0;
-        m_->cfg_stencil_i = 0;
+        m_->cfg_policy_i = 0;      // mimd
+        m_->cfg_group_all_i = 1;
+        m_->cfg_group_log2_i = 2;
+        m_->cfg_rule_i = 0;
+        m_->cfg_refill_i = 1;      // RefillLane
+        m_->ray_hole_i = 0;
+        m_->ray_last_i = 0;
         m_->cfg_pass_switch_i = 2;
         m_->work_left_i = 0;
         for (int i = 0; i < 3; i++)

@@ -31,6 +31,13 @@ ok '[ "$(grep -o "<img [^>]*src=\"data:image/png;base64," $page | wc -l)" = 4 ]'
 # triangle tests, cycles), unit cycles, the timeline
 ok '[ "$(grep -c "^<figure><svg" $page)" = 8 ] && [ "$(grep -c "</svg>" $page)" = 8 ]' \
    "want 8 inline SVG plots, found $(grep -c '<svg' $page)"
+# SIMD lockstep adds the plot of its lane-issues by step kind, useful or idle
+"$bin" --scene scenes/cornell.json --res 16x16 --spp 1 --engine golden --exec simd:8 --out "$tmp/simd" --quiet \
+  > "$tmp/simd.log" 2>&1
+simd_rc=$?
+ok '[ $simd_rc = 0 ] && grep -q "<text>SIMD lockstep: lane-issues of each step kind" $tmp/simd/report.html &&
+    ! grep -q "SIMD lockstep" $page' \
+   "simd:8: want the lockstep plot in its report.html (and none under mimd): $(head -3 $tmp/simd.log)"
 # Each plot's ids are its own (gnuplot gives every file the same ones), and
 # every reference inside a plot names an id of the page.
 ids=$(grep -o " id=['\"][^'\"]*" $page | cut -c6-)

@@ -60,7 +60,11 @@ for v in "golden|--engine golden --traversal short-stack:8" \
          "gsimd8|--engine golden --exec simd:8 --traversal full-stack" \
          "gsimd8p|--engine golden --exec simd:8+persistent --traversal full-stack" \
          "gsimd8ii|--engine golden --exec simd:8:if-if+persistent --traversal restart-trail --bvh 4" \
-         "gsimd32|--engine golden --exec simd:32:while-while --traversal parent-backtrack --set accel.slots=32"; do
+         "gsimd32|--engine golden --exec simd:32:while-while --traversal parent-backtrack --set accel.slots=32" \
+         "xsimd8|--exec simd:8 --traversal full-stack --check" \
+         "xsimd4ii|--exec simd:4:if-if --traversal restart-trail --bvh 4" \
+         "gxsimd4ii|--engine golden --exec simd:4:if-if --traversal restart-trail --bvh 4" \
+         "xsimd16p|--exec simd:16+persistent --traversal parent-backtrack"; do
   name=${v%%|*}; args=${v#*|}
   run "$name" $args
   ok '[ "$(cat $tmp/$name.rc)" = 0 ] && [ "$(stat $tmp/$name image.digest)" = "$ref" ]' \
@@ -168,6 +172,22 @@ for v in gsimd8 gsimd8p gsimd8ii gsimd32; do
       [ -z "$(stat $tmp/$v stencil.passes)" ]' \
      "$v lockstep: lanes $(lanes_sum $v) of $(stat $tmp/$v lockstep.lane_issues), nodes $(stat $tmp/$v lockstep.useful_node) of $(stat $tmp/$v trav.nodes), efficiency $(stat $tmp/$v lockstep.efficiency), camera $(stat $tmp/$v pt.bounce.0.lockstep_efficiency), bounce 1 $(stat $tmp/$v pt.bounce.1.lockstep_efficiency)"
 done
+# on the RTL engine: under group refill each group's issues are its batch's,
+# so every lockstep counter equals the golden engine's but the split of the
+# empty lanes (rays left or not, which depends on timing)
+empty_lanes() { echo $(( $(stat $tmp/$1 lockstep.idle_wait) + $(stat $tmp/$1 lockstep.idle_no_work) )); }
+for p in "xsimd8 gsimd8" "xsimd4ii gxsimd4ii"; do
+  read -r x g <<< "$p"
+  for k in issues lane_issues useful_setup useful_node useful_leaf useful_pop idle_divergence node.issues leaf.issues; do
+    ok '[ -n "$(stat $tmp/$x lockstep.$k)" ] && [ "$(stat $tmp/$x lockstep.$k)" = "$(stat $tmp/$g lockstep.$k)" ]' \
+       "$x lockstep.$k: RTL $(stat $tmp/$x lockstep.$k), golden $(stat $tmp/$g lockstep.$k)"
+  done
+  ok '[ "$(empty_lanes $x)" = "$(empty_lanes $g)" ]' "$x empty lanes: RTL $(empty_lanes $x), golden $(empty_lanes $g)"
+done
+ok '[ "$(lanes_sum xsimd16p)" = "$(stat $tmp/xsimd16p lockstep.lane_issues)" ] &&
+    [ "$(stat $tmp/xsimd16p lockstep.useful_node)" = "$(stat $tmp/xsimd16p trav.nodes)" ] &&
+    [ "$(stat $tmp/xsimd8 check.hits_compared)" = "$(stat $tmp/xsimd8 rays.total)" ]' \
+   "RTL simd:16+persistent: lanes $(lanes_sum xsimd16p) of $(stat $tmp/xsimd16p lockstep.lane_issues); simd:8 --check compared $(stat $tmp/xsimd8 check.hits_compared) of $(stat $tmp/xsimd8 rays.total)"
 ok '[ "$(stat $tmp/gsimd8 lockstep.group_lanes)" = 8 ] && [ "$(stat $tmp/gsimd8 lockstep.groups)" = 2 ] &&
     [ "$(stat $tmp/gsimd32 lockstep.groups)" = 1 ] && lt 0 "$(stat $tmp/gsimd8 lockstep.idle_wait)" &&
     [ "$(stat $tmp/gsimd8p lockstep.idle_wait)" = 0 ] &&
@@ -324,7 +344,6 @@ expect 2 "^rtsim: --exec simd:12: expected simd:W\[:while-while|:if-if\]\[+persi
   --scene "$scene" --engine golden --exec simd:12
 expect 2 "^rtsim: --exec simd:8+speculative: +speculative is not implemented yet" \
   --scene "$scene" --engine golden --exec simd:8+speculative
-expect 2 "^rtsim: --exec simd:8: SIMD lockstep runs on the golden engine only for now" --scene "$scene" --exec simd:8
 expect 2 "^rtsim: --exec simd:32: accel.slots=16 does not form groups of 32 lanes" \
   --scene "$scene" --engine golden --exec simd:32
 expect 2 "^rtsim: --set render.wavefront=dense: not one of compact|stencil$" \
