@@ -4,7 +4,7 @@
 # prints each part's figures: the C model's 11 throughputs, the 6 Verilated
 # units' cases per second, 4 valid BVH builds, the traversal table of every
 # scheme, the frame on both engines (rays, and the RTL's cycles), and the execution
-# schemes' table and RTL lines. Every figure must be a number above zero
+# schemes' table and RTL lines, the lockstep table. Every figure must be a number above zero
 # (simd efficiency at most 1); the figures themselves are not measured.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -49,6 +49,11 @@ ok '[ "$(count "^  [a-z:0-9]+ +on the RTL engine: [0-9.]+ cycles/ray")" = 5 ]' \
   "the RTL engine's lines: $(count "on the RTL engine: ") of 5"
 ok 'all_positive "on the RTL engine: " 6' "the RTL engine: cycles per ray that are not above 0"
 
+lock_rows=$(count "^  simd:[0-9]+[a-z:+-]* +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+$")
+ok '[ "$lock_rows" = 6 ] && [ "$(count "^  mimd +- +- +- +- +[0-9.]+ +[0-9.]+$")" = 1 ]' \
+  "the lockstep table: $lock_rows simd rows of 6 (and a mimd row)"
+ok 'awk "/^  simd:[0-9]+/ { n++; for (f = 2; f <= 5; f++) if (!(\$f > 0 && \$f <= 1)) bad++; if (!(\$6 > 0)) bad++ }
+         END { exit !(n > 0 && !bad) }" "$out"' "the lockstep table: an efficiency outside (0, 1] or no cycles"
 if [ "$checks" -eq 0 ]; then echo "FAIL bench: no checks ran"; exit 1; fi
 if [ "$failures" -ne 0 ]; then echo "bench: $failures of $checks checks failed -> FAIL"; exit 1; fi
 echo "bench: $checks checks -> PASS"
