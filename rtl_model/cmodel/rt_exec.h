@@ -33,7 +33,7 @@
  * records a ray's steps (ray set-up, node fetch with its box tests, leaf with
  * its triangle tests, pop / restart / climb); rt_sched_run() replays the
  * launch's rays on R slots, pass by pass, with the rule of the RTL core
- * (rt_trav_core.sv, cfg_stencil_i; docs/execution-schemes.md) but without
+ * (rt_step_sched.sv; docs/execution-schemes.md) but without
  * memory timing, and counts passes and enabled slots per kind. The steps of
  * each kind are the RTL's exactly; its passes depend on timing.
  *

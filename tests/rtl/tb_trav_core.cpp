@@ -7,7 +7,7 @@
 // counters, and the launch counters must equal the C-model sums. The memory
 // behind the port answers after a random latency and in random order, and
 // refuses requests at random. Each correct-image launch runs again under the
-// stencil (cfg_stencil_i): the same results, and as many slots enabled per
+// stencil (cfg_policy_i, one group): the same results, and as many slots enabled per
 // step kind as the C model's step trace holds steps. Corrupt images check
 // that errors are reported with the C model's status and that no slot hangs.
 //
