@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -96,6 +97,8 @@ std::string run_children(std::vector<ChildRun> &runs, long jobs,
             ChildRun &r = runs[next++];
             pid_t pid = fork();
             if (pid == 0) {
+                if (!r.dir.empty())
+                    ::mkdir(r.dir.c_str(), 0777);   // (an existing one is fine; else the log says why)
                 int fd = ::open(r.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
                 if (fd >= 0) {
                     dup2(fd, 1);

@@ -39,6 +39,7 @@ double stat_num(const std::map<std::string, std::string> &m, const std::string &
 struct ChildRun {
     std::vector<std::string> argv;
     std::string log;
+    std::string dir;   // made (one level) as the run starts, when not empty: the log's folder
     int status = -1;
     int pid = -1;
 };

@@ -568,6 +568,7 @@ std::string run_points(std::vector<Point> &points, const std::vector<size_t> &to
     for (size_t k = 0; k < todo.size(); k++) {
         kids[k].argv = points[todo[k]].args;
         kids[k].log = points[todo[k]].dir + "/rtsim.log";
+        kids[k].dir = points[todo[k]].dir;
     }
     const std::string e = run_children(kids, jobs, [&](size_t k) {
         Point &p = points[todo[k]];
@@ -610,6 +611,7 @@ std::string prebuild_rtl(std::vector<Point> &points, std::vector<size_t> &todo, 
             r.argv.push_back("--dry-run");
         r.argv.insert(r.argv.end(), p.args.begin() + 1, p.args.end());
         r.log = p.dir + (dry ? "/rtl-entry.txt" : "/rtl-build.log");
+        r.dir = p.dir;
         return r;
     };
     // One dry run per RTL configuration, not per point: the points that agree
@@ -1042,7 +1044,9 @@ int sweep_main(int argc, char **argv, const std::string &self)
         }
         p.status = -1;
         p.error.clear();
-        if (!make_dir(p.dir, err))
+        // A local point's folder is made as it starts (so a sweep stopped
+        // before then leaves none behind); a cluster's tasks need theirs now.
+        if (cluster && !make_dir(p.dir, err))
             return fail2("rtsim sweep: " + err);
         ::unlink((p.dir + "/sweep-point.txt").c_str());
         todo.push_back(i);

@@ -133,5 +133,19 @@ ok '[ "$rc" = 1 ] && grep -q "^rtsim sweep: cannot write $tmp/sw/$p3/sweep-point
    "a record that cannot be written: want exit 1 and the reason: rc $rc, $(cat $tmp/g.out $tmp/g.err)"
 rmdir "$tmp/sw/$p3/sweep-point.txt"
 
+# A sweep stopped (SIGTERM to its process group, as a terminal's Ctrl-C
+# reaches it) before its later points start leaves no empty point folder:
+# a point's folder is made as it starts
+setsid "$bin" sweep --scene scenes/cornell.json --grid render.seed=1,2,3,4,5,6 --res 64x64 --spp 2 \
+  --engine golden -j 1 --out "$tmp/stopped" --quiet > /dev/null 2>&1 &
+spid=$!
+sleep 1.5
+kill -TERM -- -"$spid" 2> /dev/null
+wait "$spid" 2> /dev/null
+empty=$(find "$tmp/stopped" -mindepth 1 -maxdepth 1 -type d -empty | wc -l)
+made=$(find "$tmp/stopped" -mindepth 1 -maxdepth 1 -type d | wc -l)
+ok '[ "$empty" = 0 ] && [ "$made" -lt 6 ]' \
+   "a stopped sweep: $empty empty point folders of $made (want none, and fewer than the 6 points)"
+
 echo "rtsim-sweep: $checks checks, $failures failed -> $([ "$failures" = 0 ] && [ "$checks" -gt 0 ] && echo PASS || echo FAIL)"
 [ "$failures" = 0 ] && [ "$checks" -gt 0 ]
