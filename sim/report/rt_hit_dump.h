@@ -63,7 +63,7 @@ typedef struct {
     uint32_t arity, bins, leaf_max;          /* BVH build: accel.bvh, bvh.bins, bvh.leaf_max */
     uint32_t scheme, short_k;                /* traversal (0 full stack .. 3 parent backtrack) */
     uint32_t stack_onchip, stack_capacity, max_visits;
-    uint32_t exec, packet_w;                 /* 0 mimd, 1 packet:W, 2 stencil */
+    uint32_t exec, packet_w;                 /* 0 mimd, 1 packet:W, 2 stencil, 3 simd:W; packet:W's W, else 1 */
     uint32_t box_lanes, tri_lanes;
     uint32_t wavefront;                      /* render.wavefront: 0 compact, 1 stencil */
 } rt_hit_dump_header;
