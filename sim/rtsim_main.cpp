@@ -93,6 +93,14 @@ rtsim::RtlBuildParams rtl_params_of(const rtsim::Params &params)
     return p;
 }
 
+// The exit code of an RTL build or area that failed: 128 + the signal that
+// stopped it, else 1.
+int rtl_failure_exit()
+{
+    const int sig = rtsim::rtl_cache_stop_signal();
+    return sig ? 128 + sig : 1;
+}
+
 uint64_t align64(uint64_t a) { return (a + 63u) & ~(uint64_t)63u; }
 
 void fput(rtsim::DeviceBytes &m, uint32_t addr, const void *src, size_t n)
@@ -269,6 +277,27 @@ ExecUnits exec_units(rtsim::AccelEngine &accel, const rtsim::Params &params)
     return u;
 }
 
+// The step scheduler's counters (the STENCIL registers' order, rt_exec.h's
+// rt_sched_counters) summed over the pass kinds.
+struct SchedSums {
+    uint64_t passes = 0, enabled = 0, occupied = 0;
+};
+SchedSums sched_sums(const uint64_t *c)
+{
+    SchedSums s;
+    for (int k = 0; k < RT_STEP_KINDS; k++) {
+        s.passes += c[k];
+        s.enabled += c[RT_STEP_KINDS + k];
+        s.occupied += c[2 * RT_STEP_KINDS + k];
+    }
+    return s;
+}
+// Useful lane-issues per lane-issue of `passes` issues of W lanes.
+double lockstep_eff(uint64_t enabled, uint64_t passes, uint32_t w)
+{
+    return ratio((double)enabled, (double)w * (double)passes);
+}
+
 // The frame's execution-scheme totals over both ray kinds and the stencil's
 // pass kinds, for the stats and the terminal summary.
 struct ExecTotals {
@@ -287,10 +316,9 @@ ExecTotals exec_totals(const rt_render_stats &rs)
         t.tri_fetches += rs.k_tri_fetches[k];
         t.packets += rs.k_packets[k];
     }
-    for (int k = 0; k < RT_STEP_KINDS; k++) {
-        t.passes += rs.stencil[k];
-        t.enabled += rs.stencil[RT_STEP_KINDS + k];
-    }
+    const SchedSums ss = sched_sums(rs.stencil);
+    t.passes = ss.passes;
+    t.enabled = ss.enabled;
     return t;
 }
 
@@ -325,13 +353,8 @@ double node_occupancy(uint64_t visits, uint64_t fetches, uint32_t w)
 void add_lockstep_stats(rtsim::Stats &st, const rt_render_stats &rs, uint32_t w, uint32_t slots)
 {
     const uint64_t *c = rs.stencil;
-    uint64_t passes = 0, enabled = 0, occupied = 0;
-    for (int k = 0; k < RT_STEP_KINDS; k++) {
-        passes += c[k];
-        enabled += c[RT_STEP_KINDS + k];
-        occupied += c[2 * RT_STEP_KINDS + k];
-    }
-    const double lanes = (double)w * (double)passes;
+    const SchedSums all = sched_sums(c);
+    const uint64_t passes = all.passes, enabled = all.enabled, occupied = all.occupied;
     st.add("lockstep.group_lanes", w, "lanes per lockstep group (simd:W)", "lanes");
     st.add("lockstep.groups", slots / w, "lockstep groups of the slot array", "groups");
     st.add("lockstep.issues", passes, "issues of the groups: one step kind for the lanes at it", "count");
@@ -346,26 +369,22 @@ void add_lockstep_stats(rtsim::Stats &st, const rt_render_stats &rs, uint32_t w,
            "or for a ray on its way)", "count");
     st.add("lockstep.idle_no_work", c[3 * RT_STEP_KINDS + 1],
            "lane-issues of lanes without a ray after the launch's last ray was taken", "count");
-    st.add("lockstep.efficiency", ratio((double)enabled, lanes), "useful lane-issues per lane-issue", "fraction");
+    st.add("lockstep.efficiency", lockstep_eff(enabled, passes, w), "useful lane-issues per lane-issue", "fraction");
     for (int k = 0; k < RT_STEP_KINDS; k++) {
         const std::string p = std::string("lockstep.") + rt_step_kind_name((rt_step_kind)k) + ".";
         st.add(p + "issues", c[k], "issues of this step kind", "count");
-        st.add(p + "efficiency", ratio((double)c[RT_STEP_KINDS + k], (double)w * (double)c[k]),
+        st.add(p + "efficiency", lockstep_eff(c[RT_STEP_KINDS + k], c[k], w),
                "useful lane-issues per lane-issue of this step kind", "fraction");
     }
     static const char *const kind[2] = {"extend", "shadow"};
     for (int r = 0; r < 2; r++) {
-        uint64_t kp = 0, ke = 0;
-        for (int k = 0; k < RT_STEP_KINDS; k++) {
-            kp += rs.k_stencil[r][k];
-            ke += rs.k_stencil[r][RT_STEP_KINDS + k];
-        }
-        st.add(std::string("lockstep.") + kind[r] + ".efficiency", ratio((double)ke, (double)w * (double)kp),
+        const SchedSums ks = sched_sums(rs.k_stencil[r]);
+        st.add(std::string("lockstep.") + kind[r] + ".efficiency", lockstep_eff(ks.enabled, ks.passes, w),
                std::string("useful lane-issues per lane-issue of the ") + kind[r] + " launches", "fraction");
     }
     for (uint32_t b = 0; b < RT_RENDER_BOUNCES && b < rs.deepest; b++)
         st.add("pt.bounce." + std::to_string(b) + ".lockstep_efficiency",
-               ratio((double)rs.b_sched_enabled[b], (double)w * (double)rs.b_sched_passes[b]),
+               lockstep_eff(rs.b_sched_enabled[b], rs.b_sched_passes[b], w),
                "useful lane-issues per lane-issue in the extend launches", "fraction");
 }
 
@@ -671,18 +690,13 @@ void print_summary(const rt_render_stats &rs, const rtsim::PlatformConfig &pc, c
     if (ms)
         row("cache hit rate", fmt("%.1f %%", 100.0 * ms->hit_rate()));
     if (simd_w && t.passes) {
-        uint64_t kp[2] = {0, 0}, ke[2] = {0, 0};
-        for (int r = 0; r < 2; r++)
-            for (int k = 0; k < RT_STEP_KINDS; k++) {
-                kp[r] += rs.k_stencil[r][k];
-                ke[r] += rs.k_stencil[r][RT_STEP_KINDS + k];
-            }
+        const SchedSums ext = sched_sums(rs.k_stencil[0]), shadow = sched_sums(rs.k_stencil[1]);
         row("lockstep efficiency", fmt("%.3f of %u lanes (camera %.3f, later bounces %.3f, shadow %.3f)",
-                                       ratio((double)t.enabled, (double)simd_w * t.passes), simd_w,
-                                       ratio((double)rs.b_sched_enabled[0], (double)simd_w * rs.b_sched_passes[0]),
-                                       ratio((double)(ke[0] - rs.b_sched_enabled[0]),
-                                             (double)simd_w * (kp[0] - rs.b_sched_passes[0])),
-                                       ratio((double)ke[1], (double)simd_w * kp[1])));
+                                       lockstep_eff(t.enabled, t.passes, simd_w), simd_w,
+                                       lockstep_eff(rs.b_sched_enabled[0], rs.b_sched_passes[0], simd_w),
+                                       lockstep_eff(ext.enabled - rs.b_sched_enabled[0],
+                                                    ext.passes - rs.b_sched_passes[0], simd_w),
+                                       lockstep_eff(shadow.enabled, shadow.passes, simd_w)));
     } else if (t.passes) {
         row("stencil", fmt("%llu passes, %.1f %% of the slots enabled", (unsigned long long)t.passes,
                            100.0 * ratio((double)t.enabled, (double)t.passes * pc.slots)));
@@ -757,7 +771,7 @@ int rtl_build_main(int argc, char **argv)
         const bool packet = params.get_string("accel.exec").rfind("packet:", 0) == 0;
         if (!rtsim::rtl_area(rtl_params_of(params), packet, co, a, entry, err)) {
             std::fprintf(stderr, "%s\n", err.c_str());
-            return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
+            return rtl_failure_exit();
         }
         std::printf("%s %s: %llu cells, %llu flip-flops (%s %s)\n", a.engine.c_str(), a.params.c_str(),
                     (unsigned long long)a.cells, (unsigned long long)a.flops,
@@ -785,7 +799,7 @@ int rtl_build_main(int argc, char **argv)
     }
     if (!rtsim::rtl_model_factory(p, co, entry, err)) {
         std::fprintf(stderr, "%s\n", err.c_str());
-        return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
+        return rtl_failure_exit();
     }
     if (entry.empty())
         std::printf("%s: linked into rtsim, no build needed\n", p.verilator_names().c_str());
@@ -1060,7 +1074,7 @@ int sc_main(int argc, char **argv)
         pc.rtl_model = rtsim::rtl_model_factory(rtl_params_of(params), co, entry, err);
         if (!pc.rtl_model) {
             std::fprintf(stderr, "%s\n", err.c_str());
-            return rtsim::rtl_cache_stop_signal() ? 128 + rtsim::rtl_cache_stop_signal() : 1;
+            return rtl_failure_exit();
         }
     }
 

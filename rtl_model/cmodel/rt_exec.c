@@ -466,6 +466,13 @@ rt_sched_cfg rt_sched_stencil(uint32_t slots)
     return (rt_sched_cfg){slots, slots, RT_SCHED_RULE_MAJORITY, RT_SCHED_REFILL_LANE};
 }
 
+rt_sched_cfg rt_sched_simd(uint32_t slots, uint32_t w, uint32_t rule, uint32_t refill)
+{
+    while (w > slots && w > 1)
+        w >>= 1;
+    return (rt_sched_cfg){slots, w, rule, refill};
+}
+
 /* The kind a group's pass runs, from the tally of its lanes' tags. */
 static uint32_t sched_pick(const uint32_t wait[RT_STEP_KINDS], uint32_t occupied, uint32_t rule)
 {

@@ -151,6 +151,10 @@ typedef struct {
 
 /* The stencil: one group of every slot, the majority rule, lane refill. */
 rt_sched_cfg rt_sched_stencil(uint32_t slots);
+/* simd:W on `slots` slots: groups of W (a power of two), at most the largest
+ * power of two the slots hold (as the RTL forms them: every group whole),
+ * with the rule and the refill. */
+rt_sched_cfg rt_sched_simd(uint32_t slots, uint32_t w, uint32_t rule, uint32_t refill);
 
 typedef struct {
     uint64_t passes[RT_STEP_KINDS];     /* passes (lockstep issues) of each kind, over the groups */

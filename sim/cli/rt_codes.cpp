@@ -91,7 +91,10 @@ const CodeTable &exec_codes()
     // simd:W[:if-if][+persistent]: while-while (the default) or if-if, group
     // or lane refill; W = 4 << wcode
     static const CodeTable t("accel.exec", [] {
-        static std::vector<std::string> names;   // the entries' names outlive the table's construction
+        // the entries' names outlive the table's construction (reserved: no
+        // reallocation moves them)
+        static std::vector<std::string> names;
+        names.reserve(16);
         std::vector<NamedCode> e = {{"mimd", RT_MODE_EXEC(RT_MODE_EXEC_MIMD, 0)},
                                     {"packet:4", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 0)},
                                     {"packet:8", RT_MODE_EXEC(RT_MODE_EXEC_PACKET, 1)},
@@ -99,17 +102,14 @@ const CodeTable &exec_codes()
                                     {"stencil", RT_MODE_EXEC(RT_MODE_EXEC_STENCIL, 0)}};
         for (uint32_t refill : {RT_SCHED_REFILL_GROUP, RT_SCHED_REFILL_LANE})
             for (uint32_t rule : {RT_SCHED_RULE_LEAF_LAST, RT_SCHED_RULE_MAJORITY})
-                for (uint32_t wcode = 0; wcode < 4; wcode++)
+                for (uint32_t wcode = 0; wcode < 4; wcode++) {
                     names.push_back("simd:" + std::to_string(4u << wcode) +
                                     (rule == RT_SCHED_RULE_MAJORITY ? ":if-if" : "") +
                                     (refill == RT_SCHED_REFILL_LANE ? "+persistent" : ""));
-        size_t i = 0;
-        for (uint32_t refill : {RT_SCHED_REFILL_GROUP, RT_SCHED_REFILL_LANE})
-            for (uint32_t rule : {RT_SCHED_RULE_LEAF_LAST, RT_SCHED_RULE_MAJORITY})
-                for (uint32_t wcode = 0; wcode < 4; wcode++)
-                    e.push_back({names[i++].c_str(), RT_MODE_EXEC(RT_MODE_EXEC_SIMD, wcode) |
-                                                         RT_MODE_PUT(SIMD_RULE, rule) |
-                                                         RT_MODE_PUT(SIMD_REFILL, refill)});
+                    e.push_back({names.back().c_str(), RT_MODE_EXEC(RT_MODE_EXEC_SIMD, wcode) |
+                                                           RT_MODE_PUT(SIMD_RULE, rule) |
+                                                           RT_MODE_PUT(SIMD_REFILL, refill)});
+                }
         return e;
     }(), "mimd|packet:4|packet:8|packet:16|stencil|simd:W[:if-if][+persistent] (W = 4, 8, 16, 32)");
     return t;

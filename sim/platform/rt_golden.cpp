@@ -359,14 +359,9 @@ void GoldenAccelerator::launch()
             const uint32_t len = step_off_[r + 1] - step_off_[r];
             tr[r] = {steps_.data() + step_off_[r], len, len};
         }
-        rt_sched_cfg sched = rt_sched_stencil(cfg_.slots);
-        if (exec == RT_MODE_EXEC_SIMD) {
-            // groups of W slots, at most the largest power of two the slots hold
-            uint32_t g = 4u << RT_MODE_GET(mode, PACKET_WCODE);
-            while (g > cfg_.slots)
-                g >>= 1;
-            sched = {cfg_.slots, g, RT_MODE_GET(mode, SIMD_RULE), RT_MODE_GET(mode, SIMD_REFILL)};
-        }
+        const rt_sched_cfg sched = exec == RT_MODE_EXEC_SIMD
+            ? rt_sched_simd(cfg_.slots, w, RT_MODE_GET(mode, SIMD_RULE), RT_MODE_GET(mode, SIMD_REFILL))
+            : rt_sched_stencil(cfg_.slots);
         rt_sched_counters sc = {};
         rt_sched_run(tr.data(), (uint32_t)rays, &sched, &sc);
         for (int k = 0; k < RT_STEP_KINDS; k++) {

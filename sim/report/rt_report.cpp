@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "rt_codes.h"
+#include "rt_exec.h"
 
 extern char **environ;
 
@@ -285,13 +286,12 @@ std::string plot_script(const ReportInput &in, const std::string &dir, int &coun
 
     // SIMD lockstep: the lane-issues of each step kind's issues by outcome.
     if (st.has("lockstep.lane_issues")) {
-        static const char *const kKinds[] = {"setup", "node", "leaf", "pop"};
         const double w = stat_value(st, "lockstep.group_lanes");
         g << "$lockstep << EOD\n";
-        for (const char *k : kKinds) {
-            const double issues = stat_value(st, std::string("lockstep.") + k + ".issues");
-            const double eff = stat_value(st, std::string("lockstep.") + k + ".efficiency");
-            g << k << " " << issues * w * eff << " " << issues * w * (1 - eff) << "\n";
+        for (int k = 0; k < RT_STEP_KINDS; k++) {
+            const std::string kind = rt_step_kind_name((rt_step_kind)k);
+            const double useful = stat_value(st, "lockstep.useful_" + kind);
+            g << kind << " " << useful << " " << w * stat_value(st, "lockstep." + kind + ".issues") - useful << "\n";
         }
         g << "EOD\n";
         begin("SIMD lockstep: lane-issues of each step kind's issues, useful or idle (" +

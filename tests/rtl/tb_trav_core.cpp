@@ -280,20 +280,26 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
     rt_mem mem = {tb.mem.data(), tb.mem.size()};
     uint64_t sum[RT_TRAV_COUNTER_FIELDS] = {0}, steps[RT_STEP_KINDS] = {0};
     uint32_t errors = 0;
-    // every ray's step trace, for the C model's schedule of the launch
-    const uint32_t kTraceCap = 1u << 16;
-    std::vector<uint8_t> trace(kTraceCap * (q.simd ? rays.size() : 1));
-    std::vector<rt_step_trace> traces(rays.size());
+    // every ray's step trace, kept for the C model's schedule of a simd
+    // launch: ray i's steps_len[i] steps, the first ones at steps_at[i] of
+    // all_steps (all of them: the trace buffer holds any ray of these tests)
+    std::vector<uint8_t> trace(1u << 16), all_steps;
+    std::vector<size_t> steps_at;
+    std::vector<uint32_t> steps_len;
     for (size_t i = 0; i < rays.size(); i++) {
         rt_hit h;
         rt_trav_counters c;
         rt_ray_prep p = rt_ray_setup(&rays[i]);
-        uint8_t *buf = trace.data() + (q.simd ? i * kTraceCap : 0);
-        rt_step_trace tr = {buf, 0, kTraceCap};
+        rt_step_trace tr = {trace.data(), 0, (uint32_t)trace.size()};
         rt_trav_status st = rt_traverse_steps(&mem, &cfg, &p, &h, &c, &tr);
-        traces[i] = tr;
-        for (uint32_t k = 0; k < tr.len && k < tr.cap; k++)
-            steps[buf[k]]++;
+        const uint32_t kept = tr.len < tr.cap ? tr.len : tr.cap;
+        for (uint32_t k = 0; k < kept; k++)
+            steps[trace[k]]++;
+        if (q.simd) {
+            steps_at.push_back(all_steps.size());
+            steps_len.push_back(tr.len);
+            all_steps.insert(all_steps.end(), trace.begin(), trace.begin() + kept);
+        }
         const Result &r = got[i];
         const uint32_t *cc = &c.nodes;
         if (!rt_check(s, r.status == (uint32_t)st, "%s ray %zu: status %u, C model %u (%s)", what,
@@ -344,8 +350,13 @@ void compare_launch(rt_suite *s, Bench &tb, const rt_trav_cfg &cfg, uint32_t spi
         g_stencil_passes += passes;
         if (q.simd && q.refill == RT_SCHED_REFILL_GROUP && errors == 0) {
             // each group's issues are its batch's: the C model's, exactly
+            std::vector<rt_step_trace> traces(rays.size());
+            for (size_t i = 0; i < rays.size(); i++) {
+                const size_t end = i + 1 < rays.size() ? steps_at[i + 1] : all_steps.size();
+                traces[i] = {all_steps.data() + steps_at[i], steps_len[i], (uint32_t)(end - steps_at[i])};
+            }
             rt_sched_counters sc = {};
-            const rt_sched_cfg c = {kSlots, q.w(), q.rule, q.refill};
+            const rt_sched_cfg c = rt_sched_simd(kSlots, q.w(), q.rule, q.refill);
             rt_check(s, rt_sched_run(traces.data(), (uint32_t)rays.size(), &c, &sc) == 0, "%s: rt_sched_run", what);
             for (unsigned k = 0; k < RT_STEP_KINDS; k++)
                 rt_check(s, tb.stat_stencil(k) == sc.passes[k] && tb.stat_stencil(4 + k) == sc.enabled[k] &&
